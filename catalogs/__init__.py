@@ -1,0 +1,1 @@
+"""Catalogs: joint kinds, contact types and example hands (data)."""

@@ -1,0 +1,1 @@
+"""Example hands, including the paper's three."""

@@ -1,0 +1,78 @@
+"""The `dexgroup` command: a thin layer over the Python API.
+
+Every command takes `--format`; JSON keys are documented in the README and
+kept stable. Any error in the user's input is one message on stderr and exit
+code 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import click
+
+from . import api
+from .errors import DexgroupError
+
+FORMATS = click.Choice(["text", "json"])
+
+
+def _emit(fmt: str, text: str, data: dict) -> None:
+    if fmt == "json":
+        click.echo(json.dumps(data, indent=2, ensure_ascii=False))
+    else:
+        click.echo(text)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="dexgroup")
+def cli() -> None:
+    """What a multi-fingered hand can do with an object held in its fingertips."""
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+def check(file: str, fmt: str) -> None:
+    """Parse and validate FILE; one line per finger, and the structural mobility."""
+    hand = api.load(file)
+    _emit(fmt, api.summary_text(hand), api.summary_json(hand))
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["dot", "json", "text"]), default="dot", show_default=True)
+def graph(file: str, fmt: str) -> None:
+    """The graph of kinematic constraints of FILE (step 3)."""
+    from .graph import constraint_graph, to_dot, to_json
+
+    g = constraint_graph(api.load(file))
+    if fmt == "dot":
+        click.echo(to_dot(g), nl=False)
+    elif fmt == "json":
+        click.echo(json.dumps(to_json(g), indent=2, ensure_ascii=False))
+    else:
+        for a, b, d in g.edges(data=True):
+            click.echo(f"{g.nodes[a]['number']:>3} – {g.nodes[b]['number']:<3} {d['subgroup']}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    fmt_json = "json" in (argv if argv is not None else sys.argv[1:])
+    try:
+        cli.main(args=argv, prog_name="dexgroup", standalone_mode=False)
+    except DexgroupError as err:
+        click.echo(err.render(), err=True)
+        if fmt_json:
+            click.echo(json.dumps(err.to_json(), indent=2, ensure_ascii=False))
+        sys.exit(2)
+    except click.exceptions.Abort:
+        click.echo("interrupted", err=True)
+        sys.exit(130)
+    except click.ClickException as err:
+        err.show()
+        sys.exit(err.exit_code)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,78 @@
+"""Errors for people: one message, the file, the line and column, the line itself and a caret."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .model import NOWHERE, Span
+
+
+@dataclass(frozen=True)
+class Note:
+    """A further place that explains an error, e.g. an earlier relation it depends on."""
+
+    message: str
+    span: Span = NOWHERE
+
+
+@dataclass
+class DexgroupError(Exception):
+    """The one base of every error dexgroup reports to a user (exit code 2).
+
+    `label` is a short stable name for the error's class (`unknown-contact`,
+    `contradiction` …), used by tests and by `--format json`.
+    """
+
+    message: str
+    path: str = "<string>"
+    span: Span = NOWHERE
+    text: str | None = None
+    label: str = "error"
+    notes: list[Note] = field(default_factory=list)
+
+    def __str__(self) -> str:
+        return self.render()
+
+    def line_text(self, line: int) -> str | None:
+        if self.text is None or line < 1:
+            return None
+        lines = self.text.splitlines()
+        return lines[line - 1] if line <= len(lines) else None
+
+    def _excerpt(self, span: Span) -> list[str]:
+        source = self.line_text(span.line)
+        if source is None:
+            return []
+        width = len(str(span.line))
+        start = max(span.column, 1)
+        end = span.end_column if span.end_line == span.line and span.end_column > start else start + 1
+        caret = " " * (start - 1) + "^" * max(end - start, 1)
+        return [f" {span.line:>{width}} | {source}", f" {'':>{width}} | {caret}"]
+
+    def render(self) -> str:
+        where = self.path if self.span.line < 1 else f"{self.path}:{self.span.line}:{self.span.column}"
+        out = [f"{where}: error[{self.label}]: {self.message}", *self._excerpt(self.span)]
+        for note in self.notes:
+            at = f"{self.path}:{note.span.line}:{note.span.column}: " if note.span.line >= 1 else ""
+            out.append(f"{at}note: {note.message}")
+            out.extend(self._excerpt(note.span))
+        return "\n".join(out)
+
+    def to_json(self) -> dict:
+        return {
+            "error": self.label,
+            "message": self.message,
+            "file": self.path,
+            "line": self.span.line,
+            "column": self.span.column,
+            "notes": [
+                {"message": n.message, "line": n.span.line, "column": n.span.column} for n in self.notes
+            ],
+        }
+
+
+def did_you_mean(word: str, options) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    return f"; did you mean '{close[0]}'?" if close else ""

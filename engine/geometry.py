@@ -1,0 +1,203 @@
+"""The geometry knowledge base: what a hand's relations imply about its directions.
+
+Directions are named (`u1`, the palm's `x y z`) or derived (`line(C1, C3)`).
+The base closes the declared relations under their consequences:
+
+- parallel classes (union–find over the declared `parallel` relations);
+- perpendicularity passes through parallels (`u ⊥ v, v ∥ w ⇒ u ⊥ w`);
+- two directions perpendicular to both of two perpendicular directions are
+  parallel to each other (both are parallel to their cross product), e.g.
+  `u ⊥ x, u ⊥ y ⇒ u ∥ z`;
+- collinear points: `line(P, Q) ∥ line(Q, R) ⇒ line(P, R)` is parallel to both.
+
+A direction parallel to a direction it is also perpendicular to is a
+contradiction; `Contradiction` names the relations that lead to it.
+Whatever the relations do not imply is generic; the engine records every
+genericity assumption it makes through `assume_not_parallel`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import networkx as nx
+
+from .errors import Note
+from .model import Direction, DirectionName, Line
+
+PALM = ("x", "y", "z")
+PALM_FRAME = Note("the palm directions x, y, z are orthonormal")
+
+
+@dataclass(frozen=True)
+class Contradiction(Exception):
+    a: Direction
+    b: Direction
+    reasons: frozenset[Note]
+
+
+@dataclass(frozen=True)
+class _Perp:
+    a: tuple
+    b: tuple
+    reasons: frozenset[Note]
+
+
+@dataclass
+class Geometry:
+    terms: dict[tuple, Direction] = field(default_factory=dict)
+    order: list[tuple] = field(default_factory=list)
+    _parent: dict[tuple, tuple] = field(default_factory=dict)
+    _edges: nx.Graph = field(default_factory=nx.Graph)  # parallel facts, with their reasons
+    _perps: list[_Perp] = field(default_factory=list)
+
+    @classmethod
+    def palm(cls) -> "Geometry":
+        g = cls()
+        for a, b in combinations(PALM, 2):
+            g.add_perpendicular(DirectionName(name=a), DirectionName(name=b), frozenset({PALM_FRAME}))
+        return g
+
+    # -- terms and classes -------------------------------------------------
+    def add_term(self, d: Direction) -> tuple:
+        k = d.key
+        if k not in self.terms:
+            self.terms[k] = d
+            self.order.append(k)
+            self._parent[k] = k
+            self._edges.add_node(k)
+        return k
+
+    def find(self, k: tuple) -> tuple:
+        while self._parent[k] != k:
+            self._parent[k] = self._parent[self._parent[k]]
+            k = self._parent[k]
+        return k
+
+    def _union(self, a: tuple, b: tuple, reasons: frozenset[Note]) -> bool:
+        ra, rb = self.find(a), self.find(b)
+        self._edges.add_edge(a, b, reasons=reasons)
+        if ra == rb:
+            return False
+        self._parent[rb] = ra
+        return True
+
+    def explain_parallel(self, a: tuple, b: tuple) -> frozenset[Note]:
+        """The reasons along one chain of parallel facts from a to b."""
+        if a == b:
+            return frozenset()
+        path = nx.shortest_path(self._edges, a, b)
+        out: frozenset[Note] = frozenset()
+        for s, t in zip(path, path[1:]):
+            out |= self._edges.edges[s, t]["reasons"]
+        return out
+
+    # -- facts -------------------------------------------------------------
+    def add_parallel(self, a: Direction, b: Direction, reasons: frozenset[Note]) -> None:
+        self._union(self.add_term(a), self.add_term(b), reasons)
+        self.close()
+
+    def add_perpendicular(self, a: Direction, b: Direction, reasons: frozenset[Note]) -> None:
+        self._perps.append(_Perp(self.add_term(a), self.add_term(b), reasons))
+        self.close()
+
+    def _perp_between(self, ra: tuple, rb: tuple) -> _Perp | None:
+        for f in self._perps:
+            fa, fb = self.find(f.a), self.find(f.b)
+            if (fa, fb) in ((ra, rb), (rb, ra)):
+                return f
+        return None
+
+    def _why_perp(self, f: _Perp, a: tuple, b: tuple) -> frozenset[Note]:
+        """Reasons that a ⊥ b, through the stored fact f between their classes."""
+        if self.find(f.a) != self.find(a):
+            a, b = b, a
+        return f.reasons | self.explain_parallel(f.a, a) | self.explain_parallel(f.b, b)
+
+    def close(self) -> None:
+        """Close the facts under their consequences; raise Contradiction if they clash."""
+        changed = True
+        while changed:
+            changed = False
+            self._check()
+            # collinear points
+            lines = [k for k in self.order if k[0] == "line"]
+            for l1, l2 in combinations(lines, 2):
+                if self.find(l1) != self.find(l2):
+                    continue
+                shared = set(l1[1:]) & set(l2[1:])
+                if len(shared) == 1:
+                    rest = tuple(sorted((set(l1[1:]) | set(l2[1:])) - shared))
+                    third = ("line",) + rest
+                    if third in self.terms and self.find(third) != self.find(l1):
+                        why = self.explain_parallel(l1, l2) | {
+                            Note(f"{self.terms[l1]} ∥ {self.terms[l2]}: the three points are collinear")
+                        }
+                        changed |= self._union(l1, third, frozenset(why))
+            # common perpendiculars of two perpendicular directions are parallel
+            for f in list(self._perps):
+                ra, rb = self.find(f.a), self.find(f.b)
+                if ra == rb:
+                    continue
+                common = []
+                for g in self._perps:
+                    ga, gb = self.find(g.a), self.find(g.b)
+                    if ga == ra and gb != rb:
+                        common.append((gb, g))
+                    elif gb == ra and ga != rb:
+                        common.append((ga, g))
+                partners = []
+                for c, g in common:
+                    h = self._perp_between(c, rb)
+                    if h is not None:
+                        partners.append((c, g, h))
+                for (c1, g1, h1), (c2, g2, h2) in combinations(partners, 2):
+                    if self.find(c1) == self.find(c2):
+                        continue
+                    why = f.reasons | g1.reasons | h1.reasons | g2.reasons | h2.reasons
+                    a_name, b_name = self.terms[f.a], self.terms[f.b]
+                    why |= {Note(f"both are perpendicular to {a_name} and to {b_name}, hence parallel to {a_name} × {b_name}")}
+                    changed |= self._union(c1, c2, frozenset(why))
+                    self._check()
+
+    def _check(self) -> None:
+        for f in self._perps:
+            if self.find(f.a) == self.find(f.b):
+                raise Contradiction(
+                    self.terms[f.a], self.terms[f.b], f.reasons | self.explain_parallel(f.a, f.b)
+                )
+
+    # -- queries -----------------------------------------------------------
+    def parallel(self, a: Direction, b: Direction) -> bool:
+        ka, kb = a.key, b.key
+        if ka not in self.terms or kb not in self.terms:
+            return ka == kb
+        return self.find(ka) == self.find(kb)
+
+    def perpendicular(self, a: Direction, b: Direction) -> bool:
+        ka, kb = a.key, b.key
+        if ka not in self.terms or kb not in self.terms:
+            return False
+        return self._perp_between(self.find(ka), self.find(kb)) is not None
+
+    def classes(self) -> list[list[Direction]]:
+        """Parallel classes, each in declaration order, in order of first declaration."""
+        groups: dict[tuple, list[Direction]] = {}
+        for k in self.order:
+            groups.setdefault(self.find(k), []).append(self.terms[k])
+        return list(groups.values())
+
+    def representative(self, d: Direction) -> Direction:
+        """The direction a derivation writes for d: a palm direction if d is parallel
+        to one, else the first named direction of its class, as the paper writes G(y)
+        for G(u1) when u1 ∥ y."""
+        k = d.key
+        if k not in self.terms:
+            return d
+        members = [m for m in self.order if self.find(m) == self.find(k)]
+        for name in PALM:
+            if ("name", name) in members:
+                return self.terms[("name", name)]
+        named = [m for m in members if m[0] == "name"]
+        return self.terms[(named or members)[0]]

@@ -1,0 +1,84 @@
+"""Step 3: the graph of kinematic constraints.
+
+Nodes are bodies (the palm, each finger's links, the object), numbered like
+the paper's figures: the palm is 1, links follow finger by finger from the
+palm outwards, the object is last. Edges are the joints' and contacts'
+subgroups, written over the hand's own names.
+"""
+
+from __future__ import annotations
+
+import re
+
+import networkx as nx
+
+from .catalog import contact_names, joint_kinds, load_contacts
+from .model import Contact, Hand, Joint
+
+PALM, OBJECT = "palm", "object"
+
+
+def _fill(template: str, values: dict[str, str]) -> str:
+    return re.sub(r"\b[A-Za-z]\b", lambda m: values.get(m[0], m[0]), template)
+
+
+def joint_subgroup(j: Joint) -> str:
+    """`R(A1, u1)` for `revolute A1 along u1`, from the joint catalog's template."""
+    values = {"P": j.point or "?", "p": str(j.pitch)}
+    values.update(zip("uv", map(str, j.directions)))
+    return _fill(joint_kinds()[j.kind].subgroup, values)
+
+
+def contact_equivalent(c: Contact) -> str:
+    """`S(C1)` for `contact C1 point-with-friction`, from the contact catalog."""
+    entry = contact_names(load_contacts())[c.type]
+    values = {"C": c.name, "v": str(c.normal) if c.normal else "v", "w": str(c.along) if c.along else "w"}
+    return _fill(entry.equivalent, values)
+
+
+def constraint_graph(hand: Hand) -> nx.MultiGraph:
+    g = nx.MultiGraph(name=hand.name)
+    g.add_node(PALM, number=1, kind="palm")
+    number = 2
+    for f in hand.fingers:
+        previous = PALM
+        for k, j in enumerate(f.joints, 1):
+            link = f"{f.name}.{k}"
+            g.add_node(link, number=number, kind="link", finger=f.name)
+            number += 1
+            g.add_edge(previous, link, kind="joint", joint=j.kind, at=j.label, finger=f.name,
+                       subgroup=joint_subgroup(j), dof=j.dof)
+            previous = link
+        g.add_edge(previous, OBJECT, kind="contact", contact=f.contact.type, at=f.contact.name,
+                   finger=f.name, subgroup=contact_equivalent(f.contact),
+                   dof=contact_names(load_contacts())[f.contact.type].dof)
+    g.add_node(OBJECT, number=number, kind="object")
+    return g
+
+
+def to_dot(g: nx.MultiGraph) -> str:
+    def q(s) -> str:
+        return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+    out = [f"graph {q(g.graph['name'])} {{", "  node [shape=circle, fontname=Helvetica];",
+           "  edge [fontname=Helvetica, fontsize=10];"]
+    for n, data in g.nodes(data=True):
+        # Node names are the language's identifiers, so they need no escaping;
+        # "\\n" is DOT's line break.
+        if data["kind"] == "link":
+            out.append(f'  {q(n)} [label="{data["number"]}"];')
+        else:
+            out.append(f'  {q(n)} [label="{data["number"]}\\n{n}", shape=doublecircle];')
+    for a, b, data in g.edges(data=True):
+        style = ", style=dashed" if data["kind"] == "contact" else ""
+        out.append(f"  {q(a)} -- {q(b)} [label={q(data['subgroup'])}{style}];")
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def to_json(g: nx.MultiGraph) -> dict:
+    return {
+        "hand": g.graph["name"],
+        "nodes": [{"id": n, **d} for n, d in sorted(g.nodes(data=True), key=lambda x: x[1]["number"])],
+        "edges": [{"source": a, "target": b, **d} for a, b, d in g.edges(data=True)],
+    }

@@ -1,0 +1,39 @@
+"""Step 2: structural mobility by the Chebychev–Grübler–Kutzbach criterion, eq. (2)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict
+
+from .catalog import contact_names, load_contacts
+from .model import Hand
+
+T_SPATIAL = 6  # motion type t_i of a spatial loop
+
+
+class Mobility(BaseModel):
+    """L links, J joints, F joint freedoms, λ = J − L + 1 loops, M = F − Σ t_i (≥ 0)."""
+
+    model_config = ConfigDict(frozen=True)
+
+    L: int
+    J: int
+    F: int
+    loops: int
+    M: int
+
+    def __str__(self) -> str:
+        return f"L = {self.L}, J = {self.J}, F = {self.F}, λ = {self.loops}, M = {self.M}"
+
+
+def contact_dof(hand: Hand, finger) -> int:
+    return contact_names(load_contacts())[finger.contact.type].dof
+
+
+def mobility(hand: Hand) -> Mobility:
+    # Bodies: the palm, one link after each joint, and the object; the contact
+    # is the last joint of each finger's limb.
+    L = 2 + sum(len(f.joints) for f in hand.fingers)
+    J = sum(len(f.joints) + 1 for f in hand.fingers)
+    F = sum(sum(j.dof for j in f.joints) + contact_dof(hand, f) for f in hand.fingers)
+    loops = J - L + 1
+    return Mobility(L=L, J=J, F=F, loops=loops, M=max(F - T_SPATIAL * loops, 0))

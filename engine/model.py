@@ -1,0 +1,170 @@
+"""Immutable models of a hand, as the `.hand` file states it.
+
+Each model carries the `Span` of the source text it came from, so that every
+later error (a contradiction found by the geometry knowledge base, an axis an
+actuation names but no joint has) can point at the line the user wrote.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Union
+
+from pydantic import BaseModel, ConfigDict
+
+
+class Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Span(Frozen):
+    """Where a piece of the model stands in its source: 1-based lines and columns."""
+
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+
+NOWHERE = Span(line=0, column=0, end_line=0, end_column=0)
+
+
+class DirectionName(Frozen):
+    """A named unit direction: `u1`, or one of the palm's `x`, `y`, `z`."""
+
+    kind: Literal["name"] = "name"
+    name: str
+    span: Span = NOWHERE
+
+    def __str__(self) -> str:
+        return self.name
+
+    @property
+    def key(self) -> tuple:
+        return ("name", self.name)
+
+
+class Line(Frozen):
+    """`line(P, Q)`: the direction from point P to point Q."""
+
+    kind: Literal["line"] = "line"
+    p: str
+    q: str
+    span: Span = NOWHERE
+
+    def __str__(self) -> str:
+        return f"line({self.p}, {self.q})"
+
+    @property
+    def key(self) -> tuple:
+        # As a direction of a line, line(P, Q) and line(Q, P) are one.
+        return ("line",) + tuple(sorted((self.p, self.q)))
+
+
+Direction = Union[DirectionName, Line]
+
+
+class Axis(Frozen):
+    """One actuable degree of freedom of a joint: a rotation, translation or screw.
+
+    `name` is how an `actuate` line refers to it, e.g. `A1:u1`; `motion` is the
+    one-parameter subgroup it generates: R (rotation), T (translation) or H (screw).
+    """
+
+    name: str
+    motion: Literal["R", "T", "H"]
+    point: str | None
+    direction: Direction
+    pitch: float | str | None = None
+
+
+class Joint(Frozen):
+    kind: Literal["revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"]
+    point: str | None
+    directions: tuple[Direction, ...] = ()
+    pitch: float | str | None = None
+    span: Span = NOWHERE
+
+    @property
+    def label(self) -> str:
+        return self.point if self.point is not None else f"{self.kind} along {self.directions[0]}"
+
+    @property
+    def dof(self) -> int:
+        from .catalog import joint_kinds
+
+        return joint_kinds()[self.kind].dof
+
+    def axes(self) -> tuple[Axis, ...]:
+        """The joint's actuable axes, named as the joint catalog says (`P:u`, …)."""
+        from .catalog import joint_kinds
+
+        out = []
+        for spec in joint_kinds()[self.kind].axes:
+            d = self.directions[0 if spec.direction == "u" else 1]
+            names = dict(zip("uv", map(str, self.directions)))
+            name = spec.name.format(**names)
+            if self.point is not None:
+                name = f"{self.point}:{name}"
+            out.append(Axis(name=name, motion=spec.motion, point=self.point, direction=d, pitch=self.pitch))
+        return tuple(out)
+
+
+class Contact(Frozen):
+    """`contact C TYPE [normal n] [along w]`: the fingertip touches the object at C."""
+
+    name: str
+    type: str
+    normal: DirectionName | None = None
+    along: DirectionName | None = None
+    span: Span = NOWHERE
+    type_span: Span = NOWHERE
+
+
+class Finger(Frozen):
+    name: str
+    joints: tuple[Joint, ...]
+    contact: Contact
+    span: Span = NOWHERE
+
+    def axes(self) -> tuple[Axis, ...]:
+        return tuple(a for j in self.joints for a in j.axes())
+
+
+class Relation(Frozen):
+    kind: Literal["parallel", "perpendicular"]
+    terms: tuple[Direction, ...]
+    span: Span = NOWHERE
+
+    def __str__(self) -> str:
+        return " ".join([self.kind, *map(str, self.terms)])
+
+
+class AxisRef(Frozen):
+    text: str
+    span: Span = NOWHERE
+
+
+class Actuation(Frozen):
+    """An actuation scheme: the axes whose motion the actuators control."""
+
+    name: str | None
+    axes: tuple[AxisRef, ...]
+    span: Span = NOWHERE
+
+
+class Hand(Frozen):
+    name: str
+    fingers: tuple[Finger, ...]
+    relations: tuple[Relation, ...] = ()
+    actuations: tuple[Actuation, ...] = ()
+    path: str = "<string>"
+    span: Span = NOWHERE
+
+    def axes(self) -> tuple[Axis, ...]:
+        return tuple(a for f in self.fingers for a in f.axes())
+
+    def finger(self, name: str) -> Finger:
+        for f in self.fingers:
+            if f.name == name:
+                return f
+        raise KeyError(name)

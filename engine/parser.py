@@ -1,0 +1,278 @@
+"""From `.hand` text to a `Hand` model: the Lark grammar and its Transformer.
+
+The parser only knows the language's shape; what the names mean is checked
+by `validate.py`, so every error of either kind comes out the same way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from .errors import DexgroupError, Note
+from .model import (
+    Actuation,
+    AxisRef,
+    Contact,
+    DirectionName,
+    Finger,
+    Hand,
+    Joint,
+    Line,
+    Relation,
+    Span,
+)
+
+
+@lru_cache(maxsize=None)
+def hand_parser() -> Lark:
+    return Lark.open_from_package(
+        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True
+    )
+
+
+def _span(item) -> Span:
+    if isinstance(item, Token):
+        return Span(line=item.line, column=item.column, end_line=item.end_line, end_column=item.end_column)
+    return Span(line=item.line, column=item.column, end_line=item.end_line, end_column=item.end_column)
+
+
+@v_args(meta=True)
+class _ToModel(Transformer):
+    """Maps each grammar alias to a model constructor."""
+
+    def __init__(self, path: str):
+        super().__init__()
+        self.path = path
+
+    def start(self, meta, children):
+        return children[0]
+
+    def hand(self, meta, children):
+        name, *statements = children
+        return RawHand(name=str(name)[1:-1], statements=statements, span=_span(meta))
+
+    def finger(self, meta, children):
+        name, *items = children
+        # The finger's shape (one contact, at the end) is checked by validate.py;
+        # here the items are kept in order with their positions.
+        return RawFinger(str(name), items, _span(name), _span(meta))
+
+    # joints
+    def _joint(self, meta, kind, point, directions, pitch=None):
+        return Joint(
+            kind=kind,
+            point=str(point) if point is not None else None,
+            directions=tuple(directions),
+            pitch=pitch,
+            span=_span(meta),
+        )
+
+    def revolute(self, meta, c):
+        return self._joint(meta, "revolute", c[0], c[1:])
+
+    def prismatic(self, meta, c):
+        point = c[0] if isinstance(c[0], Token) else None
+        return self._joint(meta, "prismatic", point, [d for d in c if not isinstance(d, Token)])
+
+    def helical(self, meta, c):
+        return self._joint(meta, "helical", c[0], [c[1]], pitch=c[2])
+
+    def cylindrical(self, meta, c):
+        return self._joint(meta, "cylindrical", c[0], c[1:])
+
+    def universal(self, meta, c):
+        return self._joint(meta, "universal", c[0], c[1:])
+
+    def spherical(self, meta, c):
+        return self._joint(meta, "spherical", c[0], [])
+
+    def pitch_number(self, meta, c):
+        return float(c[0])
+
+    def pitch_symbol(self, meta, c):
+        return str(c[0])
+
+    def contact(self, meta, c):
+        name, ctype, *options = c
+        opts = dict(options)
+        return Contact(
+            name=str(name),
+            type=str(ctype),
+            normal=opts.get("normal"),
+            along=opts.get("along"),
+            span=_span(meta),
+            type_span=_span(ctype),
+        )
+
+    def contact_normal(self, meta, c):
+        return ("normal", c[0])
+
+    def contact_along(self, meta, c):
+        return ("along", c[0])
+
+    # relations
+    def parallel(self, meta, c):
+        return Relation(kind="parallel", terms=tuple(c), span=_span(meta))
+
+    def perpendicular(self, meta, c):
+        return Relation(kind="perpendicular", terms=tuple(c), span=_span(meta))
+
+    def axis_dir(self, meta, c):
+        return DirectionName(name=str(c[0]), span=_span(c[0]))
+
+    def direction_name(self, meta, c):
+        return DirectionName(name=str(c[0]), span=_span(c[0]))
+
+    def line(self, meta, c):
+        return Line(p=str(c[0]), q=str(c[1]), span=_span(meta))
+
+    # actuation
+    def actuation(self, meta, c):
+        name = None
+        if len(c) >= 2 and isinstance(c[0], Token) and c[0].type == "NAME":
+            name, c = str(c[0]), c[1:]
+        return Actuation(name=name, axes=tuple(c), span=_span(meta))
+
+    def axis_point(self, meta, c):
+        return AxisRef(text=str(c[0]), span=_span(c[0]))
+
+    def axis_qualified(self, meta, c):
+        return AxisRef(text=str(c[0]), span=_span(c[0]))
+
+
+@dataclass
+class RawFinger:
+    """A finger as written, before validate.py checks it has exactly one contact."""
+
+    name: str
+    items: list
+    name_span: Span
+    span: Span
+
+
+@dataclass
+class RawHand:
+    name: str
+    statements: list
+    span: Span
+
+
+_WORDS = {
+    "NAME": "a name",
+    "STRING": 'a quoted hand name, e.g. "2F-2RR"',
+    "FINGER_NAME": "a finger name or number",
+    "CONTACT_TYPE": "a contact type",
+    "AXIS": "an axis such as A1:u1",
+    "SIGNED_NUMBER": "a number",
+    "LBRACE": "'{'",
+    "RBRACE": "'}'",
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "COMMA": "','",
+    "COLON": "':'",
+    "$END": "the end of the file",
+}
+
+
+def _describe(terminal: str) -> str:
+    if terminal in _WORDS:
+        return _WORDS[terminal]
+    grammar = hand_parser()
+    for t in grammar.terminals:
+        if t.name == terminal and t.pattern.type == "str":
+            return f"'{t.pattern.value}'"
+    return terminal.lower()
+
+
+def _expected(exc: UnexpectedInput) -> str:
+    names = sorted({_describe(t) for t in (getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())})
+    if not names:
+        return ""
+    if len(names) > 6:
+        names = names[:6] + ["…"]
+    return "; expected " + (names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1])
+
+
+def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
+    lines = text.splitlines()
+    line, column = exc.line, exc.column
+    if isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END"):
+        # Point just past the last real character: that is where something is missing.
+        line = max(len(lines), 1)
+        while line > 1 and not lines[line - 1].strip():
+            line -= 1
+        column = len(lines[line - 1]) + 1 if lines else 1
+        message, label = "unexpected end of file" + _expected(exc), "unexpected-eof"
+        notes = []
+        if "'}'" in message:
+            message, label = "missing closing brace '}' at the end of the file", "missing-brace"
+            opened = _unclosed_brace(text)
+            if opened is not None:
+                notes.append(Note("this '{' is never closed", opened))
+        end = column + 1
+    elif isinstance(exc, UnexpectedCharacters):
+        char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+        message, label = f"unexpected character {char!r}" + _expected(exc), "syntax"
+        notes, end = [], column + 1
+    else:
+        notes = []
+        token = exc.token
+        found = _WORDS.get(token.type) if token.type in ("$END",) else f"'{token}'"
+        message, label = f"unexpected {found}" + _expected(exc), "syntax"
+        end = column + max(len(str(token)), 1)
+    return DexgroupError(
+        message,
+        path=path,
+        span=Span(line=line, column=column, end_line=line, end_column=end),
+        text=text,
+        label=label,
+        notes=notes,
+    )
+
+
+def _unclosed_brace(text: str) -> Span | None:
+    """The innermost '{' left open, skipping comments and quoted names."""
+    stack = []
+    for number, line in enumerate(text.splitlines(), 1):
+        quoted = False
+        for col, ch in enumerate(line, 1):
+            if ch == '"':
+                quoted = not quoted
+            elif quoted:
+                continue
+            elif ch == "#":
+                break
+            elif ch == "{":
+                stack.append(Span(line=number, column=col, end_line=number, end_column=col + 1))
+            elif ch == "}" and stack:
+                stack.pop()
+    return stack[-1] if stack else None
+
+
+def parse_text(text: str, path: str = "<string>") -> Hand:
+    """Parse and validate a `.hand` text; raises DexgroupError on any mistake."""
+    from .validate import validate
+
+    try:
+        tree = hand_parser().parse(text)
+    except UnexpectedInput as exc:
+        raise _syntax_error(exc, text, path) from None
+    raw = _ToModel(path).transform(tree)
+    return validate(raw, text, path)
+
+
+def load(path: str | Path) -> Hand:
+    """Read, parse and validate the `.hand` file at `path`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise DexgroupError(f"no such file: {path}", path=str(path), label="no-file") from None
+    except (UnicodeDecodeError, IsADirectoryError, PermissionError) as exc:
+        raise DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable") from None
+    return parse_text(text, str(path))

@@ -1,0 +1,298 @@
+"""Semantic checks of a parsed `.hand` file, and the hand's geometry knowledge base.
+
+Each check raises one `DexgroupError` with its own label, pointing at the
+text that is wrong and, in notes, at the text it clashes with.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from .catalog import contact_names, load_contacts
+from .errors import DexgroupError, Note, did_you_mean
+from .geometry import PALM, Contradiction, Geometry
+from .model import Actuation, AxisRef, Contact, DirectionName, Finger, Hand, Joint, Line, Relation, Span
+
+
+class _Checker:
+    def __init__(self, text: str, path: str):
+        self.text, self.path = text, path
+
+    def fail(self, label: str, message: str, span: Span, notes=()) -> DexgroupError:
+        return DexgroupError(message, path=self.path, span=span, text=self.text, label=label, notes=list(notes))
+
+
+def validate(raw, text: str, path: str) -> Hand:
+    """Build the Hand from the parser's raw tree, checking everything a name can get wrong."""
+    from .parser import RawFinger
+
+    check = _Checker(text, path)
+    fingers = [_finger(check, s) for s in raw.statements if isinstance(s, RawFinger)]
+    relations = tuple(s for s in raw.statements if isinstance(s, Relation))
+    actuations = tuple(s for s in raw.statements if isinstance(s, Actuation))
+
+    seen: dict[str, Finger] = {}
+    for f in fingers:
+        if f.name in seen:
+            raise check.fail(
+                "duplicate-finger",
+                f"finger {f.name} is declared twice",
+                _name_span(f),
+                [Note(f"finger {f.name} is first declared here", _name_span(seen[f.name]))],
+            )
+        seen[f.name] = f
+    if not fingers:
+        raise check.fail("no-fingers", f'hand "{raw.name}" has no fingers', raw.span)
+
+    hand = Hand(
+        name=raw.name,
+        fingers=tuple(fingers),
+        relations=relations,
+        actuations=actuations,
+        path=path,
+        span=raw.span,
+    )
+    _check_names(check, hand)
+    _check_geometry(check, hand)
+    _check_actuations(check, hand)
+    return hand
+
+
+def _name_span(f: Finger) -> Span:
+    # A finger's span starts at the keyword `finger`; its name follows.
+    return Span(line=f.span.line, column=f.span.column, end_line=f.span.line, end_column=f.span.column + 6)
+
+
+def _finger(check: _Checker, raw) -> Finger:
+    contacts = [i for i in raw.items if isinstance(i, Contact)]
+    joints = [i for i in raw.items if isinstance(i, Joint)]
+    if not contacts:
+        raise check.fail(
+            "no-contact",
+            f"finger {raw.name} has no contact: a finger ends in exactly one `contact C TYPE`",
+            raw.span,
+        )
+    if len(contacts) > 1:
+        raise check.fail(
+            "two-contacts",
+            f"finger {raw.name} has {len(contacts)} contacts; a finger ends in exactly one",
+            contacts[1].span,
+            [Note("its first contact is here", contacts[0].span)],
+        )
+    if raw.items[-1] is not contacts[0]:
+        after = raw.items[raw.items.index(contacts[0]) + 1]
+        raise check.fail(
+            "joint-after-contact",
+            f"finger {raw.name} has a joint after its contact; the contact is the fingertip and comes last",
+            after.span,
+            [Note("the contact is here", contacts[0].span)],
+        )
+    contact = _contact(check, contacts[0])
+    return Finger(name=raw.name, joints=tuple(joints), contact=contact, span=raw.span)
+
+
+def _contact(check: _Checker, c: Contact) -> Contact:
+    names = contact_names(load_contacts())
+    if c.type not in names:
+        raise check.fail(
+            "unknown-contact",
+            f"unknown contact type '{c.type}'{did_you_mean(c.type, names)}"
+            f" (known: {', '.join(sorted(load_contacts()))})",
+            c.type_span,
+        )
+    entry = names[c.type]
+    for need in entry.needs:
+        if getattr(c, need) is None:
+            what = {"normal": "the contact normal", "along": "the direction of the contact line"}[need]
+            raise check.fail(
+                "contact-needs",
+                f"contact type '{entry.name}' needs {what}: write `contact {c.name} {c.type} {need} n`",
+                c.span,
+            )
+    return c.model_copy(update={"type": entry.name})
+
+
+def declared_names(hand: Hand) -> tuple[dict[str, Span], dict[str, Span]]:
+    """Points and directions the hand declares by use, with where each is first used."""
+    points: dict[str, Span] = {}
+    directions: dict[str, Span] = {p: Span(line=0, column=0, end_line=0, end_column=0) for p in PALM}
+    for f in hand.fingers:
+        for j in f.joints:
+            if j.point is not None:
+                points.setdefault(j.point, j.span)
+            for d in j.directions:
+                directions.setdefault(d.name, d.span)
+        c = f.contact
+        points.setdefault(c.name, c.span)
+        for d in (c.normal, c.along):
+            if d is not None:
+                directions.setdefault(d.name, d.span)
+    return points, directions
+
+
+def _check_names(check: _Checker, hand: Hand) -> None:
+    points, directions = declared_names(hand)
+    for name in sorted(set(points) & set(directions)):
+        raise check.fail(
+            "name-kind",
+            f"'{name}' is used both as a point and as a direction",
+            points[name] if points[name].line >= directions[name].line else directions[name],
+            [Note(f"'{name}' is first used here", min(points[name], directions[name], key=lambda s: s.line))]
+            if directions[name].line > 0
+            else [],
+        )
+    contacts: dict[str, Contact] = {}
+    for f in hand.fingers:
+        c = f.contact
+        if c.name in contacts:
+            raise check.fail(
+                "duplicate-contact",
+                f"contact point {c.name} is declared twice: each fingertip touches the object at its own point",
+                c.span,
+                [Note("first declared here", contacts[c.name].span)],
+            )
+        contacts[c.name] = c
+        for j in f.joints:
+            if j.kind == "universal" and j.directions[0].name == j.directions[1].name:
+                raise check.fail(
+                    "degenerate-joint",
+                    f"the two axes of universal joint {j.point} are the same direction",
+                    j.span,
+                )
+
+    for r in hand.relations:
+        for t in r.terms:
+            if isinstance(t, DirectionName):
+                if t.name in points:
+                    raise check.fail(
+                        "name-kind",
+                        f"'{t.name}' is a point; `{r.kind}` relates directions (write line(P, Q) for the direction from P to Q)",
+                        t.span,
+                    )
+                if t.name not in directions:
+                    raise check.fail(
+                        "undeclared",
+                        f"direction '{t.name}' is used only in a relation: no joint axis, contact normal or palm direction"
+                        f" is called that{did_you_mean(t.name, directions)}",
+                        t.span,
+                    )
+            else:
+                for p in (t.p, t.q):
+                    if p in directions:
+                        raise check.fail("name-kind", f"'{p}' is a direction; line(P, Q) joins two points", t.span)
+                    if p not in points:
+                        raise check.fail(
+                            "undeclared",
+                            f"point '{p}' in {t} is used only in a relation: no joint or contact is at it"
+                            f"{did_you_mean(p, points)}",
+                            t.span,
+                        )
+                if t.p == t.q:
+                    raise check.fail("degenerate-line", f"{t} has no direction: its two points are the same", t.span)
+
+
+def _relation_note(r: Relation) -> Note:
+    return Note(f"`{r}`", r.span)
+
+
+@lru_cache(maxsize=None)
+def geometry(hand: Hand) -> Geometry:
+    """The closed knowledge base of the hand's declared relations (and implied ones)."""
+    g = Geometry.palm()
+    for f in hand.fingers:
+        for j in f.joints:
+            for d in j.directions:
+                g.add_term(d)
+        c = f.contact
+        for d in (c.normal, c.along):
+            if d is not None:
+                g.add_term(d)
+        if c.normal is not None and c.along is not None:
+            # A contact line lies in the common tangent plane.
+            g.add_perpendicular(c.along, c.normal, frozenset({Note(f"contact {c.name}: its line lies in the tangent plane", c.span)}))
+    for r in hand.relations:
+        why = frozenset({_relation_note(r)})
+        first, *rest = r.terms
+        if r.kind == "parallel":
+            for t in rest:
+                g.add_parallel(first, t, why)
+        else:
+            terms = list(r.terms)
+            for i, a in enumerate(terms):
+                for b in terms[i + 1 :]:
+                    g.add_perpendicular(a, b, why)
+    for f in hand.fingers:
+        for j in f.joints:
+            if j.kind == "universal":
+                u, v = j.directions
+                if g.parallel(u, v):
+                    raise Contradiction(u, v, g.explain_parallel(u.key, v.key) | {Note(f"universal joint {j.point} needs two distinct axes", j.span)})
+    return g
+
+
+def _check_geometry(check: _Checker, hand: Hand) -> None:
+    try:
+        geometry(hand)
+    except Contradiction as c:
+        # Notes in source order; the derived facts, which stand nowhere in the file, last.
+        notes = sorted(c.reasons, key=lambda n: (n.span.line < 1, n.span.line, n.span.column, n.message))
+        at = [n for n in notes if n.span.line > 0]
+        primary = at[-1] if at else Note("", hand.span)  # the relation that closed the contradiction
+        raise check.fail(
+            "contradiction",
+            f"contradictory relations: {c.a} would be both parallel and perpendicular to {c.b}",
+            primary.span,
+            [n for n in notes if n is not primary],
+        ) from None
+
+
+def resolve_axis(hand: Hand, ref: AxisRef):
+    """The axis an `actuate` line names, or None with the candidates it could mean."""
+    axes = hand.axes()
+    exact = [a for a in axes if a.name == ref.text]
+    if exact:
+        return exact[0], []
+    at_point = [a for a in axes if a.point == ref.text]
+    if len(at_point) == 1:
+        return at_point[0], []
+    return None, at_point
+
+
+def _check_actuations(check: _Checker, hand: Hand) -> None:
+    names: dict[str, Actuation] = {}
+    all_axes = [a.name for a in hand.axes()]
+    for act in hand.actuations:
+        if act.name is not None:
+            if act.name in names:
+                raise check.fail(
+                    "duplicate-actuation",
+                    f"actuation scheme '{act.name}' is declared twice",
+                    act.span,
+                    [Note("first declared here", names[act.name].span)],
+                )
+            names[act.name] = act
+        chosen: dict[str, AxisRef] = {}
+        for ref in act.axes:
+            axis, candidates = resolve_axis(hand, ref)
+            if axis is None and candidates:
+                raise check.fail(
+                    "ambiguous-axis",
+                    f"'{ref.text}' carries {len(candidates)} axes; name one: {', '.join(a.name for a in candidates)}",
+                    ref.span,
+                )
+            if axis is None:
+                spherical = [j for f in hand.fingers for j in f.joints if j.kind == "spherical" and j.point == ref.text]
+                why = (
+                    f"spherical joint {ref.text} is passive: its rotations have no axes to actuate"
+                    if spherical
+                    else f"no joint axis is called '{ref.text}'{did_you_mean(ref.text, all_axes)}"
+                )
+                raise check.fail("unknown-axis", why, ref.span)
+            if axis.name in chosen:
+                raise check.fail(
+                    "duplicate-axis",
+                    f"axis {axis.name} is actuated twice in one scheme",
+                    ref.span,
+                    [Note("first named here", chosen[axis.name].span)],
+                )
+            chosen[axis.name] = ref

@@ -1,0 +1,1 @@
+"""The Lark grammars of dexgroup, shipped as package data."""

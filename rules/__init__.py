@@ -1,0 +1,1 @@
+"""Rule tables of dexgroup (data), shipped as package data."""
