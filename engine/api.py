@@ -13,7 +13,55 @@ from .mobility import Mobility, mobility
 from .model import Hand
 from .parser import load, parse_text
 
-__all__ = ["load", "parse_text", "mobility", "Mobility", "summary_text", "summary_json"]
+__all__ = ["load", "parse_text", "mobility", "Mobility", "verify", "summary_text", "summary_json"]
+
+
+def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2)):
+    """The hand's numeric certificate and, given a claim (an expression in the
+    paper's notation), how the claim compares with the object's displacement set.
+    Returns (certificate, claim term or None, comparison or None)."""
+    from .certificate import certify, compare, object_term
+    from .terms import parse_term
+
+    term = None
+    if claim is not None:
+        term = parse_term(claim, path="--claim")
+        _check_claim_names(hand, term, claim)
+    cert = certify(hand, seeds)
+    comparison = compare(object_term(hand), term, hand, seeds) if term is not None else None
+    return cert, term, comparison
+
+
+def _check_claim_names(hand: Hand, term, text: str) -> None:
+    """Every point and direction a claim names must be the hand's."""
+    from .errors import DexgroupError, did_you_mean
+    from .model import Span
+    from .terms import Dir, LineDir, Meet, Product, Pt
+    from .validate import declared_names
+
+    points, directions = declared_names(hand)
+
+    def walk(t):
+        if isinstance(t, (Product, Meet)):
+            for f in getattr(t, "factors", None) or t.parts:
+                yield from walk(f)
+        else:
+            yield from t.args
+
+    for a in walk(term):
+        names = [a.name] if isinstance(a, (Pt, Dir)) else [a.p, a.q] if isinstance(a, LineDir) else []
+        known = points if isinstance(a, (Pt, LineDir)) else directions
+        for n in names:
+            if n not in known:
+                col = text.find(n) + 1
+                raise DexgroupError(
+                    f"the claim names '{n}', which is not a {'point' if known is points else 'direction'}"
+                    f" of hand \"{hand.name}\"{did_you_mean(n, known)}",
+                    path="--claim",
+                    span=Span(line=1, column=col, end_line=1, end_column=col + len(n)),
+                    text=text,
+                    label="bad-expression",
+                )
 
 
 def _finger_line(f) -> str:

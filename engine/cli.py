@@ -57,6 +57,24 @@ def graph(file: str, fmt: str) -> None:
             click.echo(f"{g.nodes[a]['number']:>3} – {g.nodes[b]['number']:<3} {d['subgroup']}")
 
 
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--claim", help='A displacement set to check, e.g. "{T(z)}·{R(C1, line(C1,C2))}".')
+@click.option("--seed", type=int, default=0, show_default=True, help="First of the three witness seeds.")
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
+    """The numeric certificate of FILE: witness geometry, twist spaces, finite survey.
+
+    With --claim, also whether the claimed displacement set is the object's.
+    """
+    from .report import verify_json, verify_text
+
+    hand = api.load(file)
+    seeds = (seed, seed + 1, seed + 2)
+    result = api.verify(hand, claim, seeds)
+    _emit(fmt, verify_text(hand, *result), verify_json(hand, *result))
+
+
 def main(argv: list[str] | None = None) -> None:
     fmt_json = "json" in (argv if argv is not None else sys.argv[1:])
     try:

@@ -1,0 +1,226 @@
+"""The numeric certificate: independent ground truth for what dexgroup claims.
+
+At a witness geometry (random, satisfying the relations and nothing more) the
+hand-object system is a closed chain: each finger's joints and contact
+equivalent, from the palm to the object. Its configuration variety near the
+grasp is surveyed by Gauss–Newton projection of random perturbations, and at
+each sampled configuration the object's reachable twists are the intersection
+of the fingers' spans. Ranks come from SVD with relative tolerance
+`lie.RANK_RTOL`; every number is computed for several seeds and reported as
+unstable where they disagree.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import lie
+from .hand_terms import finger_term
+from .model import Hand
+from .numeric import ClosedChain, SURVEY_SCALE, chain, contains, generic_dim, sample_element, tangent_at_identity
+from .terms import Term, meet
+from .witness import Witness, make_witness
+
+SEEDS = (0, 1, 2)
+SURVEY_POINTS = 8
+
+
+@dataclass
+class SeedReport:
+    seed: int
+    tangent_dim: int  # object twists at the grasp
+    finite_dim: int  # object twists at generic configurations near it
+    survey_dims: list[int]
+    chain_mobility_grasp: int
+    chain_mobility: int
+    idle: dict[str, int]  # finger -> joint motions that leave the object still
+    grasp_classes: dict[str, int]  # class -> dimension of its null space
+
+
+@dataclass
+class Certificate:
+    hand: Hand
+    seeds: list[SeedReport]
+    locked: frozenset[str] = frozenset()
+    unstable: list[str] = field(default_factory=list)
+
+    def value(self, name: str):
+        values = [getattr(s, name) for s in self.seeds]
+        return values[0]
+
+    @property
+    def tangent_dim(self) -> int:
+        return self.value("tangent_dim")
+
+    @property
+    def finite_dim(self) -> int:
+        return self.value("finite_dim")
+
+    @property
+    def branch_point(self) -> bool:
+        return self.tangent_dim > self.finite_dim
+
+    @property
+    def chain_mobility(self) -> int:
+        return self.value("chain_mobility")
+
+    def summary(self) -> dict:
+        s = self.seeds[0]
+        return {
+            "tangent_dim": self.tangent_dim,
+            "finite_dim": self.finite_dim,
+            "branch_point": self.branch_point,
+            "chain_mobility": self.chain_mobility,
+            "idle": s.idle,
+            "grasp_classes": s.grasp_classes,
+            "seeds": [r.seed for r in self.seeds],
+            "unstable": self.unstable,
+        }
+
+
+def object_term(hand: Hand, locked: frozenset[str] = frozenset()) -> Term:
+    """S₁ ∩ S₂ ∩ …: the object's displacement set, unreduced."""
+    return meet(*(finger_term(f, locked) for f in hand.fingers))
+
+
+def closed_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> ClosedChain:
+    return ClosedChain([chain(finger_term(f, locked), w) for f in hand.fingers])
+
+
+def _hand_jacobians(hand: Hand, w: Witness, locked: frozenset[str]):
+    """Per finger: the joints' spatial twists (6×qᵢ) and the contact's allowed twists."""
+    from .hand_terms import contact_term
+
+    out = []
+    for f in hand.fingers:
+        full = chain(finger_term(f, locked), w)
+        allowed = chain(contact_term(f.contact), w)
+        joints = full[: full.shape[0] - allowed.shape[0]]
+        out.append((joints.T, allowed.T))
+    return out
+
+
+def grasp_classes(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> dict[str, int]:
+    """Prattichizzo & Trinkle's classes from J (contacts × joints) and G (object × contacts).
+
+    Each contact constrains the wrenches that annihilate its allowed relative
+    twists; J and Gᵀ map joint and object twists onto those constrained components.
+    """
+    blocks, GT_rows = [], []
+    for joints, allowed in _hand_jacobians(hand, w, locked):
+        W = lie.null_space(allowed.T) if allowed.shape[1] else np.eye(6)  # constrained wrench basis
+        blocks.append(W.T @ joints if joints.shape[1] else np.zeros((W.shape[1], 0)))
+        GT_rows.append(W.T)
+    n_c = sum(b.shape[0] for b in blocks)
+    n_q = sum(b.shape[1] for b in blocks)
+    J = np.zeros((n_c, n_q))
+    r = c = 0
+    for b in blocks:
+        J[r : r + b.shape[0], c : c + b.shape[1]] = b
+        r, c = r + b.shape[0], c + b.shape[1]
+    GT = np.vstack(GT_rows)
+    G = GT.T
+
+    def nullity(A):
+        return A.shape[1] - lie.rank(A)
+
+    return {
+        "redundant": nullity(J),  # N(J): joint motions that move no contact
+        "indeterminate": nullity(GT),  # N(Gᵀ): object motions no contact resists
+        "graspable": nullity(G),  # N(G): internal forces
+        "defective": nullity(J.T),  # N(Jᵀ): contact forces the joints cannot resist
+        "hyperstatic": nullity(np.vstack([J.T, G])),  # N(Jᵀ) ∩ N(G)
+    }
+
+
+def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset()) -> SeedReport:
+    w = make_witness(hand, seed)
+    cc = closed_chain(hand, w, locked)
+    zero = np.zeros(sum(cc.sizes))
+    rng = np.random.default_rng(seed + 1000)
+    dims, mobs = [], []
+    tries = 0
+    while len(dims) < SURVEY_POINTS and tries < 4 * SURVEY_POINTS:
+        tries += 1
+        Theta = cc.sample(rng, SURVEY_SCALE)
+        if Theta is not None:
+            dims.append(cc.object_tangent(Theta).shape[1])
+            mobs.append(cc.chain_mobility(Theta))
+    tangent = cc.object_tangent(zero).shape[1]
+    finite = max(dims) if dims else tangent
+    idle = {}
+    for f, C in zip(hand.fingers, cc.chains):
+        idle[f.name] = C.shape[0] - lie.rank(C.T)
+    return SeedReport(
+        seed=seed,
+        tangent_dim=tangent,
+        finite_dim=finite,
+        survey_dims=dims,
+        chain_mobility_grasp=cc.chain_mobility(zero),
+        chain_mobility=max(mobs) if mobs else cc.chain_mobility(zero),
+        idle=idle,
+        grasp_classes=grasp_classes(hand, w, locked),
+    )
+
+
+def certify(hand: Hand, seeds=SEEDS, locked: frozenset[str] = frozenset()) -> Certificate:
+    reports = [certify_seed(hand, s, locked) for s in seeds]
+    unstable = [
+        name
+        for name in ("tangent_dim", "finite_dim", "chain_mobility", "idle", "grasp_classes")
+        if len({repr(getattr(r, name)) for r in reports}) > 1
+    ]
+    return Certificate(hand, reports, locked, unstable)
+
+
+# -- checking a term against the hand, or two terms against each other ---------
+
+
+@dataclass
+class Comparison:
+    """How two terms compare at witnesses: dimensions, tangent spaces, sampled elements."""
+
+    lhs_dim: int
+    rhs_dim: int
+    same_tangent: bool
+    lhs_in_rhs: bool  # sampled elements of lhs are found in rhs
+    rhs_in_lhs: bool
+    seeds: list[int]
+    unstable: bool = False
+
+    @property
+    def equal(self) -> bool:
+        return self.lhs_dim == self.rhs_dim and self.same_tangent and self.lhs_in_rhs and self.rhs_in_lhs
+
+    @property
+    def contained(self) -> bool:
+        return self.lhs_in_rhs
+
+
+def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:
+    results = []
+    for seed in seeds:
+        w = make_witness(hand, seed)
+        rng = np.random.default_rng(seed + 2000)
+        dl, dr = generic_dim(lhs, w, rng), generic_dim(rhs, w, rng)
+        same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
+
+        def inside(a, b):
+            for _ in range(samples):
+                g = sample_element(a, w, rng)
+                if g is not None and not contains(b, g, w, rng):
+                    return False
+            return True
+
+        results.append((dl, dr, same, inside(lhs, rhs), inside(rhs, lhs)))
+    first = results[0]
+    return Comparison(*first, seeds=list(seeds), unstable=any(r != first for r in results))
+
+
+def verify_claim(hand: Hand, claim: Term, seeds=SEEDS, locked: frozenset[str] = frozenset()) -> tuple[Comparison, Certificate]:
+    """Does `claim` equal the object's displacement set near the grasp?"""
+    cert = certify(hand, seeds, locked)
+    return compare(object_term(hand, locked), claim, hand, seeds), cert

@@ -1,0 +1,130 @@
+"""Numeric rigid-body displacements: twists, exponentials and logarithms in SE(3).
+
+A twist is ξ = (ω, v) ∈ R⁶ in the palm frame: a rotation about the line
+through p along the unit vector w is (w, p × w); a translation along u is
+(0, u); a screw of pitch h is (w, p × w + h w). A displacement is a 4×4
+homogeneous matrix. These are the textbook formulas (Murray–Li–Sastry,
+Lynch–Park), used only by the numeric certificate, never by the symbolic engine.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def hat(w: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def rotation_twist(p, w) -> np.ndarray:
+    w = np.asarray(w, float)
+    return np.concatenate([w, np.cross(p, w)])
+
+
+def translation_twist(u) -> np.ndarray:
+    return np.concatenate([np.zeros(3), np.asarray(u, float)])
+
+
+def screw_twist(p, w, h: float) -> np.ndarray:
+    w = np.asarray(w, float)
+    return np.concatenate([w, np.cross(p, w) + h * w])
+
+
+def exp(xi: np.ndarray, theta: float = 1.0) -> np.ndarray:
+    """exp(θ ξ̂) by Rodrigues' formula."""
+    w, v = np.asarray(xi[:3], float) * theta, np.asarray(xi[3:], float) * theta
+    t = np.linalg.norm(w)
+    g = np.eye(4)
+    W = hat(w)
+    if t < 1e-12:
+        g[:3, :3] = np.eye(3) + W
+        g[:3, 3] = v + 0.5 * W @ v
+        return g
+    a, b = np.sin(t) / t, (1 - np.cos(t)) / t**2
+    c = (t - np.sin(t)) / t**3
+    g[:3, :3] = np.eye(3) + a * W + b * W @ W
+    g[:3, 3] = (np.eye(3) + b * W + c * W @ W) @ v
+    return g
+
+
+def log(g: np.ndarray) -> np.ndarray:
+    """The twist ξ with exp(ξ) = g, for rotations by less than π."""
+    R, p = g[:3, :3], g[:3, 3]
+    cos = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
+    t = np.arccos(cos)
+    if t < 1e-9:
+        W = (R - R.T) / 2
+        return np.concatenate([[W[2, 1], W[0, 2], W[1, 0]], p - 0.5 * W @ p])
+    W = (R - R.T) * (t / (2 * np.sin(t)))
+    w = np.array([W[2, 1], W[0, 2], W[1, 0]])
+    Vinv = np.eye(3) - 0.5 * W + (1 - t * np.sin(t) / (2 * (1 - np.cos(t)))) / t**2 * W @ W
+    return np.concatenate([w, Vinv @ p])
+
+
+def adjoint(g: np.ndarray) -> np.ndarray:
+    """Ad_g, acting on twists (ω, v): (Rω, p × Rω + Rv)."""
+    R, p = g[:3, :3], g[:3, 3]
+    A = np.zeros((6, 6))
+    A[:3, :3] = R
+    A[3:, 3:] = R
+    A[3:, :3] = hat(p) @ R
+    return A
+
+
+def product(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """exp(θ₁ξ₁)·exp(θ₂ξ₂)···, the forward map of a serial chain."""
+    g = np.eye(4)
+    for xi, t in zip(twists, theta):
+        g = g @ exp(xi, t)
+    return g
+
+
+def spatial_jacobian(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """Columns Ad_{exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)} ξᵢ: d/dθ of the chain's displacement, in the palm frame."""
+    cols, g = [], np.eye(4)
+    for xi, t in zip(twists, theta):
+        cols.append(adjoint(g) @ xi)
+        g = g @ exp(xi, t)
+    return np.array(cols).T if cols else np.zeros((6, 0))
+
+
+RANK_RTOL = 1e-8  # singular values below RANK_RTOL × the largest count as zero
+
+
+def rank(A: np.ndarray, rtol: float = RANK_RTOL) -> int:
+    if A.size == 0:
+        return 0
+    s = np.linalg.svd(A, compute_uv=False)
+    return int(np.sum(s > rtol * max(s[0], 1.0)))
+
+
+def span(A: np.ndarray, rtol: float = RANK_RTOL) -> np.ndarray:
+    """An orthonormal basis (columns) of the column space of A."""
+    if A.size == 0:
+        return np.zeros((A.shape[0], 0))
+    U, s, _ = np.linalg.svd(A, full_matrices=False)
+    return U[:, : int(np.sum(s > rtol * max(s[0] if s.size else 0, 1.0)))]
+
+
+def null_space(A: np.ndarray, rtol: float = RANK_RTOL) -> np.ndarray:
+    if A.shape[1] == 0:
+        return np.zeros((0, 0))
+    _, s, Vt = np.linalg.svd(A)
+    r = int(np.sum(s > rtol * max(s[0] if s.size else 0, 1.0)))
+    return Vt[r:].T
+
+
+def intersect(*spaces: np.ndarray) -> np.ndarray:
+    """An orthonormal basis of the intersection of column spaces (via null spaces of [A −B])."""
+    basis = spaces[0]
+    for B in spaces[1:]:
+        if basis.shape[1] == 0 or B.shape[1] == 0:
+            return np.zeros((6, 0))
+        N = null_space(np.hstack([basis, -B]))
+        basis = span(basis @ N[: basis.shape[1]]) if N.size else np.zeros((6, 0))
+    return basis
+
+
+def same_space(A: np.ndarray, B: np.ndarray, rtol: float = 1e-6) -> bool:
+    ra, rb = rank(A), rank(B)
+    return ra == rb and rank(np.hstack([A, B])) == ra

@@ -1,0 +1,251 @@
+"""Terms of the displacement algebra: Hervé's subgroups, products and intersections.
+
+Terms are immutable, hashable and canonical on construction, so equality is
+structural: `product()` flattens nested products and drops `{I}`; `meet()`
+flattens, sorts and removes repeated parts. A subgroup's dimension is known by
+definition; a product's or an intersection's is established by a derivation
+step or by the numeric certificate, never assumed here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Union
+
+from lark import Lark, Transformer
+from lark.exceptions import UnexpectedInput
+
+from .errors import DexgroupError
+from .model import Span
+
+
+@dataclass(frozen=True, order=True)
+class Pt:
+    """A named point: a joint's point or a contact point."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, order=True)
+class Dir:
+    """A named direction (`u1`, `y`)."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, order=True)
+class LineDir:
+    """`line(P, Q)`: the direction of the line through two points."""
+
+    p: str
+    q: str
+
+    def __str__(self) -> str:
+        return f"line({self.p},{self.q})"
+
+
+@dataclass(frozen=True, order=True)
+class Pitch:
+    value: float | str
+
+    def __str__(self) -> str:
+        v = self.value
+        return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+Arg = Union[Pt, Dir, LineDir, Pitch]
+
+# name: (argument kinds, dimension). P(u) is the planar translation ⊥ u (the
+# paper's name); S2(N) is the named non-subgroup factor of two rotations about
+# tangent axes through the contact point N (a soft finger).
+SIGNATURES: dict[str, tuple[str, int]] = {
+    "I": ("", 0),
+    "R": ("pd", 1),
+    "T": ("d", 1),
+    "H": ("pdh", 1),
+    "C": ("pd", 2),
+    "P": ("d", 2),
+    "T3": ("", 3),
+    "S": ("p", 3),
+    "G": ("d", 3),
+    "Y": ("dh", 3),
+    "X": ("d", 4),
+    "D": ("", 6),
+    "S2": ("p", 2),
+}
+SUBGROUPS = tuple(k for k in SIGNATURES if k != "S2")
+
+
+@dataclass(frozen=True, order=True)
+class Sub:
+    """One of Hervé's 12 subgroups, or the named factor S2(N)."""
+
+    kind: str
+    args: tuple = ()
+
+    @property
+    def dim(self) -> int:
+        return SIGNATURES[self.kind][1]
+
+    @property
+    def is_subgroup(self) -> bool:
+        return self.kind != "S2"
+
+    def render(self, ascii: bool = False) -> str:
+        inner = f"({', '.join(map(str, self.args))})" if self.args else ""
+        return "{" + self.kind + inner + "}"
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+@dataclass(frozen=True, order=True)
+class Product:
+    """A kinematic constraint A·B·…: the set of products of elements, in order."""
+
+    factors: tuple
+
+    def render(self, ascii: bool = False) -> str:
+        return ("*" if ascii else "·").join(f.render(ascii) if not isinstance(f, Meet) else "(" + f.render(ascii) + ")" for f in self.factors)
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+@dataclass(frozen=True, order=True)
+class Meet:
+    """An intersection A ∩ B that no rule has reduced: kept, never guessed."""
+
+    parts: tuple
+
+    def render(self, ascii: bool = False) -> str:
+        return (" & " if ascii else " ∩ ").join(p.render(ascii) for p in self.parts)
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+Term = Union[Sub, Product, Meet]
+IDENTITY = Sub("I")
+
+
+def product(*terms: Term) -> Term:
+    flat: list[Term] = []
+    for t in terms:
+        if isinstance(t, Product):
+            flat.extend(t.factors)
+        elif t != IDENTITY:
+            flat.append(t)
+    if not flat:
+        return IDENTITY
+    return flat[0] if len(flat) == 1 else Product(tuple(flat))
+
+
+def meet(*terms: Term) -> Term:
+    parts: set[Term] = set()
+    for t in terms:
+        parts.update(t.parts if isinstance(t, Meet) else (t,))
+    if len(parts) == 1:
+        return parts.pop()
+    return Meet(tuple(sorted(parts, key=str)))
+
+
+def factors(t: Term) -> tuple[Term, ...]:
+    return t.factors if isinstance(t, Product) else (t,)
+
+
+def sub(kind: str, *args) -> Sub:
+    """`sub("R", "A1", "u1")`: strings become points or directions by the signature."""
+    sig, _ = SIGNATURES[kind]
+    out = []
+    for want, a in zip(sig, args):
+        if isinstance(a, (Pt, Dir, LineDir, Pitch)):
+            out.append(a)
+        elif want == "p":
+            out.append(Pt(a))
+        elif want == "h":
+            out.append(Pitch(a))
+        else:
+            out.append(Dir(a))
+    return Sub(kind, tuple(out))
+
+
+# -- parsing -----------------------------------------------------------------
+
+
+@lru_cache(maxsize=None)
+def _parser() -> Lark:
+    return Lark.open_from_package("dexgroup.grammar", "terms.lark", ("",), parser="lalr", propagate_positions=True)
+
+
+class _ToTerm(Transformer):
+    def __init__(self, fail):
+        super().__init__()
+        self.fail = fail
+
+    def start(self, c):
+        return c[0]
+
+    def meet(self, c):
+        return meet(*c)
+
+    def product(self, c):
+        return product(*[x for x in c if not isinstance(x, str) or not x in "·*."])
+
+    def subgroup(self, c):
+        name, *args = c
+        args = [a for a in args if a is not None]
+        if name not in SIGNATURES:
+            self.fail(f"unknown subgroup '{name}' (known: {', '.join(SIGNATURES)})", name)
+        sig, _ = SIGNATURES[name]
+        if len(args) != len(sig):
+            self.fail(f"{name} takes {len(sig)} argument{'s' if len(sig) != 1 else ''}, not {len(args)}", name)
+        out = []
+        for want, a in zip(sig, args):
+            kind, value = a
+            if want == "p" and kind == "name":
+                out.append(Pt(value))
+            elif want == "d" and kind in ("name", "line"):
+                out.append(Dir(value) if kind == "name" else LineDir(*value))
+            elif want == "h" and kind in ("name", "number"):
+                out.append(Pitch(value))
+            else:
+                what = {"p": "a point", "d": "a direction", "h": "a pitch"}[want]
+                self.fail(f"argument of {name} should be {what}", name)
+        return Sub(str(name), tuple(out))
+
+    def name_arg(self, c):
+        return ("name", str(c[0]))
+
+    def line_arg(self, c):
+        return ("line", (str(c[0]), str(c[1])))
+
+    def number_arg(self, c):
+        return ("number", float(c[0]))
+
+
+def parse_term(text: str, path: str = "<expression>", line: int = 1, column: int = 1) -> Term:
+    """Parse an expression such as `{G(y)}·{S(C1)}`; errors point into `text`."""
+
+    def fail(message, token=None, col=None):
+        col = token.column if token is not None and getattr(token, "column", None) else (col or 1)
+        raise DexgroupError(
+            message,
+            path=path,
+            span=Span(line=line, column=column + col - 1, end_line=line, end_column=column + col - 1 + (len(str(token)) if token else 1)),
+            text="\n" * (line - 1) + " " * (column - 1) + text,
+            label="bad-expression",
+        )
+
+    try:
+        tree = _parser().parse(text)
+    except UnexpectedInput as exc:
+        fail(f"cannot read the expression here", col=exc.column)
+    return _ToTerm(fail).transform(tree)

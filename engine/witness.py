@@ -1,0 +1,167 @@
+"""Witness geometry: random numbers that satisfy a hand's relations and nothing more.
+
+Every parallel class of the knowledge base gets one unit vector (the palm's x,
+y, z are the frame's axes), every point a position. Declared perpendicularity
+and `line(P, Q)` memberships are solved for by least squares from a seeded
+random start, which lands on a generic point of the set of geometries the
+relations allow. A witness that happens to satisfy a relation the hand did
+not declare (two classes parallel, a perpendicularity, coincident points) is
+drawn again, so that whatever holds at the witness holds for the hand.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from .errors import DexgroupError, Note
+from .geometry import PALM, Geometry
+from .model import Hand, Line
+from .terms import Dir, LineDir, Pt
+from .validate import declared_names, geometry
+
+GENERIC_TOL = 1e-3  # a witness closer than this to an undeclared coincidence is redrawn
+SOLVE_TOL = 1e-10
+
+
+@dataclass
+class Witness:
+    """Numeric geometry for one hand: points, class directions, contact frames."""
+
+    hand: Hand
+    seed: int
+    points: dict[str, np.ndarray]
+    class_vectors: dict[tuple, np.ndarray]  # root key of a parallel class -> unit vector
+    normals: dict[str, np.ndarray]  # contact point -> unit normal
+    tangents: dict[str, tuple[np.ndarray, np.ndarray]]  # contact point -> two tangent axes
+    pitches: dict[str, float]  # symbolic helical pitches -> a generic value
+    geometry: Geometry = field(repr=False)
+
+    def point(self, p: Pt | str) -> np.ndarray:
+        return self.points[p.name if isinstance(p, Pt) else p]
+
+    def direction(self, d: Dir | LineDir) -> np.ndarray:
+        if isinstance(d, LineDir):
+            v = self.points[d.q] - self.points[d.p]
+            return v / np.linalg.norm(v)
+        key = ("name", d.name)
+        if key in self.geometry.terms:
+            return self.class_vectors[self.geometry.find(key)]
+        raise KeyError(f"unknown direction {d.name}")
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def make_witness(hand: Hand, seed: int = 0, attempts: int = 50) -> Witness:
+    g = geometry(hand)
+    points, _ = declared_names(hand)
+    rng = np.random.default_rng(seed)
+    last_problem = ""
+    for _ in range(attempts):
+        w, problem = _draw(hand, g, list(points), rng, seed)
+        if w is not None:
+            problem = _conditioning(w)
+            if not problem:
+                return w
+        last_problem = problem
+    raise DexgroupError(
+        f"no geometry satisfies the relations of this hand ({last_problem})",
+        path=hand.path,
+        span=hand.span,
+        label="contradiction",
+        notes=[Note(f"`{r}`", r.span) for r in hand.relations],
+    )
+
+
+def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
+    roots = []
+    for k in g.order:
+        r = g.find(k)
+        if r not in roots:
+            roots.append(r)
+    fixed = {}
+    for i, name in enumerate(PALM):
+        fixed[g.find(("name", name))] = np.eye(3)[i]
+    free_roots = [r for r in roots if r not in fixed]
+    lines = [k for k in g.order if k[0] == "line"]
+    line_points = sorted({p for k in lines for p in k[1:]})
+    n_dir, n_pt = 3 * len(free_roots), 3 * len(line_points)
+
+    def unpack(x):
+        vec = dict(fixed)
+        for i, r in enumerate(free_roots):
+            vec[r] = x[3 * i : 3 * i + 3]
+        pts = {p: x[n_dir + 3 * i : n_dir + 3 * i + 3] for i, p in enumerate(line_points)}
+        return vec, pts
+
+    perps = [(g.find(f.a), g.find(f.b)) for f in g._perps]
+
+    def residuals(x):
+        vec, pts = unpack(x)
+        out = [np.dot(vec[r], vec[r]) - 1.0 for r in free_roots]
+        out += [np.dot(vec[a], vec[b]) for a, b in perps]
+        for k in lines:
+            d = pts[k[2]] - pts[k[1]]
+            out.extend(np.cross(d / max(np.linalg.norm(d), 1e-9), vec[g.find(k)]))
+        return np.array(out) if out else np.zeros(1)
+
+    x0 = rng.normal(size=n_dir + n_pt)
+    if n_dir + n_pt:
+        sol = least_squares(residuals, x0, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
+        x = sol.x
+        if np.max(np.abs(residuals(x))) > SOLVE_TOL:
+            return None, "the least-squares solve did not reach zero residual"
+    else:
+        x = x0
+    vec, pts = unpack(x)
+    vec = {r: _unit(v) for r, v in vec.items()}
+    points = {p: rng.normal(size=3) for p in point_names}
+    points.update({p: np.array(v) for p, v in pts.items()})
+
+    # Nothing more than declared: classes pairwise non-parallel, undeclared pairs not perpendicular.
+    for a, b in combinations(roots, 2):
+        if np.linalg.norm(np.cross(vec[a], vec[b])) < GENERIC_TOL:
+            return None, f"{g.terms[a]} came out parallel to {g.terms[b]}"
+        if g._perp_between(a, b) is None and abs(np.dot(vec[a], vec[b])) < GENERIC_TOL:
+            return None, f"{g.terms[a]} came out perpendicular to {g.terms[b]}"
+    for p, q in combinations(points, 2):
+        if np.linalg.norm(points[p] - points[q]) < GENERIC_TOL:
+            return None, f"points {p} and {q} came out coincident"
+    # A line(P, Q) the relations do not mention must not fall into a class by accident.
+    normals, tangents = {}, {}
+    for f in hand.fingers:
+        c = f.contact
+        n = vec[g.find(c.normal.key)] if c.normal is not None else _unit(rng.normal(size=3))
+        normals[c.name] = n
+        if c.along is not None:
+            a = vec[g.find(c.along.key)]
+        else:
+            a = _unit(np.cross(n, rng.normal(size=3)))
+        tangents[c.name] = (a, np.cross(n, a))
+    pitches = {
+        j.pitch: float(rng.uniform(0.2, 1.0)) for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)
+    }
+    return Witness(hand, seed, points, vec, normals, tangents, pitches, g), ""
+
+
+CONDITION = 0.01  # smallest / largest nonzero singular value of each finger's twists
+
+
+def _conditioning(w: Witness) -> str:
+    """Generic is not enough for numerics: a finger whose axes nearly line up with
+    its contact gives a Jacobian so ill-conditioned that finite samples fail to
+    close. Such a draw is generic but unlucky, and is drawn again."""
+    from .hand_terms import finger_term
+    from .numeric import chain
+
+    for f in w.hand.fingers:
+        s = np.linalg.svd(chain(finger_term(f), w), compute_uv=False)
+        s = s[s > 1e-8 * max(s[0], 1.0)] if s.size else s
+        if s.size and s[-1] < CONDITION * s[0]:
+            return f"finger {f.name} came out nearly singular"
+    return ""
