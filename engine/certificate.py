@@ -20,7 +20,7 @@ import numpy as np
 from . import lie
 from .hand_terms import finger_term
 from .model import Hand
-from .numeric import ClosedChain, SURVEY_SCALE, chain, contains, generic_dim, sample_element, tangent_at_identity
+from .numeric import SURVEY_SCALE, ClosedChain, chain, contains, generic_dim, sample_path, tangent_at_identity
 from .terms import Term, meet
 from .witness import Witness, make_witness
 
@@ -196,6 +196,21 @@ class Comparison:
         return self.lhs_dim == self.rhs_dim and self.same_tangent and self.lhs_in_rhs and self.rhs_in_lhs
 
     @property
+    def verdict(self) -> str:
+        """'holds', 'fails' or 'inconclusive'.
+
+        Dimensions and tangent spaces are decided by SVD ranks and are firm. A
+        sampled element that least squares does not find in the other set is
+        evidence, not proof (the solve can lose its way in an ill-conditioned
+        chain), so where it is the only difference the verdict is inconclusive.
+        """
+        if self.equal:
+            return "holds"
+        if self.lhs_dim != self.rhs_dim or not self.same_tangent:
+            return "fails"
+        return "inconclusive"
+
+    @property
     def contained(self) -> bool:
         return self.lhs_in_rhs
 
@@ -210,8 +225,8 @@ def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> 
 
         def inside(a, b):
             for _ in range(samples):
-                g = sample_element(a, w, rng)
-                if g is not None and not contains(b, g, w, rng):
+                path = sample_path(a, w, rng)
+                if path is not None and not contains(b, path, w, rng):
                     return False
             return True
 

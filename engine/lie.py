@@ -48,17 +48,30 @@ def exp(xi: np.ndarray, theta: float = 1.0) -> np.ndarray:
 
 
 def log(g: np.ndarray) -> np.ndarray:
-    """The twist ξ with exp(ξ) = g, for rotations by less than π."""
+    """The twist ξ with exp(ξ) = g, for rotations by less than π.
+
+    The angle comes from atan2 and the small-angle coefficients from their series,
+    so that log stays accurate (and smooth) near the identity, where the
+    certificate's least squares work.
+    """
     R, p = g[:3, :3], g[:3, 3]
-    cos = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
-    t = np.arccos(cos)
-    if t < 1e-9:
-        W = (R - R.T) / 2
-        return np.concatenate([[W[2, 1], W[0, 2], W[1, 0]], p - 0.5 * W @ p])
-    W = (R - R.T) * (t / (2 * np.sin(t)))
-    w = np.array([W[2, 1], W[0, 2], W[1, 0]])
-    Vinv = np.eye(3) - 0.5 * W + (1 - t * np.sin(t) / (2 * (1 - np.cos(t)))) / t**2 * W @ W
-    return np.concatenate([w, Vinv @ p])
+    s_vec = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    sin, cos = np.linalg.norm(s_vec), (np.trace(R) - 1) / 2
+    t = np.arctan2(sin, cos)
+    if t < 1e-4:
+        w = s_vec * (1 + t * t / 6)
+        c2 = 1 / 12 + t * t / 720
+    else:
+        w = s_vec * (t / sin) if sin > 1e-12 else _axis_at_pi(R) * t
+        c2 = (1 - (t / 2) / np.tan(t / 2)) / t**2
+    W = hat(w)
+    return np.concatenate([w, (np.eye(3) - 0.5 * W + c2 * W @ W) @ p])
+
+
+def _axis_at_pi(R: np.ndarray) -> np.ndarray:
+    B = (R + np.eye(3)) / 2
+    k = int(np.argmax(np.diag(B)))
+    return B[:, k] / np.linalg.norm(B[:, k])
 
 
 def adjoint(g: np.ndarray) -> np.ndarray:

@@ -17,8 +17,8 @@ from .witness import Witness
 
 # Sampled elements stay near the grasp, as gross motion means "equal near the
 # grasp"; small enough that Gauss–Newton from the identity reaches them, large
-# enough that second-order terms (~1e-3) dwarf the membership tolerance.
-SAMPLE_SCALE = 0.05
+# enough that second-order terms (~1e-4) dwarf the membership tolerance.
+SAMPLE_SCALE = 0.02
 SURVEY_SCALE = 0.3  # perturbations of the closure variety's survey
 MEMBER_TOL = 1e-7
 
@@ -171,33 +171,59 @@ def generic_dim(t: Term, w: Witness, rng, samples: int = 4) -> int:
     return max(dims) if dims else cc.object_tangent(np.zeros(sum(cc.sizes))).shape[1]
 
 
-def sample_element(t: Term, w: Witness, rng) -> np.ndarray | None:
+PATH_STEPS = 16
+
+
+def sample_path(t: Term, w: Witness, rng, steps: int = PATH_STEPS) -> list[np.ndarray] | None:
+    """Elements of t along a path from near the identity to a sampled element.
+
+    Membership is decided by following this path (`contains`), warm-starting each
+    solve from the last: an ill-conditioned chain has a small basin around the
+    identity, and the path keeps every solve inside one.
+    """
     cc = closed_chain(t, w)
-    if len(cc.chains) == 1:
-        return lie.product(cc.chains[0], rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, cc.sizes[0]))
-    Theta = cc.sample(rng)
-    return None if Theta is None else cc.displacement(Theta)
+    Theta0 = rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, sum(cc.sizes))
+    path = []
+    for s in np.linspace(1.0 / steps, 1.0, steps):
+        if len(cc.chains) == 1:
+            path.append(lie.product(cc.chains[0], s * Theta0))
+            continue
+        Theta = cc.project(s * Theta0)
+        if Theta is None:
+            return None
+        path.append(cc.displacement(Theta))
+    return path
 
 
-def contains(t: Term, g: np.ndarray, w: Witness, rng, starts: int = 6) -> bool:
-    """Is g in the term's set near the identity? Least squares over each part's parameters."""
+def sample_element(t: Term, w: Witness, rng) -> np.ndarray | None:
+    path = sample_path(t, w, rng)
+    return None if path is None else path[-1]
+
+
+def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
+    """Is g (or the end of a path of elements, see `sample_path`) in the term's set
+    near the identity? Least squares over each part's parameters."""
+    path = g if isinstance(g, list) else [g]
+    target = path[-1]
     for p in parts(t):
         C = chain(p, w)
         if C.shape[0] == 0:
-            if np.linalg.norm(lie.log(g)) > MEMBER_TOL:
+            if np.linalg.norm(lie.log(target)) > MEMBER_TOL:
                 return False
             continue
 
-        def r(theta):
-            return lie.log(np.linalg.inv(lie.product(C, theta)) @ g)
-
-        best = np.inf
-        for k in range(starts):
-            x0 = np.zeros(C.shape[0]) if k == 0 else rng.uniform(-1, 1, C.shape[0])
+        def solve(h, x0):
+            r = lambda theta: lie.log(np.linalg.inv(lie.product(C, theta)) @ h)
             sol = least_squares(r, x0, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
-            best = min(best, np.linalg.norm(r(sol.x)))
+            return sol.x, np.linalg.norm(r(sol.x))
+
+        theta = np.zeros(C.shape[0])
+        for h in path:
+            theta, best = solve(h, theta)
+        for _ in range(starts):
             if best < MEMBER_TOL:
                 break
+            best = min(best, solve(target, rng.uniform(-1, 1, C.shape[0]))[1])
         if best >= MEMBER_TOL:
             return False
     return True

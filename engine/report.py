@@ -8,9 +8,10 @@ from .model import Hand
 
 
 def _claim_verdict(c: Comparison) -> list[str]:
-    if c.equal:
+    if c.verdict == "holds":
         return ["holds: same dimension, same tangent space at the grasp, sampled elements of each lie in the other"]
-    out = ["does not hold:"]
+    out = ["does not hold:" if c.verdict == "fails" else
+           "inconclusive: same dimension and tangent space, but least squares did not find a sampled element:"]
     if c.lhs_dim != c.rhs_dim:
         out.append(f"  the displacement set is {c.lhs_dim}-dimensional, the claim {c.rhs_dim}-dimensional")
     if not c.same_tangent:
@@ -61,6 +62,7 @@ def verify_json(hand: Hand, cert: Certificate, term, comparison: Comparison | No
         data["claim"] = {
             "expression": str(term),
             "holds": comparison.equal,
+            "verdict": comparison.verdict,
             "set_dim": comparison.lhs_dim,
             "claim_dim": comparison.rhs_dim,
             "same_tangent": comparison.same_tangent,

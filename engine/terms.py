@@ -14,7 +14,7 @@ from functools import lru_cache
 from typing import Union
 
 from lark import Lark, Transformer
-from lark.exceptions import UnexpectedInput
+from lark.exceptions import UnexpectedInput, VisitError
 
 from .errors import DexgroupError
 from .model import Span
@@ -248,4 +248,7 @@ def parse_term(text: str, path: str = "<expression>", line: int = 1, column: int
         tree = _parser().parse(text)
     except UnexpectedInput as exc:
         fail(f"cannot read the expression here", col=exc.column)
-    return _ToTerm(fail).transform(tree)
+    try:
+        return _ToTerm(fail).transform(tree)
+    except VisitError as exc:  # Lark wraps what a Transformer raises
+        raise exc.orig_exc from None

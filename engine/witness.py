@@ -57,18 +57,22 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def make_witness(hand: Hand, seed: int = 0, attempts: int = 50) -> Witness:
+def make_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> Witness:
     g = geometry(hand)
     points, _ = declared_names(hand)
     rng = np.random.default_rng(seed)
-    last_problem = ""
+    last_problem, best = "", None
     for _ in range(attempts):
         w, problem = _draw(hand, g, list(points), rng, seed)
         if w is not None:
-            problem = _conditioning(w)
-            if not problem:
+            ratio = _conditioning(w)
+            if ratio >= CONDITION:
                 return w
+            if best is None or ratio > best[0]:
+                best = (ratio, w)
         last_problem = problem
+    if best is not None:
+        return best[1]  # generic, though less well conditioned than we like
     raise DexgroupError(
         f"no geometry satisfies the relations of this hand ({last_problem})",
         path=hand.path,
@@ -149,19 +153,21 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
     return Witness(hand, seed, points, vec, normals, tangents, pitches, g), ""
 
 
-CONDITION = 0.01  # smallest / largest nonzero singular value of each finger's twists
+CONDITION = 0.02  # smallest / largest nonzero singular value of each finger's twists
 
 
-def _conditioning(w: Witness) -> str:
+def _conditioning(w: Witness) -> float:
     """Generic is not enough for numerics: a finger whose axes nearly line up with
-    its contact gives a Jacobian so ill-conditioned that finite samples fail to
-    close. Such a draw is generic but unlucky, and is drawn again."""
+    its contact has a Jacobian so ill-conditioned that the least squares deciding
+    membership lose their way. Such a draw is generic but unlucky, and is drawn
+    again. Returns the worst finger's smallest / largest nonzero singular value."""
     from .hand_terms import finger_term
     from .numeric import chain
 
+    worst = 1.0
     for f in w.hand.fingers:
         s = np.linalg.svd(chain(finger_term(f), w), compute_uv=False)
         s = s[s > 1e-8 * max(s[0], 1.0)] if s.size else s
-        if s.size and s[-1] < CONDITION * s[0]:
-            return f"finger {f.name} came out nearly singular"
-    return ""
+        if s.size:
+            worst = min(worst, s[-1] / s[0])
+    return worst

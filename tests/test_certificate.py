@@ -1,0 +1,140 @@
+"""The numeric certificate, on the catalog hands.
+
+Expected values come from reasoning written here, not from the paper. The
+invariant description of ENGINE.md §3 does most of it: a finger whose joints
+generate G(u) and whose contact at C is a point with friction (or a soft finger)
+constrains the object exactly by `u·(g(C) − C) = 0`, one scalar condition, so its
+constraint is 5-dimensional, and n such independent conditions leave 6 − n.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dexgroup
+from dexgroup import lie
+from dexgroup.api import verify
+from dexgroup.certificate import certify, grasp_classes
+from dexgroup.witness import make_witness
+
+HANDS = Path(__file__).resolve().parents[1] / "catalogs" / "hands"
+
+
+def hand(name):
+    return dexgroup.load(HANDS / f"{name}.hand")
+
+
+@pytest.mark.parametrize(
+    "name, tangent, finite, chain",
+    [
+        # Two conditions y·(g(Ci) − Ci) = 0: 6 − 2 = 4; each finger's 5 generators are
+        # independent, so no idle motion and the chain mobility is 4 as well.
+        pytest.param("2F-2RR", 4, 4, 4, id="2F-2RR"),
+        # Fingers 1 and 2 (R(A,z)·R(A,u)·R(B,u)·S(C)) generate D: no condition. The thumb
+        # gives x·(g(C3) − C3) = 0: 6 − 1 = 5.
+        pytest.param("3F-2UR1RR", 5, 5, 5, id="3F-2UR1RR"),
+        # Four conditions, on C1, C3 along u1 and C2, C4 along u2: 6 − 4 = 2.
+        pytest.param("4F-4RRR", 2, 2, 2, id="4F-4RRR"),
+        # Three conditions z·(g(Ci) − Ci) = 0 on three points: 6 − 3 = 3.
+        pytest.param("3F-3RR-planar", 3, 3, 3, id="planar"),
+    ],
+)
+def test_object_mobility(name, tangent, finite, chain):
+    c = certify(hand(name))
+    assert (c.tangent_dim, c.finite_dim, c.chain_mobility) == (tangent, finite, chain)
+    assert not c.branch_point and c.unstable == []
+
+
+def test_contacts_at_one_level_make_a_singular_grasp():
+    """With C3 − C1 ∥ u2 and C4 − C2 ∥ u1, the first-order conditions
+    u1·(ω × (C3 − C1)) = 0 and u2·(ω × (C4 − C2)) = 0 both say ω·z = 0, so only three
+    of the four are independent at the grasp: a 3-dimensional tangent space. Any motion
+    moves the contacts off their common levels, the four conditions become independent
+    again, and nearby the set is 2-dimensional: the grasp is a singular point."""
+    c = certify(hand("4F-4RRR-level"))
+    assert (c.tangent_dim, c.finite_dim) == (3, 2)
+    assert c.branch_point
+
+
+def test_grasp_classes_of_2f_2rr():
+    """Two hard contacts constrain 3 + 3 translation components; 4 joints.
+    N(Gᵀ): object twists that move neither contact point, the rotation about line C1C2: 1.
+    N(G): the squeeze along C1C2: 1. J is 6×4 of rank 4: N(J) = 0, N(Jᵀ) = 2. No force is
+    both internal and unresisted by the joints: hyperstatic 0."""
+    h = hand("2F-2RR")
+    assert grasp_classes(h, make_witness(h, 0)) == {
+        "redundant": 0, "indeterminate": 1, "graspable": 1, "defective": 2, "hyperstatic": 0,
+    }
+
+
+@pytest.mark.parametrize(
+    "name, claim, holds",
+    [
+        # G(y) keeps y-levels; a rotation about the line C1C2 fixes both contacts; 3 + 1 = 4.
+        pytest.param("2F-2RR", "{G(y)}·{R(C1, line(C1,C2))}", True, id="2F-true"),
+        pytest.param("2F-2RR", "{G(x)}·{R(C1, line(C1,C2))}", False, id="2F-wrong-plane"),
+        pytest.param("3F-2UR1RR", "{G(x)}·{S(C3)}", True, id="3F-true"),
+        # Eq. (20) of the paper: a rotation about line C1C2 moves C3 off its u1-level.
+        pytest.param("4F-4RRR", "{T(z)}·{R(C1, line(C1,C2))}", False, id="paper-eq20"),
+        # Eq. (23): 3-dimensional, but the set is 2-dimensional near the grasp.
+        pytest.param("4F-4RRR-level", "{T(z)}·{R(C1, u2)}·{R(C2, u1)}", False, id="paper-eq23"),
+    ],
+)
+def test_claims(name, claim, holds):
+    _, _, cmp = verify(hand(name), claim)
+    assert cmp.verdict == ("holds" if holds else "fails")
+
+
+def test_paper_eq20_fails_by_tangent_not_dimension():
+    _, _, cmp = verify(hand("4F-4RRR"), "{T(z)}·{R(C1, line(C1,C2))}")
+    assert (cmp.lhs_dim, cmp.rhs_dim) == (2, 2)
+    assert not cmp.same_tangent and not cmp.rhs_in_lhs
+
+
+def test_witness_satisfies_relations_and_nothing_more():
+    h = hand("4F-4RRR-level")
+    w = make_witness(h, 5)
+    d = lambda n: w.direction(dexgroup.terms.Dir(n))
+    c = w.points
+    assert np.linalg.norm(np.cross(c["C3"] - c["C1"], d("u2"))) < 1e-9
+    assert np.linalg.norm(np.cross(c["C4"] - c["C2"], d("u1"))) < 1e-9
+    assert abs(d("u1") @ d("u2")) < 1e-9 and abs(d("u1") @ d("z")) < 1e-9
+    # undeclared: C1C2 is neither parallel nor perpendicular to u1
+    l12 = c["C2"] - c["C1"]
+    assert abs(l12 @ d("u1")) > 1e-3 * np.linalg.norm(l12)
+    assert np.allclose(make_witness(h, 5).points["A1"], w.points["A1"])
+    assert not np.allclose(make_witness(h, 6).points["A1"], w.points["A1"])
+
+
+def test_exp_log_and_adjoint():
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(3)
+    xi, h = rng.normal(size=6), lie.exp(rng.normal(size=6))
+    X = np.zeros((4, 4))
+    X[:3, :3], X[:3, 3] = lie.hat(xi[:3]), xi[3:]
+    assert np.allclose(lie.exp(xi, 0.7), expm(0.7 * X))
+    assert np.allclose(lie.exp(lie.log(lie.exp(xi, 0.7))), lie.exp(xi, 0.7))
+    assert np.allclose(h @ lie.exp(xi) @ np.linalg.inv(h), lie.exp(lie.adjoint(h) @ xi))
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "dexgroup.cli", *args], capture_output=True, text=True)
+
+
+def test_verify_cli_json():
+    r = run("verify", str(HANDS / "4F-4RRR-level.hand"), "--format", "json", "--claim", "{T(z)}·{R(C1, u2)}·{R(C2, u1)}")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["certificate"]["branch_point"] is True
+    assert data["claim"] | {} and data["claim"]["holds"] is False and data["claim"]["set_dim"] == 2
+
+
+def test_claim_naming_an_unknown_point_is_an_error():
+    r = run("verify", str(HANDS / "2F-2RR.hand"), "--claim", "{G(y)}·{R(C9, line(C1,C2))}")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "C9" in r.stderr and "^^" in r.stderr
