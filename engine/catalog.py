@@ -58,8 +58,24 @@ def _table_line(text: str, key: str) -> int:
     return 0
 
 
+def _field_span(text: str, table_line: int, field: str) -> Span | None:
+    """Where `field = …` stands in the table that starts at `table_line`."""
+    lines = text.splitlines()
+    for number in range(table_line + 1, len(lines) + 1):
+        line = lines[number - 1].strip()
+        if line.startswith("["):
+            break
+        if line.split("=")[0].strip() == field:
+            column = lines[number - 1].index(field) + 1
+            return Span(line=number, column=column, end_line=number, end_column=column + len(field))
+    return None
+
+
 def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (UnicodeDecodeError, OSError) as exc:
+        raise DexgroupError(f"cannot read catalog {path}: {exc}", path=str(path), label="bad-catalog") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -84,6 +100,8 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
         except (ValidationError, TypeError) as exc:
             detail = exc.errors()[0] if isinstance(exc, ValidationError) else {"msg": str(exc), "loc": ()}
             where = ".".join(map(str, detail["loc"]))
+            if detail["loc"] and line:
+                span = _field_span(text, line, str(detail["loc"][0])) or span
             raise DexgroupError(
                 f"entry '{key}': {where + ': ' if where else ''}{detail['msg']}",
                 path=str(path),

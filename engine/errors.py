@@ -7,6 +7,16 @@ from dataclasses import dataclass, field
 from .model import NOWHERE, Span
 
 
+def source_lines(text: str) -> list[str]:
+    """The lines of `text` as the parser numbers them: split at "\n" only.
+
+    `str.splitlines` also splits at "\r", "\f", "\v" and Unicode separators,
+    which the grammar treats as whitespace inside a line, and would show the
+    wrong line under an error.
+    """
+    return [line.removesuffix("\r") for line in text.split("\n")]
+
+
 @dataclass(frozen=True)
 class Note:
     """A further place that explains an error, e.g. an earlier relation it depends on."""
@@ -36,7 +46,7 @@ class DexgroupError(Exception):
     def line_text(self, line: int) -> str | None:
         if self.text is None or line < 1:
             return None
-        lines = self.text.splitlines()
+        lines = source_lines(self.text)
         return lines[line - 1] if line <= len(lines) else None
 
     def _excerpt(self, span: Span) -> list[str]:
@@ -46,7 +56,9 @@ class DexgroupError(Exception):
         width = len(str(span.line))
         start = max(span.column, 1)
         end = span.end_column if span.end_line == span.line and span.end_column > start else start + 1
-        caret = " " * (start - 1) + "^" * max(end - start, 1)
+        # Keep the source's tabs in the indent so that the caret lines up under them.
+        indent = "".join(ch if ch == "\t" else " " for ch in source[: start - 1])
+        caret = indent + " " * (start - 1 - len(indent)) + "^" * max(end - start, 1)
         return [f" {span.line:>{width}} | {source}", f" {'':>{width}} | {caret}"]
 
     def render(self) -> str:

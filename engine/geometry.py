@@ -155,7 +155,10 @@ class Geometry:
                 for (c1, g1, h1), (c2, g2, h2) in combinations(partners, 2):
                     if self.find(c1) == self.find(c2):
                         continue
-                    why = f.reasons | g1.reasons | h1.reasons | g2.reasons | h2.reasons
+                    # c ⊥ f.a and c ⊥ f.b may hold through parallels: include those chains.
+                    why = f.reasons
+                    for c, g, h in ((c1, g1, h1), (c2, g2, h2)):
+                        why |= self._why_perp(g, f.a, c) | self._why_perp(h, c, f.b)
                     a_name, b_name = self.terms[f.a], self.terms[f.b]
                     why |= {Note(f"both are perpendicular to {a_name} and to {b_name}, hence parallel to {a_name} × {b_name}")}
                     changed |= self._union(c1, c2, frozenset(why))

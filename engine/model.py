@@ -83,6 +83,7 @@ class Joint(Frozen):
     directions: tuple[Direction, ...] = ()
     pitch: float | str | None = None
     span: Span = NOWHERE
+    point_span: Span = NOWHERE  # the point's name; the joint's span when it has none
 
     @property
     def label(self) -> str:
@@ -117,6 +118,7 @@ class Contact(Frozen):
     normal: DirectionName | None = None
     along: DirectionName | None = None
     span: Span = NOWHERE
+    name_span: Span = NOWHERE
     type_span: Span = NOWHERE
 
 
@@ -125,6 +127,7 @@ class Finger(Frozen):
     joints: tuple[Joint, ...]
     contact: Contact
     span: Span = NOWHERE
+    name_span: Span = NOWHERE
 
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for j in self.joints for a in j.axes())

@@ -11,9 +11,10 @@ from functools import lru_cache
 from pathlib import Path
 
 from lark import Lark, Token, Transformer, v_args
+from lark.lark import PostLex
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from .errors import DexgroupError, Note
+from .errors import DexgroupError, Note, did_you_mean, source_lines
 from .model import (
     Actuation,
     AxisRef,
@@ -28,10 +29,26 @@ from .model import (
 )
 
 
+class _WholeWords(PostLex):
+    """Lex every word whole, so that a keyword never matches the start of a longer word.
+
+    The contextual lexer only tries the terminals the parser accepts next; after
+    `revolute A1` that is `along` alone, which then matched the start of
+    `alongu1` (read as `along u1`). Accepting NAME everywhere makes such a word
+    one NAME token (a keyword written alone is still its keyword), which the
+    parser reports as unexpected.
+    """
+
+    always_accept = ("NAME",)
+
+    def process(self, stream):
+        return stream
+
+
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     return Lark.open_from_package(
-        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True
+        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True, postlex=_WholeWords()
     )
 
 
@@ -70,6 +87,7 @@ class _ToModel(Transformer):
             directions=tuple(directions),
             pitch=pitch,
             span=_span(meta),
+            point_span=_span(point) if point is not None else _span(meta),
         )
 
     def revolute(self, meta, c):
@@ -106,6 +124,7 @@ class _ToModel(Transformer):
             normal=opts.get("normal"),
             along=opts.get("along"),
             span=_span(meta),
+            name_span=_span(name),
             type_span=_span(ctype),
         )
 
@@ -189,8 +208,12 @@ def _describe(terminal: str) -> str:
     return terminal.lower()
 
 
+def _expected_terminals(exc: UnexpectedInput) -> set[str]:
+    return set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
+
+
 def _expected(exc: UnexpectedInput) -> str:
-    names = sorted({_describe(t) for t in (getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())})
+    names = sorted({_describe(t) for t in _expected_terminals(exc)})
     if not names:
         return ""
     if len(names) > 6:
@@ -199,7 +222,7 @@ def _expected(exc: UnexpectedInput) -> str:
 
 
 def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
-    lines = text.splitlines()
+    lines = source_lines(text)
     line, column = exc.line, exc.column
     if isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END"):
         # Point just past the last real character: that is where something is missing.
@@ -209,7 +232,8 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
         column = len(lines[line - 1]) + 1 if lines else 1
         message, label = "unexpected end of file" + _expected(exc), "unexpected-eof"
         notes = []
-        if "'}'" in message:
+        # Ask the parser's own expectations, not the message: it shortens long lists.
+        if "RBRACE" in _expected_terminals(exc):
             message, label = "missing closing brace '}' at the end of the file", "missing-brace"
             opened = _unclosed_brace(text)
             if opened is not None:
@@ -223,7 +247,9 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
         notes = []
         token = exc.token
         found = _WORDS.get(token.type) if token.type in ("$END",) else f"'{token}'"
-        message, label = f"unexpected {found}" + _expected(exc), "syntax"
+        keywords = [d.strip("'") for d in map(_describe, _expected_terminals(exc)) if d.startswith("'")]
+        hint = did_you_mean(str(token), [k for k in keywords if k.isalpha()]) if token.type == "NAME" else ""
+        message, label = f"unexpected {found}" + _expected(exc) + hint, "syntax"
         end = column + max(len(str(token)), 1)
     return DexgroupError(
         message,
@@ -238,7 +264,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
 def _unclosed_brace(text: str) -> Span | None:
     """The innermost '{' left open, skipping comments and quoted names."""
     stack = []
-    for number, line in enumerate(text.splitlines(), 1):
+    for number, line in enumerate(source_lines(text), 1):
         quoted = False
         for col, ch in enumerate(line, 1):
             if ch == '"':
@@ -273,6 +299,6 @@ def load(path: str | Path) -> Hand:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise DexgroupError(f"no such file: {path}", path=str(path), label="no-file") from None
-    except (UnicodeDecodeError, IsADirectoryError, PermissionError) as exc:
+    except (UnicodeDecodeError, OSError) as exc:  # a directory, no permission, a name too long …
         raise DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable") from None
     return parse_text(text, str(path))

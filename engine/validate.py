@@ -37,8 +37,8 @@ def validate(raw, text: str, path: str) -> Hand:
             raise check.fail(
                 "duplicate-finger",
                 f"finger {f.name} is declared twice",
-                _name_span(f),
-                [Note(f"finger {f.name} is first declared here", _name_span(seen[f.name]))],
+                f.name_span,
+                [Note(f"finger {f.name} is first declared here", seen[f.name].name_span)],
             )
         seen[f.name] = f
     if not fingers:
@@ -56,11 +56,6 @@ def validate(raw, text: str, path: str) -> Hand:
     _check_geometry(check, hand)
     _check_actuations(check, hand)
     return hand
-
-
-def _name_span(f: Finger) -> Span:
-    # A finger's span starts at the keyword `finger`; its name follows.
-    return Span(line=f.span.line, column=f.span.column, end_line=f.span.line, end_column=f.span.column + 6)
 
 
 def _finger(check: _Checker, raw) -> Finger:
@@ -88,7 +83,7 @@ def _finger(check: _Checker, raw) -> Finger:
             [Note("the contact is here", contacts[0].span)],
         )
     contact = _contact(check, contacts[0])
-    return Finger(name=raw.name, joints=tuple(joints), contact=contact, span=raw.span)
+    return Finger(name=raw.name, joints=tuple(joints), contact=contact, span=raw.span, name_span=raw.name_span)
 
 
 def _contact(check: _Checker, c: Contact) -> Contact:
@@ -119,11 +114,11 @@ def declared_names(hand: Hand) -> tuple[dict[str, Span], dict[str, Span]]:
     for f in hand.fingers:
         for j in f.joints:
             if j.point is not None:
-                points.setdefault(j.point, j.span)
+                points.setdefault(j.point, j.point_span)
             for d in j.directions:
                 directions.setdefault(d.name, d.span)
         c = f.contact
-        points.setdefault(c.name, c.span)
+        points.setdefault(c.name, c.name_span)
         for d in (c.normal, c.along):
             if d is not None:
                 directions.setdefault(d.name, d.span)
@@ -133,13 +128,15 @@ def declared_names(hand: Hand) -> tuple[dict[str, Span], dict[str, Span]]:
 def _check_names(check: _Checker, hand: Hand) -> None:
     points, directions = declared_names(hand)
     for name in sorted(set(points) & set(directions)):
+        # Point at the later use, with the first one as a note; a palm direction has none.
+        first, later = sorted((points[name], directions[name]), key=lambda s: (s.line, s.column))
+        if first.line < 1:
+            raise check.fail("name-kind", f"'{name}' is a palm direction (x, y, z) and cannot name a point", later)
         raise check.fail(
             "name-kind",
             f"'{name}' is used both as a point and as a direction",
-            points[name] if points[name].line >= directions[name].line else directions[name],
-            [Note(f"'{name}' is first used here", min(points[name], directions[name], key=lambda s: s.line))]
-            if directions[name].line > 0
-            else [],
+            later,
+            [Note(f"'{name}' is first used here", first)],
         )
     contacts: dict[str, Contact] = {}
     for f in hand.fingers:
@@ -152,13 +149,6 @@ def _check_names(check: _Checker, hand: Hand) -> None:
                 [Note("first declared here", contacts[c.name].span)],
             )
         contacts[c.name] = c
-        for j in f.joints:
-            if j.kind == "universal" and j.directions[0].name == j.directions[1].name:
-                raise check.fail(
-                    "degenerate-joint",
-                    f"the two axes of universal joint {j.point} are the same direction",
-                    j.span,
-                )
 
     for r in hand.relations:
         for t in r.terms:
@@ -221,12 +211,6 @@ def geometry(hand: Hand) -> Geometry:
             for i, a in enumerate(terms):
                 for b in terms[i + 1 :]:
                     g.add_perpendicular(a, b, why)
-    for f in hand.fingers:
-        for j in f.joints:
-            if j.kind == "universal":
-                u, v = j.directions
-                if g.parallel(u, v):
-                    raise Contradiction(u, v, g.explain_parallel(u.key, v.key) | {Note(f"universal joint {j.point} needs two distinct axes", j.span)})
     return g
 
 
@@ -244,14 +228,39 @@ def _check_geometry(check: _Checker, hand: Hand) -> None:
             primary.span,
             [n for n in notes if n is not primary],
         ) from None
+    _check_universal_joints(check, hand, geometry(hand))
+
+
+def _check_universal_joints(check: _Checker, hand: Hand, g: Geometry) -> None:
+    """A universal joint's two axes cross at its point, so they must not be parallel."""
+    for f in hand.fingers:
+        for j in f.joints:
+            if j.kind != "universal":
+                continue
+            u, v = j.directions
+            if u.key == v.key:
+                raise check.fail(
+                    "degenerate-joint", f"the two axes of universal joint {j.point} are the same direction {u}", v.span
+                )
+            if g.parallel(u, v):
+                why = sorted(g.explain_parallel(u.key, v.key), key=lambda n: (n.span.line < 1, n.span.line, n.span.column))
+                raise check.fail(
+                    "degenerate-joint",
+                    f"the two axes {u} and {v} of universal joint {j.point} are parallel: a universal joint needs two"
+                    " crossing axes",
+                    j.span,
+                    [Note(f"{u} ∥ {v} because of {n.message}" if n.span.line > 0 else n.message, n.span) for n in why],
+                )
 
 
 def resolve_axis(hand: Hand, ref: AxisRef):
     """The axis an `actuate` line names, or None with the candidates it could mean."""
     axes = hand.axes()
     exact = [a for a in axes if a.name == ref.text]
-    if exact:
+    if len(exact) == 1:
         return exact[0], []
+    if exact:  # e.g. two `prismatic along x` joints without points: both axes are `x`
+        return None, exact
     at_point = [a for a in axes if a.point == ref.text]
     if len(at_point) == 1:
         return at_point[0], []
@@ -275,11 +284,14 @@ def _check_actuations(check: _Checker, hand: Hand) -> None:
         for ref in act.axes:
             axis, candidates = resolve_axis(hand, ref)
             if axis is None and candidates:
-                raise check.fail(
-                    "ambiguous-axis",
-                    f"'{ref.text}' carries {len(candidates)} axes; name one: {', '.join(a.name for a in candidates)}",
-                    ref.span,
+                names = list(dict.fromkeys(a.name for a in candidates))
+                why = (
+                    f"'{ref.text}' carries {len(candidates)} axes; name one: {', '.join(names)}"
+                    if len(names) == len(candidates)
+                    else f"'{ref.text}' names {len(candidates)} joint axes that have the same name; give their joints"
+                    " distinct points to tell them apart"
                 )
+                raise check.fail("ambiguous-axis", why, ref.span)
             if axis is None:
                 spherical = [j for f in hand.fingers for j in f.joints if j.kind == "spherical" and j.point == ref.text]
                 why = (
