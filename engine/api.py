@@ -67,7 +67,8 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
 def _finger_line(f) -> str:
     chain = " · ".join([*(joint_subgroup(j) for j in f.joints), contact_equivalent(f.contact)])
     dof = sum(j.dof for j in f.joints)
-    return f"finger {f.name}: {len(f.joints)} joints ({dof} dof), contact {f.contact.name} {f.contact.type}: {chain}"
+    n = len(f.joints)
+    return f"finger {f.name}: {n} joint{'s' if n != 1 else ''} ({dof} dof), contact {f.contact.name} {f.contact.type}: {chain}"
 
 
 def summary_text(hand: Hand) -> str:

@@ -54,6 +54,7 @@ def graph(file: str, fmt: str) -> None:
         click.echo(json.dumps(to_json(g), indent=2, ensure_ascii=False))
     else:
         for a, b, d in g.edges(data=True):
+            a, b = sorted((a, b), key=lambda n: g.nodes[n]["number"])  # palm side first
             click.echo(f"{g.nodes[a]['number']:>3} – {g.nodes[b]['number']:<3} {d['subgroup']}")
 
 
@@ -76,7 +77,9 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
-    fmt_json = "json" in (argv if argv is not None else sys.argv[1:])
+    args = list(argv if argv is not None else sys.argv[1:])
+    # Errors come out as JSON too when the user asked for JSON output.
+    fmt_json = any(a == "--format=json" or (a == "--format" and b == "json") for a, b in zip(args, args[1:] + [""]))
     try:
         cli.main(args=argv, prog_name="dexgroup", standalone_mode=False)
     except DexgroupError as err:
