@@ -215,10 +215,10 @@ class Comparison:
         return self.lhs_in_rhs
 
 
-def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:
+def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples: int = 4) -> Comparison:
+    """Compare two terms at each valuation (a Witness, or a rule's random Valuation)."""
     results = []
-    for seed in seeds:
-        w = make_witness(hand, seed)
+    for w, seed in zip(valuations, seeds):
         rng = np.random.default_rng(seed + 2000)
         dl, dr = generic_dim(lhs, w, rng), generic_dim(rhs, w, rng)
         same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
@@ -233,6 +233,11 @@ def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> 
         results.append((dl, dr, same, inside(lhs, rhs), inside(rhs, lhs)))
     first = results[0]
     return Comparison(*first, seeds=list(seeds), unstable=any(r != first for r in results))
+
+
+def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:
+    """Compare two terms over a hand's names, at its witnesses."""
+    return compare_at(lhs, rhs, [make_witness(hand, s) for s in seeds], list(seeds), samples)
 
 
 def verify_claim(hand: Hand, claim: Term, seeds=SEEDS, locked: frozenset[str] = frozenset()) -> tuple[Comparison, Certificate]:

@@ -47,7 +47,7 @@ def generators(s: Sub, w: Witness) -> list[np.ndarray]:
         return [lie.rotation_twist(p, e) for e in np.eye(3)]
     if k == "S2":
         p = w.point(a[0])
-        t1, t2 = w.tangents[a[0].name] if a[0].name in w.tangents else _perp_pair(w.normals_for(a[0].name))
+        t1, t2 = w.tangents[a[0].name]
         return [lie.rotation_twist(p, t1), lie.rotation_twist(p, t2)]
     u = w.direction(a[-1] if k in ("T", "P", "G", "X") else a[1] if k in ("R", "H", "C") else a[0])
     if k == "R":

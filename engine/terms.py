@@ -52,6 +52,17 @@ class LineDir:
 
 
 @dataclass(frozen=True, order=True)
+class Cross:
+    """`cross(u, v)`: the direction of u × v, normal to two non-parallel directions."""
+
+    u: str
+    v: str
+
+    def __str__(self) -> str:
+        return f"cross({self.u},{self.v})"
+
+
+@dataclass(frozen=True, order=True)
 class Pitch:
     value: float | str
 
@@ -60,7 +71,7 @@ class Pitch:
         return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-Arg = Union[Pt, Dir, LineDir, Pitch]
+Arg = Union[Pt, Dir, LineDir, Cross, Pitch]
 
 # name: (argument kinds, dimension). P(u) is the planar translation ⊥ u (the
 # paper's name); S2(N) is the named non-subgroup factor of two rotations about
@@ -132,6 +143,24 @@ class Meet:
         return self.render()
 
 
+@dataclass(frozen=True, order=True)
+class Var:
+    """A rule's variable that stands for a whole term (written `_X` in rules)."""
+
+    name: str
+    kind: str = "var"
+
+    @property
+    def args(self) -> tuple:
+        return ()
+
+    def render(self, ascii: bool = False) -> str:
+        return self.name
+
+    def __str__(self) -> str:
+        return self.name
+
+
 Term = Union[Sub, Product, Meet]
 IDENTITY = Sub("I")
 
@@ -166,7 +195,7 @@ def sub(kind: str, *args) -> Sub:
     sig, _ = SIGNATURES[kind]
     out = []
     for want, a in zip(sig, args):
-        if isinstance(a, (Pt, Dir, LineDir, Pitch)):
+        if isinstance(a, (Pt, Dir, LineDir, Cross, Pitch)):
             out.append(a)
         elif want == "p":
             out.append(Pt(a))
@@ -202,6 +231,8 @@ class _ToTerm(Transformer):
     def subgroup(self, c):
         name, *args = c
         args = [a for a in args if a is not None]
+        if str(name).startswith("_") and not args:
+            return Var(str(name))
         if name not in SIGNATURES:
             self.fail(f"unknown subgroup '{name}' (known: {', '.join(SIGNATURES)})", name)
         sig, _ = SIGNATURES[name]
@@ -212,8 +243,8 @@ class _ToTerm(Transformer):
             kind, value = a
             if want == "p" and kind == "name":
                 out.append(Pt(value))
-            elif want == "d" and kind in ("name", "line"):
-                out.append(Dir(value) if kind == "name" else LineDir(*value))
+            elif want == "d" and kind in ("name", "line", "cross"):
+                out.append(Dir(value) if kind == "name" else LineDir(*value) if kind == "line" else Cross(*value))
             elif want == "h" and kind in ("name", "number"):
                 out.append(Pitch(value))
             else:
@@ -226,6 +257,9 @@ class _ToTerm(Transformer):
 
     def line_arg(self, c):
         return ("line", (str(c[0]), str(c[1])))
+
+    def cross_arg(self, c):
+        return ("cross", (str(c[0]), str(c[1])))
 
     def number_arg(self, c):
         return ("number", float(c[0]))

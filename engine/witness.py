@@ -20,7 +20,7 @@ from scipy.optimize import least_squares
 from .errors import DexgroupError, Note
 from .geometry import PALM, Geometry
 from .model import Hand, Line
-from .terms import Dir, LineDir, Pt
+from .terms import Cross, Dir, LineDir, Pt
 from .validate import declared_names, geometry
 
 GENERIC_TOL = 1e-3  # a witness closer than this to an undeclared coincidence is redrawn
@@ -43,14 +43,37 @@ class Witness:
     def point(self, p: Pt | str) -> np.ndarray:
         return self.points[p.name if isinstance(p, Pt) else p]
 
-    def direction(self, d: Dir | LineDir) -> np.ndarray:
+    def direction(self, d) -> np.ndarray:
         if isinstance(d, LineDir):
-            v = self.points[d.q] - self.points[d.p]
-            return v / np.linalg.norm(v)
+            return _unit(self.points[d.q] - self.points[d.p])
+        if isinstance(d, Cross):
+            return _unit(np.cross(self.direction(Dir(d.u)), self.direction(Dir(d.v))))
         key = ("name", d.name)
         if key in self.geometry.terms:
             return self.class_vectors[self.geometry.find(key)]
         raise KeyError(f"unknown direction {d.name}")
+
+
+@dataclass
+class Valuation:
+    """Numbers for the variables of a rule: what a property test instantiates.
+
+    Offers what `numeric` reads of a Witness: point(), direction(), tangents, pitches."""
+
+    points: dict[str, np.ndarray]
+    directions: dict[str, np.ndarray]
+    tangents: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    pitches: dict[str, float] = field(default_factory=dict)
+
+    def point(self, p) -> np.ndarray:
+        return self.points[p.name if isinstance(p, Pt) else p]
+
+    def direction(self, d) -> np.ndarray:
+        if isinstance(d, LineDir):
+            return _unit(self.points[d.q] - self.points[d.p])
+        if isinstance(d, Cross):
+            return _unit(np.cross(self.directions[d.u], self.directions[d.v]))
+        return self.directions[d.name]
 
 
 def _unit(v: np.ndarray) -> np.ndarray:

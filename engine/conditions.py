@@ -1,0 +1,117 @@
+"""Side conditions of rules, answered by the hand's geometry knowledge base.
+
+A condition either follows from the declared relations (no assumption), or
+fails because the relations contradict it, or holds generically: then it is
+recorded as a genericity assumption of the step that used it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .geometry import Geometry
+from .model import DirectionName, Line
+from .terms import Cross, Dir, LineDir, Pt
+
+
+@dataclass(frozen=True)
+class Context:
+    """What conditions may ask: the knowledge base, and the contacts' declared normals."""
+
+    geometry: Geometry
+    normals: dict  # contact point -> declared normal direction name, if any
+
+    def _model(self, d):
+        if isinstance(d, Dir):
+            return DirectionName(name=d.name)
+        if isinstance(d, LineDir):
+            return Line(p=d.p, q=d.q)
+        return None
+
+    def parallel(self, a, b) -> bool:
+        if a == b:
+            return True
+        if isinstance(a, Cross) or isinstance(b, Cross):
+            if isinstance(a, Cross) and isinstance(b, Cross):
+                return {a.u, a.v} == {b.u, b.v}
+            c, d = (a, b) if isinstance(a, Cross) else (b, a)
+            return self.perpendicular(d, Dir(c.u)) and self.perpendicular(d, Dir(c.v))
+        ma, mb = self._model(a), self._model(b)
+        if ma.key == mb.key:
+            return True
+        g = self.geometry
+        for m in (ma, mb):
+            if m.key not in g.terms:
+                g.add_term(m)
+                g.close()
+        return g.parallel(ma, mb)
+
+    def perpendicular(self, a, b) -> bool:
+        if isinstance(a, Cross) or isinstance(b, Cross):
+            if isinstance(a, Cross) and isinstance(b, Cross):
+                return False
+            c, d = (a, b) if isinstance(a, Cross) else (b, a)
+            return self.parallel(d, Dir(c.u)) or self.parallel(d, Dir(c.v))
+        ma, mb = self._model(a), self._model(b)
+        g = self.geometry
+        for m in (ma, mb):
+            if m.key not in g.terms:
+                g.add_term(m)
+                g.close()
+        return g.perpendicular(ma, mb)
+
+
+def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
+    """(holds, the genericity assumption it needs or None)."""
+    if name == "parallel":
+        return ctx.parallel(*args), None
+    if name == "perpendicular":
+        return ctx.perpendicular(*args), None
+    if name == "nonparallel":
+        u, v = args
+        if ctx.parallel(u, v):
+            return False, None
+        return True, None if ctx.perpendicular(u, v) else f"{u} ∦ {v}"
+    if name == "distinct":
+        names = [a.name for a in args]
+        if len(set(names)) < len(names):
+            return False, None
+        return True, f"{', '.join(names)} distinct" if len(names) > 2 else f"{names[0]} ≠ {names[1]}"
+    if name == "ordered":
+        return str(args[0]) < str(args[1]), None
+    if name == "off-axis":
+        a, b, u = args
+        if a.name == b.name or ctx.parallel(LineDir(a.name, b.name), u):
+            return False, None
+        return True, f"{a} is not on the axis ({b}, {u})"
+    if name == "noncollinear":
+        u, *pts = args
+        names = [p.name for p in pts]
+        if len(set(names)) < 3:
+            return False, None
+        for i in range(3):
+            for j in range(i + 1, 3):
+                if ctx.parallel(LineDir(names[i], names[j]), u):
+                    return False, None
+        if ctx.parallel(LineDir(names[0], names[1]), LineDir(names[0], names[2])):
+            return False, None
+        return True, f"the axes along {u} through {', '.join(names)} are not coplanar"
+    if name == "noncoplanar":
+        ds = args
+        for i in range(3):
+            for j in range(i + 1, 3):
+                if ctx.parallel(ds[i], ds[j]):
+                    return False, None
+        for k in list(ctx.geometry.order):
+            common = ctx.geometry.terms[k]
+            probe = Dir(common.name) if isinstance(common, DirectionName) else LineDir(common.p, common.q)
+            if all(ctx.perpendicular(probe, d) for d in ds):
+                return False, None
+        return True, f"{', '.join(map(str, ds))} are not coplanar"
+    if name == "transversal":
+        u, n = args
+        normal = ctx.normals.get(n.name)
+        if normal is not None and ctx.perpendicular(u, Dir(normal)):
+            return False, None
+        return True, f"{u} is not tangent to the contact at {n}"
+    raise ValueError(f"unknown condition {name}")

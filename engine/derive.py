@@ -1,0 +1,377 @@
+"""Steps 1 and 4: from contact models to the object's displacement set, by rules only.
+
+`derive(hand, rules)` is a pure function returning a Derivation; it prints
+nothing. Serial reduction rewrites each finger's product, palm to fingertip,
+with the product rules (absorption, insertion, generation); parallel reduction
+intersects finger constraints two at a time with the intersection rules. Where
+no rule reduces an intersection, the intersection stays, marked unresolved,
+with its dimension from the numeric certificate: never a guess.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from itertools import combinations
+
+from .catalog import contact_names, load_contacts
+from .conditions import Context, check
+from .hand_terms import contact_term, finger_term
+from .model import Hand
+from .ruleset import Rule, default_rules
+from .terms import (Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, factors, meet, product)
+from .validate import geometry
+
+STEP_BUDGET = 200
+PRODUCT_FAMILIES = ("relation", "absorption", "generation")
+
+
+@dataclass(frozen=True)
+class Step:
+    number: int
+    label: str  # what the step is about: "S1", "P1", "contact C1" …
+    lhs: Term
+    rhs: Term
+    relation: str  # "=" or "⊆"
+    rule: str  # rule id, or "contact", "relations", "serial", "unreduced"
+    premises: tuple[int, ...] = ()
+    assumptions: tuple[str, ...] = ()
+    dim: int | None = None
+    dim_how: str = ""
+    note: str = ""
+
+
+@dataclass
+class Derivation:
+    hand: Hand
+    steps: list[Step] = field(default_factory=list)
+    fingers: dict[str, Term] = field(default_factory=dict)  # finger -> its reduced constraint
+    result: Term | None = None
+    status: str = "proved"  # or "unresolved"
+    locked: frozenset[str] = frozenset()
+
+    def add(self, **kw) -> Step:
+        s = Step(number=len(self.steps) + 1, **kw)
+        self.steps.append(s)
+        return s
+
+
+# -- matching --------------------------------------------------------------
+
+
+def _bind_dir(pat, arg, b: dict, ctx: Context) -> dict | None:
+    if isinstance(pat, Dir):
+        if pat.name in b:
+            return b if ctx.parallel(b[pat.name], arg) else None
+        return {**b, pat.name: arg}
+    if isinstance(pat, LineDir) and isinstance(arg, LineDir):
+        for p, q in ((arg.p, arg.q), (arg.q, arg.p)):
+            nb = _bind_pt(Pt(pat.p), Pt(p), b)
+            nb = nb and _bind_pt(Pt(pat.q), Pt(q), nb)
+            if nb is not None:
+                return nb
+    return None
+
+
+def _bind_pt(pat: Pt, arg, b: dict) -> dict | None:
+    if not isinstance(arg, Pt):
+        return None
+    if pat.name in b:
+        return b if b[pat.name] == arg else None
+    return {**b, pat.name: arg}
+
+
+def match_sub(pat, t, b: dict, ctx: Context) -> dict | None:
+    if isinstance(pat, Var):
+        if pat.name in b:
+            return b if b[pat.name] == t else None
+        return {**b, pat.name: t}
+    if not isinstance(t, Sub) or pat.kind != t.kind:
+        return None
+    for pa, ta in zip(pat.args, t.args):
+        if isinstance(pa, Pt):
+            b = _bind_pt(pa, ta, b)
+        elif isinstance(pa, Pitch):
+            if isinstance(pa.value, str):
+                b = b if b.get(pa.value, ta) == ta else None
+                b = b and {**b, pa.value: ta}
+            else:
+                b = b if pa == ta else None
+        else:
+            b = _bind_dir(pa, ta, b, ctx)
+        if b is None:
+            return None
+    return b
+
+
+def match_word(pats, ts, b: dict, ctx: Context) -> dict | None:
+    for p, t in zip(pats, ts):
+        b = match_sub(p, t, b, ctx)
+        if b is None:
+            return None
+    return b
+
+
+def instantiate(t: Term, b: dict) -> Term:
+    if isinstance(t, Var):
+        return b[t.name]
+    if isinstance(t, Product):
+        return product(*(instantiate(f, b) for f in t.factors))
+    if isinstance(t, Meet):
+        return meet(*(instantiate(p, b) for p in t.parts))
+
+    def arg(a):
+        if isinstance(a, Pt):
+            return b[a.name]
+        if isinstance(a, Dir):
+            return b[a.name]
+        if isinstance(a, LineDir):
+            return LineDir(b[a.p].name, b[a.q].name)
+        if isinstance(a, Cross):
+            u, v = b[a.u], b[a.v]
+            if not (isinstance(u, Dir) and isinstance(v, Dir)):
+                raise _NotApplicable
+            return Cross(u.name, v.name)
+        if isinstance(a, Pitch) and isinstance(a.value, str):
+            return b[a.value]
+        return a
+
+    return Sub(t.kind, tuple(arg(a) for a in t.args))
+
+
+class _NotApplicable(Exception):
+    pass
+
+
+def conditions_hold(rule: Rule, b: dict, ctx: Context) -> tuple[str, ...] | None:
+    """The assumptions the rule needs under bindings b, or None if a condition fails."""
+    out = []
+    for c in rule.conditions:
+        args = []
+        for a in c.args:
+            if a.startswith("line("):
+                p, q = a[5:-1].replace(" ", "").split(",")
+                args.append(LineDir(b[p].name, b[q].name))
+            else:
+                args.append(b[a])
+        ok, assumption = check(c.name, args, ctx)
+        if not ok:
+            return None
+        if assumption:
+            out.append(assumption)
+    return tuple(out)
+
+
+# -- normal form of directions ---------------------------------------------
+
+
+def normalize(t: Term, ctx: Context) -> Term:
+    """Write every direction as its parallel class's representative (a palm
+    direction where there is one), as the paper writes R(A1, y) for u1 ∥ y;
+    cross(u, v) becomes a direction known to be perpendicular to both."""
+    if isinstance(t, Product):
+        return product(*(normalize(f, ctx) for f in t.factors))
+    if isinstance(t, Meet):
+        return meet(*(normalize(p, ctx) for p in t.parts))
+    if isinstance(t, Var):
+        return t
+    g = ctx.geometry
+
+    def arg(a):
+        if isinstance(a, Dir):
+            from .model import DirectionName
+
+            r = g.representative(DirectionName(name=a.name))
+            return Dir(r.name) if hasattr(r, "name") else LineDir(r.p, r.q)
+        if isinstance(a, LineDir):
+            from .model import Line
+
+            m = Line(p=a.p, q=a.q)
+            if m.key in g.terms:
+                r = g.representative(m)
+                if hasattr(r, "name"):
+                    return Dir(r.name)
+            return a
+        if isinstance(a, Cross):
+            for k in g.order:
+                d = g.terms[k]
+                probe = Dir(d.name) if hasattr(d, "name") else LineDir(d.p, d.q)
+                if ctx.perpendicular(probe, Dir(a.u)) and ctx.perpendicular(probe, Dir(a.v)):
+                    return arg(probe)
+            return a
+        return a
+
+    return Sub(t.kind, tuple(arg(a) for a in t.args))
+
+
+def cost(t: Term) -> tuple:
+    """Lower is simpler: fewer non-subgroup factors, fewer factors, fewer parameters."""
+    fs = factors(t)
+    return (sum(1 for f in fs if isinstance(f, Sub) and not f.is_subgroup), len(fs), sum(f.dim for f in fs if isinstance(f, Sub)))
+
+
+# -- rewriting ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Rewrite:
+    rule: Rule
+    window: Term
+    replaced: Term
+    result: Term
+    assumptions: tuple[str, ...]
+
+
+def product_rewrites(t: Term, rules, ctx: Context, families) -> list[Rewrite]:
+    fs = factors(t)
+    out = []
+    for r in rules:
+        if r.family not in families or r.relation != "=" or isinstance(r.lhs, Meet):
+            continue
+        pats = factors(r.lhs)
+        k = len(pats)
+        for i in range(len(fs) - k + 1):
+            b = match_word(pats, fs[i : i + k], {}, ctx)
+            if b is None:
+                continue
+            assumptions = conditions_hold(r, b, ctx)
+            if assumptions is None:
+                continue
+            try:
+                rhs = normalize(instantiate(r.rhs, b), ctx)
+            except _NotApplicable:
+                continue
+            window = product(*fs[i : i + k])
+            out.append(Rewrite(r, window, rhs, product(*fs[:i], rhs, *fs[i + k :]), assumptions))
+    return out
+
+
+def simplify(d: Derivation, label: str, t: Term, rules, ctx: Context, premise: int | None) -> tuple[Term, int | None]:
+    """Rewrite t with the product rules while that makes it simpler; record each step."""
+    last = premise
+    for _ in range(STEP_BUDGET):
+        best = None
+        for rw in product_rewrites(t, rules, ctx, PRODUCT_FAMILIES):
+            if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), rw.rule.id) < (cost(best[-1].result), best[-1].rule.id)):
+                best = [rw]
+        if best is None:
+            # An insertion makes the word longer; take it only if a rule then makes it simpler.
+            for ins in product_rewrites(t, rules, ctx, ("insertion",)):
+                for rw in product_rewrites(ins.result, rules, ctx, PRODUCT_FAMILIES):
+                    if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), ins.rule.id, rw.rule.id) < (cost(best[-1].result), best[0].rule.id, best[-1].rule.id)):
+                        best = [ins, rw]
+        if best is None:
+            return t, last
+        for rw in best:
+            s = d.add(label=label, lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
+                      premises=tuple(p for p in (last,) if p), assumptions=rw.assumptions,
+                      note=f"{rw.window} = {rw.replaced}")
+            last, t = s.number, rw.result
+    return t, last
+
+
+def intersect_pair(a: Term, b: Term, rules, ctx: Context):
+    """The first intersection rule that reduces a ∩ b, as (rule, result, assumptions)."""
+    for r in rules:
+        if r.family not in ("intersection", "common-factor") or not isinstance(r.lhs, Meet) or r.relation != "=":
+            continue
+        pa, pb = r.lhs.parts
+        for x, y in ((a, b), (b, a)):
+            bind = match_word(factors(pa), factors(x), {}, ctx) if len(factors(pa)) == len(factors(x)) or isinstance(pa, Var) else None
+            if isinstance(pa, Var):
+                bind = match_sub(pa, x, {}, ctx)
+            if bind is None:
+                continue
+            if isinstance(pb, Var):
+                bind = match_sub(pb, y, bind, ctx)
+            elif len(factors(pb)) == len(factors(y)):
+                bind = match_word(factors(pb), factors(y), bind, ctx)
+            else:
+                bind = None
+            if bind is None:
+                continue
+            assumptions = conditions_hold(r, bind, ctx)
+            if assumptions is None:
+                continue
+            try:
+                return r, normalize(instantiate(r.rhs, bind), ctx), assumptions
+            except _NotApplicable:
+                continue
+    return None
+
+
+def context(hand: Hand) -> Context:
+    normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
+    return Context(geometry=geometry(hand), normals=normals)
+
+
+def derive(hand: Hand, rules: tuple[Rule, ...] | None = None, locked: frozenset[str] = frozenset()) -> Derivation:
+    rules = rules if rules is not None else default_rules()
+    ctx = context(hand)
+    d = Derivation(hand=hand, locked=locked)
+    catalog = contact_names(load_contacts())
+
+    # Step 1: contact models
+    for f in hand.fingers:
+        c = f.contact
+        entry = catalog[c.type]
+        d.add(label=f"contact {c.name}", lhs=contact_term(c), rhs=contact_term(c), relation="=", rule="contact",
+              note=f"{entry.name}: {entry.fingertip} fingertip, {entry.object} object, friction {entry.friction}; {entry.source}")
+
+    # Serial reduction, palm to fingertip
+    reduced: list[tuple[str, Term, int]] = []
+    for f in hand.fingers:
+        label = f"S{f.name}"
+        raw = finger_term(f, locked)
+        s = d.add(label=label, lhs=raw, rhs=raw, relation="=", rule="serial",
+                  note=f"finger {f.name}: its joints{' (locked axes become {I})' if locked else ''} and its contact, in series")
+        last = s.number
+        norm = normalize(raw, ctx)
+        if norm != raw:
+            last = d.add(label=label, lhs=raw, rhs=norm, relation="=", rule="relations", premises=(last,),
+                         note="directions written by their parallel class, from the declared relations").number
+        t, last = simplify(d, label, norm, rules, ctx, last)
+        d.fingers[f.name] = t
+        reduced.append((label, t, last))
+
+    # Parallel reduction, two at a time; pairs in a canonical order so that the
+    # result does not depend on the order of the fingers.
+    count = 0
+    while len(reduced) > 1:
+        reduced.sort(key=lambda x: (str(x[1]), x[0]))
+        done = False
+        for (i, x), (j, y) in combinations(enumerate(reduced), 2):
+            hit = intersect_pair(x[1], y[1], rules, ctx)
+            if hit is None:
+                continue
+            rule, rhs, assumptions = hit
+            count += 1
+            label = f"P{count}"
+            s = d.add(label=label, lhs=Meet((x[1], y[1])), rhs=rhs, relation="=", rule=rule.id,
+                      premises=(x[2], y[2]), assumptions=assumptions, note=f"{x[0]} ∩ {y[0]}")
+            t, last = simplify(d, label, rhs, rules, ctx, s.number)
+            reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
+            done = True
+            break
+        if not done:
+            break
+
+    if len(reduced) == 1:
+        d.result = reduced[0][1]
+        last = reduced[0][2]
+    else:
+        d.result = meet(*(r[1] for r in reduced))
+        d.status = "unresolved"
+        s = d.add(label="P", lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
+                  premises=tuple(r[2] for r in reduced),
+                  note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
+        last = s.number
+
+    # Presentation: the paper's minimal form of the final set, when a rule gives one.
+    t = d.result
+    for rw in product_rewrites(t, rules, ctx, ("presentation",)):
+        d.add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id, premises=(last,),
+              assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}")
+        d.result = rw.result
+        break
+    return d

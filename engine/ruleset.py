@@ -1,0 +1,250 @@
+"""Rule tables: theorems about displacement sets, kept as data in `rules/*.rules`.
+
+A rule says `lhs = rhs` (or `lhs ⊆ rhs`) for every geometry meeting its side
+conditions. The engine only ever rewrites with rules; each rule has a numeric
+property test (tests/test_rules.py) that instantiates random geometry meeting
+its conditions and checks both sides agree.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import UnexpectedInput, VisitError
+
+from .errors import DexgroupError, did_you_mean
+from .model import Span
+from .resources import data_dir
+from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, parse_term
+
+FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
+
+
+@dataclass(frozen=True)
+class Condition:
+    name: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return f"{self.name}({', '.join(self.args)})"
+
+
+@dataclass(frozen=True)
+class Rule:
+    id: str
+    name: str
+    family: str
+    lhs: Term
+    rhs: Term
+    relation: str  # "=" or "⊆"
+    conditions: tuple[Condition, ...]
+    cite: str
+    path: str = ""
+    line: int = 0
+
+    def __str__(self) -> str:
+        when = f"  if {', '.join(map(str, self.conditions))}" if self.conditions else ""
+        return f"[{self.id}] {self.lhs} {self.relation} {self.rhs}{when}"
+
+
+# name: number of arguments (None: any number ≥ 2)
+CONDITIONS = {
+    "parallel": 2,  # known from the relations
+    "perpendicular": 2,  # known from the relations
+    "nonparallel": 2,  # known, or assumed generic
+    "distinct": None,  # points: different names, assumed distinct
+    "noncollinear": 4,  # (u, A, B, C): the axes through A, B, C along u are not coplanar
+    "noncoplanar": 3,  # three directions not in one plane
+    "off-axis": 3,  # (A, B, u): A is not on the line through B along u
+    "transversal": 2,  # (u, N): u is not tangent at the contact N (for S2(N))
+    "ordered": 2,  # (A, B): A's name sorts before B's; makes a canonical choice
+}
+
+
+@lru_cache(maxsize=None)
+def _parser() -> Lark:
+    return Lark.open_from_package("dexgroup.grammar", "rules.lark", ("",), parser="lalr", propagate_positions=True)
+
+
+def _fail(message: str, path: str, text: str, line: int, column: int, width: int = 1, label: str = "bad-rule"):
+    raise DexgroupError(
+        message,
+        path=path,
+        span=Span(line=line, column=column, end_line=line, end_column=column + max(width, 1)),
+        text=text,
+        label=label,
+    )
+
+
+def _variables(t: Term, out: dict[str, str]) -> dict[str, str]:
+    """Variable names of a pattern with their kind: point, direction, pitch, term."""
+    if isinstance(t, (Product, Meet)):
+        for f in t.factors if isinstance(t, Product) else t.parts:
+            _variables(f, out)
+    elif isinstance(t, Var):
+        out[t.name] = "term"
+    else:
+        for a in t.args:
+            if isinstance(a, Pt):
+                out[a.name] = "point"
+            elif isinstance(a, Dir):
+                out[a.name] = "direction"
+            elif isinstance(a, LineDir):
+                out[a.p] = out[a.q] = "point"
+            elif isinstance(a, Cross):
+                out[a.u] = out[a.v] = "direction"
+            elif isinstance(a, Pitch) and isinstance(a.value, str):
+                out[a.value] = "pitch"
+    return out
+
+
+_COND = re.compile(r"\s*([A-Za-z][A-Za-z\-]*)\s*\(((?:[^()]|\([^()]*\))*)\)\s*(,|$)")
+
+
+def _split_args(body: str) -> tuple[str, ...]:
+    """Arguments at the top level: `u, v, line(N, C)` has three."""
+    out, depth, cur = [], 0, ""
+    for ch in body:
+        depth += ch == "("
+        depth -= ch == ")"
+        if ch == "," and depth == 0:
+            out.append(cur.strip())
+            cur = ""
+        else:
+            cur += ch
+    if cur.strip():
+        out.append(cur.strip())
+    return tuple(out)
+
+
+class _ToRules(Transformer):
+    def __init__(self, path: str, text: str):
+        super().__init__()
+        self.path, self.text = path, text
+
+    def start(self, c):
+        return c
+
+    def _expr(self, tok: Token) -> Term:
+        body = str(tok).rstrip()
+        return parse_term(body, path=self.path, line=tok.line, column=tok.column), tok
+
+    def family(self, c):
+        return ("family", c[0])
+
+    def match(self, c):
+        return ("match", c[0])
+
+    def gives(self, c):
+        return ("gives", c[0])
+
+    def within(self, c):
+        return ("within", c[0])
+
+    def when(self, c):
+        return ("when", c[0])
+
+    def cite(self, c):
+        return ("cite", c[0])
+
+    @v_args(meta=True)
+    def rule(self, meta, c):
+        rid, title, *clauses = c
+        got: dict[str, Token] = {}
+        for key, tok in clauses:
+            if key in got or (key in ("gives", "within") and ({"gives", "within"} & set(got))):
+                _fail(f"rule {rid} has two `{key}` clauses", self.path, self.text, tok.line, tok.column)
+            got[key] = tok
+        where = (self.path, self.text, meta.line, meta.column, len(str(rid)) + 5)
+        for need in ("family", "match", "cite"):
+            if need not in got:
+                _fail(f"rule {rid} has no `{need}` clause", *where)
+        if "gives" not in got and "within" not in got:
+            _fail(f"rule {rid} has neither `gives` nor `within`", *where)
+        fam = got["family"]
+        if str(fam) not in FAMILIES:
+            _fail(f"unknown rule family '{fam}'{did_you_mean(str(fam), FAMILIES)} (known: {', '.join(FAMILIES)})",
+                  self.path, self.text, fam.line, fam.column, len(fam))
+        lhs, _ = self._expr(got["match"])
+        rtok = got.get("gives") or got["within"]
+        rhs, _ = self._expr(rtok)
+        known = _variables(lhs, {})
+        for name, kind in _variables(rhs, {}).items():
+            if name not in known:
+                col = rtok.column + str(rtok).find(name)
+                _fail(f"rule {rid}: '{name}' appears in the result but not in `match`", self.path, self.text,
+                      rtok.line, col, len(name))
+        conditions = []
+        if "when" in got:
+            tok = got["when"]
+            body, pos = str(tok).rstrip(), 0
+            while pos < len(body):
+                m = _COND.match(body, pos)
+                if not m:
+                    _fail("cannot read this condition; write name(arg, …), separated by commas",
+                          self.path, self.text, tok.line, tok.column + pos)
+                name, args = m[1], _split_args(m[2])
+                col = tok.column + m.start(1)
+                if name not in CONDITIONS:
+                    _fail(f"unknown condition '{name}'{did_you_mean(name, CONDITIONS)} (known: {', '.join(CONDITIONS)})",
+                          self.path, self.text, tok.line, col, len(name))
+                n = CONDITIONS[name]
+                if (n is None and len(args) < 2) or (n is not None and len(args) != n):
+                    _fail(f"condition {name} takes {n or 'two or more'} arguments, not {len(args)}",
+                          self.path, self.text, tok.line, col, len(name))
+                for a in args:
+                    inner = re.findall(r"[A-Za-z_][A-Za-z0-9_]*", a)
+                    for v in inner:
+                        if v not in known and v not in ("line", "cross"):
+                            _fail(f"rule {rid}: condition names '{v}', which `match` does not bind",
+                                  self.path, self.text, tok.line, tok.column + body.find(v, m.start(2)), len(v))
+                conditions.append(Condition(name, args))
+                pos = m.end()
+        return Rule(
+            id=str(rid),
+            name=str(title)[1:-1],
+            family=str(fam),
+            lhs=lhs,
+            rhs=rhs,
+            relation="=" if "gives" in got else "⊆",
+            conditions=tuple(conditions),
+            cite=str(got["cite"])[1:-1],
+            path=self.path,
+            line=meta.line,
+        )
+
+
+def parse_rules(text: str, path: str = "<rules>") -> list[Rule]:
+    try:
+        tree = _parser().parse(text)
+    except UnexpectedInput as exc:
+        _fail("cannot read the rule file here", path, text, exc.line, exc.column)
+    try:
+        return _ToRules(path, text).transform(tree)
+    except VisitError as exc:
+        raise exc.orig_exc from None
+
+
+def load_rules(paths: list[Path] | None = None) -> tuple[Rule, ...]:
+    """Every rule of the shipped tables, or of the given files; ids are unique."""
+    files = paths if paths is not None else sorted(data_dir("rules").glob("*.rules"))
+    rules, seen = [], {}
+    for f in files:
+        text = Path(f).read_text(encoding="utf-8")
+        for r in parse_rules(text, str(f)):
+            if r.id in seen:
+                line = text.splitlines()[r.line - 1]
+                _fail(f"rule id '{r.id}' is used twice (first in {seen[r.id]})", str(f), text, r.line,
+                      line.find(r.id) + 1, len(r.id))
+            seen[r.id] = str(f)
+            rules.append(r)
+    return tuple(rules)
+
+
+@lru_cache(maxsize=None)
+def default_rules() -> tuple[Rule, ...]:
+    return load_rules()
