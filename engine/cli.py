@@ -60,6 +60,33 @@ def graph(file: str, fmt: str) -> None:
 
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["text", "markdown", "json", "latex"]), default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation (* for ·, & for ∩) for terminals without Unicode.")
+@click.option("--actuate", help="Comma-separated axes to lock, e.g. A1,B1,A2:z; prints what escapes them.")
+@click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
+@click.option("--no-certificate", is_flag=True, help="Skip the numeric certificate of the result.")
+def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool) -> None:
+    """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
+    from .analysis import analyze as run
+
+    hand = api.load(file)
+    axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
+    a = run(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps)
+    if fmt == "json":
+        click.echo(json.dumps(a.to_json(ascii), indent=2, ensure_ascii=ascii))
+    elif fmt == "markdown":
+        click.echo(a.markdown(), nl=False)
+    elif fmt == "latex":
+        click.echo(a.latex(), nl=False)
+    else:
+        click.echo(a.text(ascii))
+    if a.step_certificates and any(v != "holds" for v in a.step_certificates.values()):
+        bad = [str(n) for n, v in a.step_certificates.items() if v != "holds"]
+        click.echo(f"warning: steps {', '.join(bad)} are NOT certified by the numeric certificate", err=True)
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--claim", help='A displacement set to check, e.g. "{T(z)}·{R(C1, line(C1,C2))}".')
 @click.option("--seed", type=int, default=0, show_default=True, help="First of the three witness seeds.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)

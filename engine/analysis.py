@@ -1,0 +1,145 @@
+"""The analysis of a hand: derivation, displacement set, mobilities and certificate.
+
+`analyze(hand)` is what the CLI's `analyze` prints and what a notebook shows;
+printers here only read the Analysis.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from .certificate import Certificate, certify, compare
+from .derive import Derivation, Step, context, derive, intersect_pair
+from .mobility import Mobility, mobility
+from .model import Hand
+from .numeric import generic_dim
+from .ruleset import default_rules
+from .terms import Meet, Product, Sub, Term, factors
+from .witness import make_witness
+
+
+@dataclass
+class Analysis:
+    hand: Hand
+    derivation: Derivation
+    mobility: Mobility
+    dims: dict[int, tuple[int, str]]  # step number -> (dimension of its rhs, how it is known)
+    certificate: Certificate | None = None
+    step_certificates: dict[int, str] = field(default_factory=dict)  # step -> verdict
+    actuated: tuple[str, ...] = ()
+
+    @property
+    def result(self) -> Term:
+        return self.derivation.result
+
+    @property
+    def dim(self) -> int:
+        return self.dims[self.derivation.steps[-1].number][0]
+
+    @property
+    def status(self) -> str:
+        return self.derivation.status
+
+    def displacement(self, ascii: bool = False) -> dict:
+        return {"expression": self.result.render(ascii), "dim": self.dim, "status": self.status}
+
+    # -- printers --------------------------------------------------------
+    def text(self, ascii: bool = False) -> str:
+        from .printers import text
+
+        return text(self, ascii)
+
+    def markdown(self) -> str:
+        from .printers import markdown
+
+        return markdown(self)
+
+    def latex(self) -> str:
+        from .printers import latex
+
+        return latex(self)
+
+    def to_json(self, ascii: bool = False) -> dict:
+        from .printers import to_json
+
+        return to_json(self, ascii)
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def _repr_latex_(self) -> str:
+        from .printers import latex_body
+
+        return latex_body(self)
+
+
+def term_dim(t: Term, hand: Hand, rules, ctx) -> tuple[int, str]:
+    """A term's dimension and how it is known: by definition, by a rule, or numerically."""
+    if isinstance(t, Sub):
+        return t.dim, "definition"
+    fs = factors(t)
+    if isinstance(t, Product) and len(fs) == 2 and all(isinstance(f, Sub) and f.is_subgroup for f in fs):
+        hit = intersect_pair(fs[0], fs[1], rules, ctx)
+        if hit is not None and isinstance(hit[1], Sub):
+            d = fs[0].dim + fs[1].dim - hit[1].dim
+            return d, f"dim A·B = dim A + dim B − dim(A ∩ B), A ∩ B = {hit[1]} by {hit[0].id}"
+    return _numeric_dim(t, hand), "numeric (certificate)"
+
+
+@lru_cache(maxsize=4096)
+def _numeric_dim(t: Term, hand: Hand) -> int:
+    return generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))
+
+
+def analyze(
+    hand: Hand,
+    actuate: list[str] | tuple[str, ...] | None = None,
+    certificate: bool = True,
+    certify_steps: bool = False,
+    rules=None,
+) -> Analysis:
+    """Derive the object's displacement set (or, with `actuate`, what escapes those
+    actuators), with each step's dimension and, optionally, the numeric certificate."""
+    from .validate import resolve_axis
+    from .model import AxisRef
+
+    rules = rules if rules is not None else default_rules()
+    locked = frozenset()
+    if actuate:
+        names = []
+        for a in actuate:
+            axis, candidates = resolve_axis(hand, AxisRef(text=a))
+            if axis is None:
+                from .errors import DexgroupError, did_you_mean
+
+                known = [x.name for x in hand.axes()]
+                raise DexgroupError(
+                    f"no joint axis is called '{a}'" + (did_you_mean(a, known) if not candidates else
+                    f"; '{a}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
+                    path="--actuate", label="unknown-axis")
+            names.append(axis.name)
+        locked = frozenset(names)
+    d = derive(hand, rules, locked)
+    ctx = context(hand)
+    dims = {s.number: term_dim(s.rhs, hand, rules, ctx) for s in d.steps}
+    a = Analysis(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)))
+    if certificate:
+        a.certificate = certify(hand, locked=locked)
+    if certify_steps:
+        a.step_certificates = certify_derivation(d)
+    return a
+
+
+def certify_derivation(d: Derivation, seeds=(0,), samples: int = 2) -> dict[int, str]:
+    """Each step's lhs against its rhs at the witness: 'holds', 'fails' or 'inconclusive'."""
+    out = {}
+    for s in d.steps:
+        if s.lhs == s.rhs:
+            out[s.number] = "holds"
+            continue
+        out[s.number] = compare(s.lhs, s.rhs, d.hand, seeds, samples).verdict
+    return out
