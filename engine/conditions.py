@@ -72,6 +72,11 @@ def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
         if ctx.parallel(u, v):
             return False, None
         return True, None if ctx.perpendicular(u, v) else f"{u} ∦ {v}"
+    if name == "nonperpendicular":
+        u, v = args
+        if ctx.perpendicular(u, v):
+            return False, None
+        return True, None if ctx.parallel(u, v) else f"{u} not ⊥ {v}"
     if name == "distinct":
         names = [a.name for a in args]
         if len(set(names)) < len(names):

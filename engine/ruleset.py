@@ -14,9 +14,9 @@ from functools import lru_cache
 from pathlib import Path
 
 from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedInput, VisitError
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
-from .errors import DexgroupError, did_you_mean
+from .errors import DexgroupError, did_you_mean, source_lines
 from .model import Span
 from .resources import data_dir
 from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, parse_term
@@ -56,6 +56,7 @@ CONDITIONS = {
     "parallel": 2,  # known from the relations
     "perpendicular": 2,  # known from the relations
     "nonparallel": 2,  # known, or assumed generic
+    "nonperpendicular": 2,  # known, or assumed generic
     "distinct": None,  # points: different names, assumed distinct
     "noncollinear": 4,  # (u, A, B, C): the axes through A, B, C along u are not coplanar
     "noncoplanar": 3,  # three directions not in one plane
@@ -102,6 +103,13 @@ def _variables(t: Term, out: dict[str, str]) -> dict[str, str]:
     return out
 
 
+def _find_name(body: str, name: str, start: int = 0) -> int:
+    """Where the variable `name` stands in `body` as a whole word (not inside `cross`,
+    not a subgroup's name before its parenthesis); -1 if nowhere."""
+    m = re.compile(rf"(?<![A-Za-z0-9_]){re.escape(name)}(?![A-Za-z0-9_]|\s*\()").search(body, start)
+    return m.start() if m else -1
+
+
 _COND = re.compile(r"\s*([A-Za-z][A-Za-z\-]*)\s*\(((?:[^()]|\([^()]*\))*)\)\s*(,|$)")
 
 
@@ -131,7 +139,11 @@ class _ToRules(Transformer):
 
     def _expr(self, tok: Token) -> Term:
         body = str(tok).rstrip()
-        return parse_term(body, path=self.path, line=tok.line, column=tok.column), tok
+        try:
+            return parse_term(body, path=self.path, line=tok.line, column=tok.column), tok
+        except DexgroupError as exc:
+            exc.text = self.text  # show the rule file's own line under the error
+            raise
 
     def family(self, c):
         return ("family", c[0])
@@ -156,8 +168,11 @@ class _ToRules(Transformer):
         rid, title, *clauses = c
         got: dict[str, Token] = {}
         for key, tok in clauses:
-            if key in got or (key in ("gives", "within") and ({"gives", "within"} & set(got))):
+            if key in got:
                 _fail(f"rule {rid} has two `{key}` clauses", self.path, self.text, tok.line, tok.column)
+            if key in ("gives", "within") and {"gives", "within"} & set(got):
+                _fail(f"rule {rid} has both `gives` and `within`; a rule states `=` or `⊆`, not both",
+                      self.path, self.text, tok.line, tok.column)
             got[key] = tok
         where = (self.path, self.text, meta.line, meta.column, len(str(rid)) + 5)
         for need in ("family", "match", "cite"):
@@ -175,7 +190,7 @@ class _ToRules(Transformer):
         known = _variables(lhs, {})
         for name, kind in _variables(rhs, {}).items():
             if name not in known:
-                col = rtok.column + str(rtok).find(name)
+                col = rtok.column + _find_name(str(rtok), name)
                 _fail(f"rule {rid}: '{name}' appears in the result but not in `match`", self.path, self.text,
                       rtok.line, col, len(name))
         conditions = []
@@ -201,7 +216,7 @@ class _ToRules(Transformer):
                     for v in inner:
                         if v not in known and v not in ("line", "cross"):
                             _fail(f"rule {rid}: condition names '{v}', which `match` does not bind",
-                                  self.path, self.text, tok.line, tok.column + body.find(v, m.start(2)), len(v))
+                                  self.path, self.text, tok.line, tok.column + _find_name(body, v, m.start(2)), len(v))
                 conditions.append(Condition(name, args))
                 pos = m.end()
         return Rule(
@@ -218,11 +233,39 @@ class _ToRules(Transformer):
         )
 
 
+_TERMINALS = {"RULE": "'rule'", "LBRACE": "'{'", "RBRACE": "'}'", "STRING": "a quoted string",
+              "RULE_ID": "a rule id", "EXPR": "an expression", "NAME": "a name"}
+_CLAUSES = ("family", "match", "gives", "within", "when", "cite")
+
+
+def _syntax_error(exc: UnexpectedInput, path: str, text: str):
+    expected = sorted(_TERMINALS.get(t, f"'{t.lower()}'") for t in getattr(exc, "expected", None) or ())
+    wanted = f"; expected {', '.join(expected[:-1])} or {expected[-1]}" if len(expected) > 1 else \
+        f"; expected {expected[0]}" if expected else ""
+    token = getattr(exc, "token", None)
+    if isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and token.type == "$END"):
+        lines = source_lines(text)  # point just past the last real character: something is missing there
+        line = len(lines)
+        while line > 1 and not lines[line - 1].strip():
+            line -= 1
+        what = "missing closing brace '}' at the end of the file" if "RBRACE" in (exc.expected or ()) else \
+            "unexpected end of the rule file" + wanted
+        _fail(what, path, text, line, len(lines[line - 1]) + 1)
+    if isinstance(exc, UnexpectedToken):
+        found = (str(token).split() or [""])[0]  # the catch-all EXPR token runs to the end of the line
+        hint = did_you_mean(found, _CLAUSES) if token.type == "RULE_ID" else ""
+        _fail(f"cannot read the rule file here: unexpected '{found}'{wanted}{hint}", path, text, exc.line, exc.column,
+              len(found))
+    char = text[exc.pos_in_stream] if isinstance(exc, UnexpectedCharacters) and exc.pos_in_stream < len(text) else ""
+    _fail(f"cannot read the rule file here: unexpected character {char!r}{wanted}" if char else
+          "cannot read the rule file here", path, text, exc.line, exc.column)
+
+
 def parse_rules(text: str, path: str = "<rules>") -> list[Rule]:
     try:
         tree = _parser().parse(text)
     except UnexpectedInput as exc:
-        _fail("cannot read the rule file here", path, text, exc.line, exc.column)
+        _syntax_error(exc, path, text)
     try:
         return _ToRules(path, text).transform(tree)
     except VisitError as exc:
@@ -237,10 +280,11 @@ def load_rules(paths: list[Path] | None = None) -> tuple[Rule, ...]:
         text = Path(f).read_text(encoding="utf-8")
         for r in parse_rules(text, str(f)):
             if r.id in seen:
-                line = text.splitlines()[r.line - 1]
+                line = source_lines(text)[r.line - 1]
+                at = re.compile(rf"rule\s+({re.escape(r.id)})").search(line)
                 _fail(f"rule id '{r.id}' is used twice (first in {seen[r.id]})", str(f), text, r.line,
-                      line.find(r.id) + 1, len(r.id))
-            seen[r.id] = str(f)
+                      (at.start(1) if at else 0) + 1, len(r.id))
+            seen[r.id] = f"{f}:{r.line}"
             rules.append(r)
     return tuple(rules)
 

@@ -12,10 +12,10 @@ drawn again, so that whatever holds at the witness holds for the hand.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from .errors import DexgroupError, Note
 from .geometry import PALM, Geometry
@@ -80,7 +80,13 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
+@lru_cache(maxsize=256)
 def make_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> Witness:
+    """The hand's witness for a seed (cached: a witness is never modified)."""
+    return _make_witness(hand, seed, attempts)
+
+
+def _make_witness(hand: Hand, seed: int, attempts: int) -> Witness:
     g = geometry(hand)
     points, _ = declared_names(hand)
     rng = np.random.default_rng(seed)
@@ -139,9 +145,9 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
 
     x0 = rng.normal(size=n_dir + n_pt)
     if n_dir + n_pt:
-        sol = least_squares(residuals, x0, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
-        x = sol.x
-        if np.max(np.abs(residuals(x))) > SOLVE_TOL:
+        x = _gauss_newton(residuals, x0)
+        r = residuals(x)
+        if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > SOLVE_TOL:
             return None, "the least-squares solve did not reach zero residual"
     else:
         x = x0
@@ -174,6 +180,29 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
         j.pitch: float(rng.uniform(0.2, 1.0)) for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)
     }
     return Witness(hand, seed, points, vec, normals, tangents, pitches, g), ""
+
+
+def _gauss_newton(f, x: np.ndarray, iterations: int = 50) -> np.ndarray:
+    """Minimum-norm Gauss–Newton steps: the relations leave gauge freedoms (a direction
+    free to turn about z), where least-norm steps converge and trust regions crawl."""
+    h = 1e-7
+    for _ in range(iterations):
+        r = f(x)
+        if not np.all(np.isfinite(r)) or np.max(np.abs(r)) < SOLVE_TOL / 10:
+            break
+        J = np.empty((r.size, x.size))
+        for i in range(x.size):
+            e = np.zeros(x.size)
+            e[i] = h
+            J[:, i] = (f(x + e) - f(x - e)) / (2 * h)
+        if not np.all(np.isfinite(J)):
+            break
+        try:
+            step = np.linalg.lstsq(J, r, rcond=1e-9)[0]
+        except np.linalg.LinAlgError:
+            break
+        x = x - step / max(1.0, np.linalg.norm(step))  # at most a unit step: stay near the start
+    return x
 
 
 CONDITION = 0.02  # smallest / largest nonzero singular value of each finger's twists

@@ -1,0 +1,130 @@
+"""Errors in rule files are for people: the label, the words, the line and the column.
+
+Each case writes `«` where the error must point (support.marked removes the mark
+before parsing); the rendered error must show that line of the file with its
+caret under the mark.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from dexgroup.errors import DexgroupError
+from dexgroup.ruleset import load_rules, parse_rules
+from support import caret_columns, marked
+
+CLAUSES = {
+    "family": "family absorption",
+    "match": "match  R(N, u) · S(N)",
+    "gives": "gives  S(N)",
+    "when": "",
+    "cite": 'cite   "closure of S(N)"',
+}
+
+
+def rule(head: str = 'rule r1 "a rotation lies in S(N)" {', **changes: str) -> str:
+    """A good rule with some clauses changed (`None` leaves one out, `extra` adds one)."""
+    clauses = {**CLAUSES, **{k: v for k, v in changes.items() if k != "extra"}}
+    lines = [v for v in clauses.values() if v] + ([changes["extra"]] if "extra" in changes else [])
+    return "# a rule file\n" + head + "\n" + "".join(f"    {c}\n" for c in lines) + "}\n"
+
+
+def test_a_good_rule_reads():
+    [r] = parse_rules(rule(when="when   nonparallel(line(N, M), u), distinct(N, M)", match="match  R(N, u) · S(M)",
+                           gives="gives  S(M)"), "x.rules")
+    assert (r.id, r.name, r.family, r.relation, r.cite, r.line) == ("r1", "a rotation lies in S(N)", "absorption", "=",
+                                                                    "closure of S(N)", 2)
+    assert [str(c) for c in r.conditions] == ["nonparallel(line(N, M), u)", "distinct(N, M)"]
+
+
+CASES = [
+    # -- clauses -------------------------------------------------------------------------------
+    pytest.param(rule(family="family «generaton"), "bad-rule",
+                 ["unknown rule family 'generaton'", "did you mean 'generation'"], id="unknown-family"),
+    pytest.param(rule(match=None, head='«rule r1 "no match" {'), "bad-rule", ["rule r1 has no `match` clause"],
+                 id="missing-match"),
+    pytest.param(rule(cite=None, head='«rule r1 "no cite" {'), "bad-rule", ["rule r1 has no `cite` clause"],
+                 id="missing-cite"),
+    pytest.param(rule(gives=None, head='«rule r1 "no result" {'), "bad-rule", ["neither `gives` nor `within`"],
+                 id="missing-result"),
+    pytest.param(rule(extra="within «S(N)"), "bad-rule", ["both `gives` and `within`"], id="gives-and-within"),
+    pytest.param(rule(extra="gives  «S(N)"), "bad-rule", ["two `gives` clauses"], id="two-gives"),
+    # -- variables ------------------------------------------------------------------------------
+    pytest.param(rule(gives="gives  T(cross(u, «s))"), "bad-rule",
+                 ["'s' appears in the result but not in `match`"], id="result-variable-unbound"),
+    pytest.param(rule(gives="gives  C(N, u) · S(«C)"), "bad-rule",
+                 ["'C' appears in the result but not in `match`"], id="result-point-named-like-a-subgroup"),
+    pytest.param(rule(when="when   nonparallel(line(N, «e), u)"), "bad-rule",
+                 ["condition names 'e', which `match` does not bind"], id="condition-variable-unbound"),
+    # -- conditions -----------------------------------------------------------------------------
+    pytest.param(rule(when="when   «nonparalel(u, v)"), "bad-rule",
+                 ["unknown condition 'nonparalel'", "did you mean 'nonparallel'"], id="unknown-condition"),
+    pytest.param(rule(when="when   distinct(N, N), «offaxis(N, N, u)"), "bad-rule",
+                 ["unknown condition 'offaxis'", "did you mean 'off-axis'"], id="unknown-second-condition"),
+    pytest.param(rule(when="when   «nonparallel(u)"), "bad-rule", ["nonparallel takes 2 arguments, not 1"],
+                 id="condition-arity"),
+    pytest.param(rule(when="when   «distinct(N)"), "bad-rule", ["distinct takes two or more arguments, not 1"],
+                 id="condition-arity-variadic"),
+    pytest.param(rule(when="when   «nonparallel u, v"), "bad-rule", ["cannot read this condition"],
+                 id="condition-unreadable"),
+    # -- expressions ----------------------------------------------------------------------------
+    pytest.param(rule(gives="gives  «Q(N)"), "bad-expression", ["unknown subgroup 'Q'"], id="unknown-subgroup"),
+    pytest.param(rule(match="match  R(N, u) · «Sph(N)"), "bad-expression", ["unknown subgroup 'Sph'"],
+                 id="unknown-subgroup-in-match"),
+    pytest.param(rule(gives="gives  «S(N, u)"), "bad-expression", ["S takes 1 argument, not 2"],
+                 id="subgroup-arity"),
+    pytest.param(rule(gives="gives  S(N) ·«· S(N)"), "bad-expression", ["cannot read the expression here"],
+                 id="expression-syntax"),
+    # -- the file's syntax ----------------------------------------------------------------------
+    pytest.param('rule r1 "no brace"\n    «family absorption\n}\n', "bad-rule", ["unexpected 'family'", "expected '{'"],
+                 id="missing-opening-brace"),
+    pytest.param(rule(family="«famly absorption"), "bad-rule", ["unexpected 'famly'", "did you mean 'family'"],
+                 id="misspelled-clause"),
+    pytest.param(rule().removesuffix("}\n") + "# the end«", "bad-rule", ["missing closing brace '}'"],
+                 id="missing-closing-brace"),
+    pytest.param(rule() + "«}\n", "bad-rule", ["unexpected '}'", "expected 'rule'"], id="stray-brace"),
+    pytest.param("rule r1 «'single quotes' {\n}\n", "bad-rule", ["unexpected ''single'", "a quoted string"],
+                 id="unquoted-name"),
+]
+
+
+def assert_points_at(err: DexgroupError, text: str, where: tuple[int, int], label: str, words: list[str]):
+    assert err.label == label
+    for w in words:
+        assert w in err.message
+    assert (err.span.line, err.span.column) == where, err.render()
+    # The excerpt shows the file's own line, with the caret under the mark.
+    assert caret_columns(err.render())[0] == (text.split("\n")[where[0] - 1], where[1]), err.render()
+
+
+@pytest.mark.parametrize("source, label, words", CASES)
+def test_rule_file_error(source, label, words):
+    text, where, _ = marked(source)
+    with pytest.raises(DexgroupError) as info:
+        parse_rules(text, "broken.rules")
+    assert info.value.path == "broken.rules"
+    assert_points_at(info.value, text, where, label, words)
+
+
+def test_duplicate_rule_id_across_files(tmp_path):
+    first, second = tmp_path / "a.rules", tmp_path / "b.rules"
+    first.write_text(rule(head='rule ru "an id inside the keyword" {'), encoding="utf-8")
+    source = rule() + "\n" + rule(head='rule «ru "the same id again" {')
+    text, where, _ = marked(source)
+    second.write_text(text, encoding="utf-8")
+    with pytest.raises(DexgroupError) as info:
+        load_rules([first, second])
+    err = info.value
+    assert err.path == str(second)
+    assert f"rule id 'ru' is used twice (first in {first}:2)" in err.message
+    assert_points_at(err, text, where, "bad-rule", ["ru"])
+    assert len(load_rules([first])) == 1  # each file alone is fine
+
+
+def test_duplicate_rule_id_in_one_file(tmp_path):
+    path = tmp_path / "a.rules"
+    text, where, _ = marked(rule() + rule(head='rule «r1 "again" {'))
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(DexgroupError) as info:
+        load_rules([path])
+    assert_points_at(info.value, text, where, "bad-rule", ["rule id 'r1' is used twice"])
