@@ -19,6 +19,7 @@ genericity assumption it makes through `assume_not_parallel`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import re
 from itertools import combinations
 
 import networkx as nx
@@ -28,6 +29,11 @@ from .model import Direction, DirectionName, Line
 
 PALM = ("x", "y", "z")
 PALM_FRAME = Note("the palm directions x, y, z are orthonormal")
+
+
+def _natural(key: tuple) -> tuple:
+    """Sort key of a term key: names with their numbers compared as numbers (u2 < u10)."""
+    return tuple((0, int(p), "") if p.isdigit() else (1, 0, p) for part in key[1:] for p in re.split(r"(\d+)", part) if p)
 
 
 @dataclass(frozen=True)
@@ -193,8 +199,9 @@ class Geometry:
 
     def representative(self, d: Direction) -> Direction:
         """The direction a derivation writes for d: a palm direction if d is parallel
-        to one, else the first named direction of its class, as the paper writes G(y)
-        for G(u1) when u1 ∥ y."""
+        to one, else the class's named direction that sorts first (u1 before u3, in
+        natural order, so the choice does not depend on the order of the fingers), as
+        the paper writes G(y) for G(u1) when u1 ∥ y."""
         k = d.key
         if k not in self.terms:
             return d
@@ -202,5 +209,5 @@ class Geometry:
         for name in PALM:
             if ("name", name) in members:
                 return self.terms[("name", name)]
-        named = [m for m in members if m[0] == "name"]
-        return self.terms[(named or members)[0]]
+        named = sorted((m for m in members if m[0] == "name"), key=_natural)
+        return self.terms[(named or sorted(members, key=_natural))[0]]

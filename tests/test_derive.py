@@ -1,0 +1,117 @@
+"""The rule engine on the catalog hands.
+
+Expected results come from the reasoning of ENGINE.md §3 (point invariants:
+G(u)·S(N) = {g : u·(g(N) − N) = 0}), checked by the certificate here too.
+"""
+
+import os
+from pathlib import Path
+
+import pytest
+
+import dexgroup
+from dexgroup.analysis import analyze, certify_derivation
+from dexgroup.derive import derive
+from dexgroup.ruleset import default_rules
+from dexgroup.terms import Meet, parse_term
+
+from support import CATALOG, catalog_hand
+
+GOLDEN = Path(__file__).parent / "golden"
+PSEUDO_RULES = {"contact", "serial", "relations", "unreduced"}
+
+
+@pytest.mark.parametrize(
+    "name, expected, dim",
+    [
+        # y·(g(C1) − C1) = 0 = y·(g(C2) − C2): G(y) keeps both levels, and the rotation about
+        # the line C1C2 fixes both points; 3 + 1 = 4.
+        pytest.param("2F-2RR", "{G(y)}·{R(C1, line(C1,C2))}", 4, id="2F-2RR"),
+        # Fingers 1 and 2 generate D; the thumb keeps x·(g(C3) − C3) = 0: G(x)·S(C3),
+        # where R(C3, x) ⊂ G(x) leaves two rotations of S(C3) to write: 3 + 2 = 5.
+        pytest.param("3F-2UR1RR", "{G(x)}·{S2(C3)}", 5, id="3F-2UR1RR"),
+        # Three points kept at their z-levels: the planar gliding G(z).
+        pytest.param("3F-3RR-planar", "{G(z)}", 3, id="planar"),
+        # Both contacts may only slide along x, which is line(C1, C2): slide and spin about it.
+        pytest.param("2F-2P-gripper", "{C(C1, x)}", 2, id="gripper"),
+    ],
+)
+def test_proved_results(name, expected, dim):
+    a = analyze(catalog_hand(name), certificate=True)
+    assert a.status == "proved"
+    assert a.result == parse_term(expected)
+    assert a.dim == dim == a.certificate.finite_dim
+
+
+def test_general_4f_is_left_unreduced_not_guessed():
+    """No rule reduces G(u1)·R(C1, line(C1,C3)) ∩ G(u2)·R(C2, line(C2,C4)); the engine keeps it,
+    with the certificate's dimension, and never prints the paper's eq. (20)."""
+    a = analyze(catalog_hand("4F-4RRR"))
+    assert a.status == "unresolved" and isinstance(a.result, Meet)
+    assert a.dim == 2 and a.dims[a.derivation.steps[-1].number][1].startswith("numeric")
+    assert a.result != parse_term("{T(z)}·{R(C1, line(C1,C2))}")
+    assert a.to_json()["displacement"]["status"] == "unresolved"
+
+
+def test_contacts_at_one_level_give_the_papers_p1_star():
+    """With line(C1, C3) ∥ u2 the two-finger intersection is G(u1)·R(C1, u2) (eq. (21))."""
+    d = derive(catalog_hand("4F-4RRR-level"))
+    assert parse_term("{G(u1)}·{R(C1, u2)}") in [s.rhs for s in d.steps]
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_every_step_is_justified(name):
+    d = derive(catalog_hand(name))
+    ids = {r.id for r in default_rules()}
+    for s in d.steps:
+        assert s.rule in ids | PSEUDO_RULES, s
+        assert all(p < s.number for p in s.premises)
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_final_dimension_agrees_with_the_certificate(name):
+    a = analyze(catalog_hand(name))
+    assert a.dim == a.certificate.finite_dim, a.text()
+
+
+@pytest.mark.parametrize("name", ["2F-2RR", "3F-2UR1RR", "2F-2P-gripper", "3F-2RRR1RR-soft", "4F-4RRR"])
+def test_no_step_fails_its_certificate(name):
+    verdicts = certify_derivation(derive(catalog_hand(name)))
+    assert set(verdicts.values()) == {"holds"}, verdicts
+
+
+@pytest.mark.parametrize("name", ["2F-2RR", "3F-2UR1RR", "4F-4RRR", "3F-3RR-planar"])
+def test_result_does_not_depend_on_the_order_of_fingers(name):
+    h = catalog_hand(name)
+    flipped = h.model_copy(update={"fingers": tuple(reversed(h.fingers))})
+    rotated = h.model_copy(update={"fingers": h.fingers[1:] + h.fingers[:1]})
+    assert derive(flipped).result == derive(h).result == derive(rotated).result
+
+
+def test_derivation_is_deterministic():
+    h = catalog_hand("3F-2UR1RR")
+    assert derive(h).steps == derive(h).steps
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_golden_text(name):
+    """The text derivation of each catalog hand, reviewed against the certificate.
+    DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff before committing."""
+    text = analyze(catalog_hand(name)).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "")
+    path = GOLDEN / (Path(name).stem + ".txt")
+    if os.environ.get("DEXGROUP_UPDATE_GOLDEN"):
+        path.write_text(text + "\n", encoding="utf-8")
+    assert path.read_text(encoding="utf-8") == text + "\n"
+
+
+def test_outputs():
+    a = analyze(catalog_hand("2F-2RR"))
+    j = a.to_json()
+    assert j["displacement"] == {"expression": "{G(y)}·{R(C1, line(C1,C2))}", "dim": 4, "status": "proved"}
+    assert j["mobility"]["M"] == 4 and j["mobility"]["object"] == 4
+    assert [s["rule"] for s in j["steps"]][-1] == "int-GS-GS"
+    assert "| (11) | P1 |" in a._repr_markdown_()
+    assert "{G(y)}*{R(C1, line(C1,C2))}" in a.text(ascii=True)
+    assert all(ord(ch) < 128 for ch in a.text(ascii=True))
+    tex = a.latex()
+    assert tex.startswith(r"\documentclass") and r"\mathbf{G}(y)" in tex and tex.rstrip().endswith(r"\end{document}")
