@@ -348,6 +348,16 @@ def _tilted(v, u):
     return move
 
 
+def _perpendicular(v, u):
+    """Make direction `v` perpendicular to `u`."""
+
+    def move(val):
+        w, d = val.directions[u], val.directions[v]
+        val.directions[v] = _unit(d - np.dot(d, w) * w)
+
+    return move
+
+
 # (rule, the condition given up, how the geometry is moved where it fails)
 NEGATIVE = [
     pytest.param("gen-G-3R", "noncollinear", _on_plane("C", "A", "B", "u"), id="gen-G-3R:C-on-the-plane-of-A,B"),
@@ -363,6 +373,8 @@ NEGATIVE = [
     pytest.param("hv-C-X", "nonparallel", _along("v", "u"), id="hv-C-X:u-parallel-v"),
     pytest.param("hv-T-G-perp", "perpendicular", _tilted("v", "u"), id="hv-T-G-perp:v-not-perpendicular"),
     pytest.param("hv-C-Y-perp", "perpendicular", _tilted("v", "u"), id="hv-C-Y-perp:v-not-perpendicular"),
+    pytest.param("hv-T-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-T-G:u-perpendicular-v"),
+    pytest.param("hv-C-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-C-G:u-perpendicular-v"),
     pytest.param("abs-T-G", "perpendicular", _tilted("v", "u"), id="abs-T-G:v-not-perpendicular"),
 ]
 
