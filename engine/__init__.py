@@ -1,9 +1,31 @@
 """dexgroup: gross-motion analysis of fingertip manipulation (Rojas & Dollar, IEEE T-RO 2016)
-over Hervé's Lie group of rigid-body displacements."""
+over Hervé's Lie group of rigid-body displacements.
 
-from .analysis import Analysis, analyze
-from .api import Mobility, load, mobility, parse_text
-from .errors import DexgroupError
-from .model import Hand
+The public API: `load(path) -> Hand`, `analyze(hand, actuate=None) -> Analysis`,
+`mobility(hand)`. Names are imported on first use, so that the command line
+starts fast and pays for numpy only when it computes.
+"""
 
-__all__ = ["load", "parse_text", "analyze", "Analysis", "mobility", "Mobility", "Hand", "DexgroupError"]
+from importlib import import_module
+
+# `mobility` is both a function and its module's name: bind the function eagerly,
+# so that importing the module later does not shadow it.
+from .mobility import Mobility, mobility
+
+_EXPORTS = {
+    "load": "api",
+    "parse_text": "api",
+    "verify": "api",
+    "analyze": "analysis",
+    "Analysis": "analysis",
+    "Hand": "model",
+    "DexgroupError": "errors",
+}
+
+__all__ = [*_EXPORTS, "mobility", "Mobility"]
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module 'dexgroup' has no attribute {name!r}")

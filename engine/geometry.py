@@ -22,8 +22,6 @@ from dataclasses import dataclass, field
 import re
 from itertools import combinations
 
-import networkx as nx
-
 from .errors import Note
 from .model import Direction, DirectionName, Line
 
@@ -55,7 +53,7 @@ class Geometry:
     terms: dict[tuple, Direction] = field(default_factory=dict)
     order: list[tuple] = field(default_factory=list)
     _parent: dict[tuple, tuple] = field(default_factory=dict)
-    _edges: nx.Graph = field(default_factory=nx.Graph)  # parallel facts, with their reasons
+    _edges: dict = field(default_factory=dict)  # term -> {neighbour: reasons}: the parallel facts
     _perps: list[_Perp] = field(default_factory=list)
 
     @classmethod
@@ -72,7 +70,7 @@ class Geometry:
             self.terms[k] = d
             self.order.append(k)
             self._parent[k] = k
-            self._edges.add_node(k)
+            self._edges[k] = {}
         return k
 
     def find(self, k: tuple) -> tuple:
@@ -83,7 +81,9 @@ class Geometry:
 
     def _union(self, a: tuple, b: tuple, reasons: frozenset[Note]) -> bool:
         ra, rb = self.find(a), self.find(b)
-        self._edges.add_edge(a, b, reasons=reasons)
+        if a != b:
+            self._edges[a].setdefault(b, reasons)
+            self._edges[b].setdefault(a, reasons)
         if ra == rb:
             return False
         self._parent[rb] = ra
@@ -93,10 +93,21 @@ class Geometry:
         """The reasons along one chain of parallel facts from a to b."""
         if a == b:
             return frozenset()
-        path = nx.shortest_path(self._edges, a, b)
+        came = {a: None}
+        frontier = [a]
+        while frontier and b not in came:  # breadth first: a shortest chain of facts
+            nxt = []
+            for s in frontier:
+                for t in self._edges[s]:
+                    if t not in came:
+                        came[t] = s
+                        nxt.append(t)
+            frontier = nxt
         out: frozenset[Note] = frozenset()
-        for s, t in zip(path, path[1:]):
-            out |= self._edges.edges[s, t]["reasons"]
+        t = b
+        while came.get(t) is not None:
+            out |= self._edges[t][came[t]]
+            t = came[t]
         return out
 
     # -- facts -------------------------------------------------------------

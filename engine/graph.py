@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import re
 
-import networkx as nx
-
 from .catalog import contact_names, joint_kinds, load_contacts
 from .model import Contact, Hand, Joint
 
@@ -36,7 +34,10 @@ def contact_equivalent(c: Contact) -> str:
     return _fill(entry.equivalent, values)
 
 
-def constraint_graph(hand: Hand) -> nx.MultiGraph:
+def constraint_graph(hand: Hand):
+    """A networkx MultiGraph: bodies as nodes, joint and contact subgroups as edges."""
+    import networkx as nx  # here, not at the top: `check` need not pay for it
+
     g = nx.MultiGraph(name=hand.name)
     g.add_node(PALM, number=1, kind="palm")
     number = 2
@@ -56,7 +57,7 @@ def constraint_graph(hand: Hand) -> nx.MultiGraph:
     return g
 
 
-def to_dot(g: nx.MultiGraph) -> str:
+def to_dot(g) -> str:
     def q(s) -> str:
         return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
 
@@ -76,7 +77,7 @@ def to_dot(g: nx.MultiGraph) -> str:
     return "\n".join(out) + "\n"
 
 
-def to_json(g: nx.MultiGraph) -> dict:
+def to_json(g) -> dict:
     return {
         "hand": g.graph["name"],
         "nodes": [{"id": n, **d} for n, d in sorted(g.nodes(data=True), key=lambda x: x[1]["number"])],

@@ -9,7 +9,6 @@ closed chain of its parts: tuples of parameters whose displacements agree.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from . import lie
 from .terms import Meet, Product, Sub, Term
@@ -203,6 +202,8 @@ def sample_element(t: Term, w: Witness, rng) -> np.ndarray | None:
 def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
     """Is g (or the end of a path of elements, see `sample_path`) in the term's set
     near the identity? Least squares over each part's parameters."""
+    from scipy.optimize import least_squares  # only the certificate needs scipy
+
     path = g if isinstance(g, list) else [g]
     target = path[-1]
     for p in parts(t):

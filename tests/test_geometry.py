@@ -120,8 +120,11 @@ def test_lines_without_a_shared_point_stay_apart():
     [
         # a palm direction wins even when declared after the others
         pytest.param(["u ∥ v", "v ∥ y"], {"u": "y", "v": "y", "y": "y"}, id="palm"),
-        # else the first named direction of the class, in declaration order
-        pytest.param(["v ∥ u", "u ∥ w"], {"u": "v", "w": "v"}, id="first-named"),
+        # else the name that sorts first, whatever the order of declaration, so that a
+        # derivation does not depend on the order of the fingers
+        pytest.param(["v ∥ u", "u ∥ w"], {"u": "u", "v": "u", "w": "u"}, id="first-named"),
+        # in natural order: u2 before u10
+        pytest.param(["u10 ∥ u2"], {"u10": "u2", "u2": "u2"}, id="natural-order"),
         # a named direction before a derived one, even one declared first
         pytest.param(["line(P,Q) ∥ u"], {"line(P,Q)": "u"}, id="named-over-line"),
         # a class of lines only: its first line
