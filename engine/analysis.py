@@ -31,6 +31,7 @@ class Analysis:
     certificate: Certificate | None = None
     step_certificates: dict[int, str] = field(default_factory=dict)  # step -> verdict
     actuated: tuple[str, ...] = ()
+    actuation: list[dict] = field(default_factory=list)  # step 5 for the file's `actuate` lines
 
     @property
     def result(self) -> Term:
@@ -127,6 +128,11 @@ def analyze(
     ctx = context(hand)
     dims = {s.number: term_dim(s.rhs, hand, rules, ctx) for s in d.steps}
     a = Analysis(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)))
+    if not actuate:
+        for act in hand.actuations:
+            axes = [resolve_axis(hand, r)[0].name for r in act.axes]
+            sub = analyze(hand, actuate=axes, certificate=False, rules=rules)
+            a.actuation.append({"name": act.name, "actuated": sorted(axes), "uncontrollable": sub.displacement()})
     if certificate:
         a.certificate = certify(hand, locked=locked)
     if certify_steps:

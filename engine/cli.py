@@ -87,6 +87,43 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
 
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--size", type=int, help="How many axes each scheme actuates (default: the structural mobility M).")
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+def schemes(file: str, size: int | None, fmt: str, ascii: bool) -> None:
+    """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
+    from .report import schemes_json, schemes_text
+    from .schemes import survey
+
+    hand = api.load(file)
+    m = api.mobility(hand)
+    k = m.M if size is None else size
+    n_axes = len(hand.axes())
+    if not 0 <= k <= n_axes:
+        raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
+    bar = None
+    if sys.stderr.isatty() and fmt == "text":
+        bar = click.progressbar(length=1, label="schemes", file=sys.stderr)
+        bar.__enter__()
+
+    def progress(done, total):
+        if bar is not None:
+            bar.length = total
+            bar.update(done - bar.pos)
+
+    try:
+        result = survey(hand, k, progress=progress)
+    finally:
+        if bar is not None:
+            bar.__exit__(None, None, None)
+    _emit(fmt, schemes_text(hand, result, m, ascii), schemes_json(hand, result, m, ascii))
+    if not result.complete:
+        click.echo("interrupted: the summary above covers the schemes classified so far", err=True)
+        sys.exit(130)
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--claim", help='A displacement set to check, e.g. "{T(z)}·{R(C1, line(C1,C2))}".')
 @click.option("--seed", type=int, default=0, show_default=True, help="First of the three witness seeds.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)

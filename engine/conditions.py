@@ -7,7 +7,7 @@ recorded as a genericity assumption of the step that used it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .geometry import Geometry
 from .model import DirectionName, Line
@@ -20,6 +20,7 @@ class Context:
 
     geometry: Geometry
     normals: dict  # contact point -> declared normal direction name, if any
+    memo: dict = field(default_factory=dict, compare=False, hash=False)  # the engine's memo tables
 
     def _model(self, d):
         if isinstance(d, Dir):

@@ -271,7 +271,15 @@ def simplify(d: Derivation, label: str, t: Term, rules, ctx: Context, premise: i
 
 
 def intersect_pair(a: Term, b: Term, rules, ctx: Context):
-    """The first intersection rule that reduces a ∩ b, as (rule, result, assumptions)."""
+    """The first intersection rule that reduces a ∩ b, as (rule, result, assumptions).
+    Memoised per hand and rule set: step 5 asks the same pairs many times."""
+    key = ("∩", id(rules), a, b)
+    if key not in ctx.memo:
+        ctx.memo[key] = _intersect_pair(a, b, rules, ctx)
+    return ctx.memo[key]
+
+
+def _intersect_pair(a: Term, b: Term, rules, ctx: Context):
     for r in rules:
         if r.family not in ("intersection", "common-factor") or not isinstance(r.lhs, Meet) or r.relation != "=":
             continue
@@ -300,43 +308,34 @@ def intersect_pair(a: Term, b: Term, rules, ctx: Context):
     return None
 
 
+@lru_cache(maxsize=64)
 def context(hand: Hand) -> Context:
     normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
     return Context(geometry=geometry(hand), normals=normals)
 
 
-def derive(hand: Hand, rules: tuple[Rule, ...] | None = None, locked: frozenset[str] = frozenset()) -> Derivation:
-    rules = rules if rules is not None else default_rules()
-    ctx = context(hand)
-    d = Derivation(hand=hand, locked=locked)
-    catalog = contact_names(load_contacts())
+def serial_reduce(d: Derivation, f, locked: frozenset[str], rules, ctx: Context) -> tuple[str, Term, int]:
+    """Serial reduction of one finger, palm to fingertip: (label, constraint, last step)."""
+    label = f"S{f.name}"
+    raw = finger_term(f, locked)
+    s = d.add(label=label, lhs=raw, rhs=raw, relation="=", rule="serial",
+              note=f"finger {f.name}: its joints{' (locked axes become {I})' if locked else ''} and its contact, in series")
+    last = s.number
+    norm = normalize(raw, ctx)
+    if norm != raw:
+        last = d.add(label=label, lhs=raw, rhs=norm, relation="=", rule="relations", premises=(last,),
+                     note="directions written by their parallel class, from the declared relations").number
+    t, last = simplify(d, label, norm, rules, ctx, last)
+    d.fingers[f.name] = t
+    return label, t, last
 
-    # Step 1: contact models
-    for f in hand.fingers:
-        c = f.contact
-        entry = catalog[c.type]
-        d.add(label=f"contact {c.name}", lhs=contact_term(c), rhs=contact_term(c), relation="=", rule="contact",
-              note=f"{entry.name}: {entry.fingertip} fingertip, {entry.object} object, friction {entry.friction}; {entry.source}")
 
-    # Serial reduction, palm to fingertip
-    reduced: list[tuple[str, Term, int]] = []
-    for f in hand.fingers:
-        label = f"S{f.name}"
-        raw = finger_term(f, locked)
-        s = d.add(label=label, lhs=raw, rhs=raw, relation="=", rule="serial",
-                  note=f"finger {f.name}: its joints{' (locked axes become {I})' if locked else ''} and its contact, in series")
-        last = s.number
-        norm = normalize(raw, ctx)
-        if norm != raw:
-            last = d.add(label=label, lhs=raw, rhs=norm, relation="=", rule="relations", premises=(last,),
-                         note="directions written by their parallel class, from the declared relations").number
-        t, last = simplify(d, label, norm, rules, ctx, last)
-        d.fingers[f.name] = t
-        reduced.append((label, t, last))
-
-    # Parallel reduction, two at a time; pairs in a canonical order so that the
-    # result does not depend on the order of the fingers.
+def parallel_reduce(d: Derivation, reduced: list[tuple[str, Term, int]], rules, ctx: Context) -> int:
+    """Intersect finger constraints two at a time, pairs in a canonical order so that
+    the result does not depend on the order of the fingers. Sets d.result and d.status;
+    returns the last step's number."""
     count = 0
+    reduced = list(reduced)
     while len(reduced) > 1:
         reduced.sort(key=lambda x: (str(x[1]), x[0]))
         done = False
@@ -355,17 +354,32 @@ def derive(hand: Hand, rules: tuple[Rule, ...] | None = None, locked: frozenset[
             break
         if not done:
             break
-
     if len(reduced) == 1:
         d.result = reduced[0][1]
-        last = reduced[0][2]
-    else:
-        d.result = meet(*(r[1] for r in reduced))
-        d.status = "unresolved"
-        s = d.add(label="P", lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
-                  premises=tuple(r[2] for r in reduced),
-                  note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
-        last = s.number
+        return reduced[0][2]
+    d.result = meet(*(r[1] for r in reduced))
+    d.status = "unresolved"
+    s = d.add(label="P", lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
+              premises=tuple(r[2] for r in reduced),
+              note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
+    return s.number
+
+
+def derive(hand: Hand, rules: tuple[Rule, ...] | None = None, locked: frozenset[str] = frozenset()) -> Derivation:
+    rules = rules if rules is not None else default_rules()
+    ctx = context(hand)
+    d = Derivation(hand=hand, locked=locked)
+    catalog = contact_names(load_contacts())
+
+    # Step 1: contact models
+    for f in hand.fingers:
+        c = f.contact
+        entry = catalog[c.type]
+        d.add(label=f"contact {c.name}", lhs=contact_term(c), rhs=contact_term(c), relation="=", rule="contact",
+              note=f"{entry.name}: {entry.fingertip} fingertip, {entry.object} object, friction {entry.friction}; {entry.source}")
+
+    reduced = [serial_reduce(d, f, locked, rules, ctx) for f in hand.fingers]
+    last = parallel_reduce(d, reduced, rules, ctx)
 
     # Presentation: the paper's minimal form of the final set, when a rule gives one.
     t = d.result

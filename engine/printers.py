@@ -63,6 +63,20 @@ def _mobility_lines(a) -> list[str]:
     return out
 
 
+def _actuation_lines(a) -> list[str]:
+    out = []
+    for x in a.actuation:
+        u = x["uncontrollable"]
+        name = f"{x['name']}: " if x["name"] else ""
+        if u["dim"] == 0:
+            verdict = "controls the object" + ("" if u["status"] == "proved" else
+                      f" by the certificate only (no rule reduces {u['expression']}; its dimension near the grasp is 0)")
+        else:
+            verdict = f"leaves {u['expression']} uncontrolled (dim {u['dim']}, {u['status']})"
+        out.append(f"actuate {name}{' '.join(x['actuated'])}: {verdict}")
+    return out
+
+
 def text(a, ascii: bool = False) -> str:
     h = a.hand
     out = [f'hand "{h.name}" ({h.path}): gross-motion analysis']
@@ -80,6 +94,7 @@ def text(a, ascii: bool = False) -> str:
             out.append(f"  ({s.number}){pad[len(f'  ({s.number})'):]} = {_r(s.rhs, ascii)}    [{_why(a, s, ascii)}]")
     out.append(_headline(a))
     out += _mobility_lines(a)
+    out += _actuation_lines(a)
     result = "\n".join(out)
     return result.translate(ASCII) if ascii else result
 
@@ -194,4 +209,14 @@ def to_json(a, ascii: bool = False) -> dict:
         }
     if a.actuated:
         data["actuated"] = list(a.actuated)
+    data["actuation"] = [
+        {**x, "uncontrollable": {**x["uncontrollable"], "expression": parse_and_render(x["uncontrollable"]["expression"], ascii)}}
+        for x in a.actuation
+    ]
     return data
+
+
+def parse_and_render(expression: str, ascii: bool) -> str:
+    from .terms import parse_term
+
+    return parse_term(expression).render(ascii) if ascii else expression

@@ -71,3 +71,37 @@ def verify_json(hand: Hand, cert: Certificate, term, comparison: Comparison | No
             "unstable": comparison.unstable,
         }
     return data
+
+
+def schemes_text(hand: Hand, s, m, ascii: bool = False) -> str:
+    out = [f'hand "{hand.name}": {s.total} schemes of {s.size} actuated axes'
+           + (" (the structural mobility M)" if s.size == m.M else "")]
+    out.append(f"  {s.controlling} control the object; {s.total - s.controlling} do not"
+               + ("" if s.complete else "  [INTERRUPTED: partial counts]"))
+    for term, classes in s.failing().items():
+        count = sum(c.count for c in classes)
+        o = classes[0].outcome
+        example = next(classes[0].schemes())
+        how = "proved" if o.status == "proved" else "unreduced; dimension of the tangent space at the grasp"
+        out.append(f"  {count} leave {term.render(ascii)} uncontrolled (dim {o.dim}, {how}); e.g. actuating {' '.join(example)}")
+    return "\n".join(out)
+
+
+def schemes_json(hand: Hand, s, m, ascii: bool = False) -> dict:
+    failing = []
+    for c in s.classes:
+        if c.outcome.controls:
+            continue
+        unc = {"expression": c.outcome.term.render(ascii), "dim": c.outcome.dim, "status": c.outcome.status}
+        failing.extend({"actuated": list(x), "uncontrollable": unc} for x in c.schemes())
+    return {
+        "hand": hand.name,
+        "mobility": m.model_dump(),
+        "schemes": {
+            "size": s.size,
+            "total": s.total,
+            "controlling": s.controlling,
+            "complete": s.complete,
+            "failing": failing,
+        },
+    }

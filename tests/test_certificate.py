@@ -41,6 +41,15 @@ def hand(name):
         pytest.param("4F-4RRR", 2, 2, 2, id="4F-4RRR"),
         # Three conditions z·(g(Ci) − Ci) = 0 on three points: 6 − 3 = 3.
         pytest.param("3F-3RR-planar", 3, 3, 3, id="planar"),
+        # Each jaw lets its contact move only along x: g(Ci) − Ci ∥ x, two conditions each;
+        # with line(C1, C2) ∥ x what is left is sliding along and turning about that line: 2.
+        pytest.param("2F-2P-gripper", 2, 2, 2, id="gripper"),
+        # Each D'Claw finger is R(A, a)·R(B, b)·R(D, b)·S(C): six generators spanning D, as
+        # eq. (8) of the paper: no condition at all, the object moves freely: 6.
+        pytest.param("3F-3RRR-dclaw", 6, 6, 6, id="dclaw"),
+        # The cylindrical finger C(A1, z)·R(B1, u1)·S(C1) has six independent generators (D);
+        # the helical finger H·R·S has five: one condition on the object: 5.
+        pytest.param("2F-1CR1HR", 5, 5, 5, id="cylindrical-helical"),
     ],
 )
 def test_object_mobility(name, tangent, finite, chain):
