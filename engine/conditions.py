@@ -37,15 +37,8 @@ class Context:
                 return {a.u, a.v} == {b.u, b.v}
             c, d = (a, b) if isinstance(a, Cross) else (b, a)
             return self.perpendicular(d, Dir(c.u)) and self.perpendicular(d, Dir(c.v))
-        ma, mb = self._model(a), self._model(b)
-        if ma.key == mb.key:
-            return True
-        g = self.geometry
-        for m in (ma, mb):
-            if m.key not in g.terms:
-                g.add_term(m)
-                g.close()
-        return g.parallel(ma, mb)
+        ma, mb = self._known(a, b)
+        return ma.key == mb.key or self.geometry.parallel(ma, mb)
 
     def perpendicular(self, a, b) -> bool:
         if isinstance(a, Cross) or isinstance(b, Cross):
@@ -53,13 +46,20 @@ class Context:
                 return False
             c, d = (a, b) if isinstance(a, Cross) else (b, a)
             return self.parallel(d, Dir(c.u)) or self.parallel(d, Dir(c.v))
-        ma, mb = self._model(a), self._model(b)
-        g = self.geometry
-        for m in (ma, mb):
-            if m.key not in g.terms:
-                g.add_term(m)
-                g.close()
-        return g.perpendicular(ma, mb)
+        ma, mb = self._known(a, b)
+        return self.geometry.perpendicular(ma, mb)
+
+    def _known(self, *ds):
+        """The directions as the knowledge base's terms, added (and closed over) if new:
+        a line(P, Q) no relation mentions may still follow from them, e.g. by collinearity."""
+        out = []
+        for d in ds:
+            m = self._model(d)
+            if m.key not in self.geometry.terms:
+                self.geometry.add_term(m)
+                self.geometry.close()
+            out.append(m)
+        return out
 
 
 def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
