@@ -6,19 +6,18 @@ printers here only read the Analysis.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
 
 from .certificate import Certificate, certify, compare
-from .derive import Derivation, Step, context, derive, intersect_pair
+from .derive import Derivation, context, derive, intersect_pair
 from .mobility import Mobility, mobility
 from .model import Hand
 from .numeric import generic_dim
 from .ruleset import default_rules
-from .terms import Meet, Product, Sub, Term, factors
+from .terms import Product, Sub, Term, factors
 from .witness import make_witness
 
 

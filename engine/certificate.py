@@ -12,7 +12,6 @@ unstable where they disagree.
 
 from __future__ import annotations
 
-from collections import Counter
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from .geometry import Geometry
 from .model import DirectionName, Line
-from .terms import Cross, Dir, LineDir, Pt
+from .terms import Cross, Dir, LineDir
 
 
 @dataclass(frozen=True)

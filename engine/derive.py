@@ -279,23 +279,23 @@ def intersect_pair(a: Term, b: Term, rules, ctx: Context):
     return ctx.memo[key]
 
 
+def match_whole(pat: Term, t: Term, b: dict, ctx: Context) -> dict | None:
+    """Match a pattern against a whole term: a term variable, or a word of the same length."""
+    if isinstance(pat, Var):
+        return match_sub(pat, t, b, ctx)
+    if len(factors(pat)) != len(factors(t)):
+        return None
+    return match_word(factors(pat), factors(t), b, ctx)
+
+
 def _intersect_pair(a: Term, b: Term, rules, ctx: Context):
     for r in rules:
         if r.family not in ("intersection", "common-factor") or not isinstance(r.lhs, Meet) or r.relation != "=":
             continue
         pa, pb = r.lhs.parts
         for x, y in ((a, b), (b, a)):
-            bind = match_word(factors(pa), factors(x), {}, ctx) if len(factors(pa)) == len(factors(x)) or isinstance(pa, Var) else None
-            if isinstance(pa, Var):
-                bind = match_sub(pa, x, {}, ctx)
-            if bind is None:
-                continue
-            if isinstance(pb, Var):
-                bind = match_sub(pb, y, bind, ctx)
-            elif len(factors(pb)) == len(factors(y)):
-                bind = match_word(factors(pb), factors(y), bind, ctx)
-            else:
-                bind = None
+            bind = match_whole(pa, x, {}, ctx)
+            bind = bind if bind is None else match_whole(pb, y, bind, ctx)
             if bind is None:
                 continue
             assumptions = conditions_hold(r, bind, ctx)

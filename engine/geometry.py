@@ -23,7 +23,7 @@ import re
 from itertools import combinations
 
 from .errors import Note
-from .model import Direction, DirectionName, Line
+from .model import Direction, DirectionName
 
 PALM = ("x", "y", "z")
 PALM_FRAME = Note("the palm directions x, y, z are orthonormal")

@@ -20,7 +20,6 @@ from .model import (
     AxisRef,
     Contact,
     DirectionName,
-    Finger,
     Hand,
     Joint,
     Line,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .terms import Meet, Term
+from .terms import Term
 
 ASCII = str.maketrans({"·": "*", "∩": "&", "∦": "not||", "∥": "||", "≠": "!=", "⊆": "<=", "λ": "lambda",
                        "ε": "eps", "−": "-", "×": "x", "–": "-", "⊥": "_|_"})

@@ -9,7 +9,7 @@ its conditions and checks both sides agree.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -19,7 +19,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from .errors import DexgroupError, did_you_mean, source_lines
 from .model import Span
 from .resources import data_dir
-from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, parse_term
+from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, parse_term
 
 FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
 

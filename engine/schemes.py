@@ -21,7 +21,7 @@ from .derive import Derivation, context, intersect_pair, serial_reduce, simplify
 from .model import Hand
 from .numeric import chain
 from .ruleset import default_rules
-from .terms import IDENTITY, Meet, Term, meet
+from .terms import Meet, Term, meet
 
 
 @dataclass

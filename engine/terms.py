@@ -281,7 +281,7 @@ def parse_term(text: str, path: str = "<expression>", line: int = 1, column: int
     try:
         tree = _parser().parse(text)
     except UnexpectedInput as exc:
-        fail(f"cannot read the expression here", col=exc.column)
+        fail("cannot read the expression here", col=exc.column)
     try:
         return _ToTerm(fail).transform(tree)
     except VisitError as exc:  # Lark wraps what a Transformer raises

@@ -11,7 +11,7 @@ from functools import lru_cache
 from .catalog import contact_names, load_contacts
 from .errors import DexgroupError, Note, did_you_mean
 from .geometry import PALM, Contradiction, Geometry
-from .model import Actuation, AxisRef, Contact, DirectionName, Finger, Hand, Joint, Line, Relation, Span
+from .model import Actuation, AxisRef, Contact, DirectionName, Finger, Hand, Joint, Relation, Span
 
 
 class _Checker:

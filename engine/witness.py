@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import DexgroupError, Note
 from .geometry import PALM, Geometry
-from .model import Hand, Line
+from .model import Hand
 from .terms import Cross, Dir, LineDir, Pt
 from .validate import declared_names, geometry
 
