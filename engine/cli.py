@@ -65,13 +65,26 @@ def graph(file: str, fmt: str) -> None:
 @click.option("--actuate", help="Comma-separated axes to lock, e.g. A1,B1,A2:z; prints what escapes them.")
 @click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
 @click.option("--no-certificate", is_flag=True, help="Skip the numeric certificate of the result.")
-def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool) -> None:
+@click.option("--rules", "rule_files", multiple=True, type=click.Path(dir_okay=False),
+              help="A rule file to use besides the shipped tables (repeatable).")
+def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool,
+            rule_files: tuple[str, ...]) -> None:
     """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
+    from pathlib import Path
+
     from .analysis import analyze as run
+    from .resources import data_dir
+    from .ruleset import load_rules
 
     hand = api.load(file)
+    rules = None
+    if rule_files:
+        for f in rule_files:
+            if not Path(f).is_file():
+                raise DexgroupError(f"no such rule file: {f}", path=f, label="no-file")
+        rules = load_rules(sorted(data_dir("rules").glob("*.rules")) + [Path(f) for f in rule_files])
     axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
-    a = run(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps)
+    a = run(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps, rules=rules)
     if fmt == "json":
         click.echo(json.dumps(a.to_json(ascii), indent=2, ensure_ascii=ascii))
     elif fmt == "markdown":

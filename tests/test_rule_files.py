@@ -128,3 +128,23 @@ def test_duplicate_rule_id_in_one_file(tmp_path):
     with pytest.raises(DexgroupError) as info:
         load_rules([path])
     assert_points_at(info.value, text, where, "bad-rule", ["rule id 'r1' is used twice"])
+
+
+def test_analyze_with_a_bad_rule_file_is_an_error_for_people(tmp_path):
+    import subprocess
+    import sys
+
+    from support import HANDS_DIR
+
+    bad = tmp_path / "mine.rules"
+    bad.write_text('rule my-rule "typo" {\n    family generaton\n    match R(A, u)\n    gives R(A, u)\n    cite "x"\n}\n')
+    r = subprocess.run([sys.executable, "-m", "dexgroup.cli", "analyze", str(HANDS_DIR / "2F-2RR.hand"),
+                        "--rules", str(bad), "--no-certificate"], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert f"{bad}:2:12: error[bad-rule]" in r.stderr and "did you mean 'generation'" in r.stderr
+    good = tmp_path / "ok.rules"
+    good.write_text('rule my-abs "S(N) is closed" {\n    family absorption\n    match S(N) · S(N)\n'
+                    '    gives S(N)\n    cite "closure"\n}\n')
+    r = subprocess.run([sys.executable, "-m", "dexgroup.cli", "analyze", str(HANDS_DIR / "2F-2RR.hand"),
+                        "--rules", str(good), "--no-certificate"], capture_output=True, text=True)
+    assert r.returncode == 0 and "{G(y)}·{R(C1, line(C1,C2))}" in r.stdout
