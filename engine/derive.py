@@ -162,6 +162,18 @@ def conditions_hold(rule: Rule, b: dict, ctx: Context) -> tuple[str, ...] | None
     return tuple(out)
 
 
+def apply_rule(rule: Rule, b: dict, ctx: Context) -> tuple[Term, tuple[str, ...]] | None:
+    """A matched rule's result (directions in normal form) and the assumptions it needs,
+    or None when a side condition fails or the result cannot be written."""
+    assumptions = conditions_hold(rule, b, ctx)
+    if assumptions is None:
+        return None
+    try:
+        return normalize(instantiate(rule.rhs, b), ctx), assumptions
+    except _NotApplicable:
+        return None
+
+
 # -- normal form of directions ---------------------------------------------
 
 
@@ -234,13 +246,10 @@ def product_rewrites(t: Term, rules, ctx: Context, families) -> list[Rewrite]:
             b = match_word(pats, fs[i : i + k], {}, ctx)
             if b is None:
                 continue
-            assumptions = conditions_hold(r, b, ctx)
-            if assumptions is None:
+            applied = apply_rule(r, b, ctx)
+            if applied is None:
                 continue
-            try:
-                rhs = normalize(instantiate(r.rhs, b), ctx)
-            except _NotApplicable:
-                continue
+            rhs, assumptions = applied
             window = product(*fs[i : i + k])
             out.append(Rewrite(r, window, rhs, product(*fs[:i], rhs, *fs[i + k :]), assumptions))
     return out
@@ -298,13 +307,9 @@ def _intersect_pair(a: Term, b: Term, rules, ctx: Context):
             bind = bind if bind is None else match_whole(pb, y, bind, ctx)
             if bind is None:
                 continue
-            assumptions = conditions_hold(r, bind, ctx)
-            if assumptions is None:
-                continue
-            try:
-                return r, normalize(instantiate(r.rhs, bind), ctx), assumptions
-            except _NotApplicable:
-                continue
+            applied = apply_rule(r, bind, ctx)
+            if applied is not None:
+                return r, *applied
     return None
 
 
