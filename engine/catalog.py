@@ -36,7 +36,7 @@ class JointKind(_Entry):
     axes: tuple[AxisSpec, ...]
 
 
-Shape = Literal["point", "sphere", "cylinder", "plane", "any"]
+Shape = Literal["point", "edge", "sphere", "cylinder", "plane", "any"]
 
 
 class ContactType(_Entry):
@@ -46,6 +46,9 @@ class ContactType(_Entry):
     object: Shape
     friction: Literal["none", "sliding", "sliding+torsion"]
     equivalent: str
+    # "exact": the equivalent is the chain's set; "first-order": only its tangent
+    # space at the identity is the chain's (engine/contacts.py checks which).
+    equality: Literal["exact", "first-order"] = "exact"
     dof: int
     needs: tuple[Literal["normal", "along"], ...] = ()
     source: str

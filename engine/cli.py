@@ -153,6 +153,20 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
     _emit(fmt, verify_text(hand, *result), verify_json(hand, *result))
 
 
+@cli.command()
+@click.argument("name", required=False)
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+def contacts(name: str | None, fmt: str, ascii: bool) -> None:
+    """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
+    from . import contacts as bh
+    from .catalog import load_contacts
+
+    names = [name] if name else list(load_contacts())
+    found = [bh.contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)
+    _emit(fmt, "\n\n".join(bh.text(d, ascii) for d in found), {"contacts": [bh.to_json(d, ascii) for d in found]})
+
+
 def main(argv: list[str] | None = None) -> None:
     args = list(argv if argv is not None else sys.argv[1:])
     # Errors come out as JSON too when the user asked for JSON output.

@@ -69,7 +69,7 @@ def test_edge_subgroups(name, finger, chain):
         pytest.param("finger 1 { spherical S1  contact C1 pc normal n }", ["S(S1)", "P(n)·S(C1)"],
                      id="spherical-frictionless"),
         pytest.param("finger 1 { revolute A1 along u  contact C1 line-without-friction normal n along w }",
-                     ["R(A1, u)", "G(n)·R(C1, w)"], id="line-contact"),
+                     ["R(A1, u)", "R(C1, w)·G(n)"], id="line-contact"),
         pytest.param("finger 1 { prismatic along u  contact C1 planar-with-friction }", ["T(u)", "I"], id="rigid"),
     ],
 )
