@@ -140,11 +140,18 @@ def analyze(
 
 
 def certify_derivation(d: Derivation, seeds=(0,), samples: int = 2) -> dict[int, str]:
-    """Each step's lhs against its rhs at the witness: 'holds', 'fails' or 'inconclusive'."""
+    """Each step's lhs against its rhs at the witness: 'holds', 'fails' or 'inconclusive'
+    (also where the numbers cannot decide, e.g. an intersection inside a product whose
+    part is singular at the grasp)."""
+    from .numeric import NumericLimit
+
     out = {}
     for s in d.steps:
         if s.lhs == s.rhs:
             out[s.number] = "holds"
             continue
-        out[s.number] = compare(s.lhs, s.rhs, d.hand, seeds, samples).verdict
+        try:
+            out[s.number] = compare(s.lhs, s.rhs, d.hand, seeds, samples).verdict
+        except NumericLimit:
+            out[s.number] = "inconclusive"
     return out

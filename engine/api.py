@@ -27,8 +27,15 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2)):
     if claim is not None:
         term = parse_term(claim, path="--claim")
         _check_claim_names(hand, term, claim)
+    from .errors import DexgroupError
+    from .numeric import NumericLimit
+
     cert = certify(hand, seeds)
-    comparison = compare(object_term(hand), term, hand, seeds) if term is not None else None
+    try:
+        comparison = compare(object_term(hand), term, hand, seeds) if term is not None else None
+    except NumericLimit as exc:  # e.g. a claim with an intersection inside a product, singular at the grasp
+        raise DexgroupError(f"the certificate cannot compare this claim honestly: {exc}", path="--claim",
+                            label="numeric-limit") from None
     return cert, term, comparison
 
 

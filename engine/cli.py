@@ -66,23 +66,18 @@ def graph(file: str, fmt: str) -> None:
 @click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
 @click.option("--no-certificate", is_flag=True, help="Skip the numeric certificate of the result.")
 @click.option("--rules", "rule_files", multiple=True, type=click.Path(dir_okay=False),
-              help="A rule file to use besides the shipped tables (repeatable).")
+              help="A rule file to use besides the shipped tables (repeatable); its rules are checked first.")
 def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool,
             rule_files: tuple[str, ...]) -> None:
     """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
-    from pathlib import Path
-
     from .analysis import analyze as run
-    from .resources import data_dir
-    from .ruleset import load_rules
+    from .rulecheck import trusted_rules
 
     hand = api.load(file)
     rules = None
     if rule_files:
-        for f in rule_files:
-            if not Path(f).is_file():
-                raise DexgroupError(f"no such rule file: {f}", path=f, label="no-file")
-        rules = load_rules(sorted(data_dir("rules").glob("*.rules")) + [Path(f) for f in rule_files])
+        _rule_files_exist(rule_files)
+        rules = trusted_rules(rule_files)  # a user's rule is property-checked before it is used
     axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
     a = run(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps, rules=rules)
     if fmt == "json":
@@ -98,15 +93,61 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
         click.echo(f"warning: steps {', '.join(bad)} are NOT certified by the numeric certificate", err=True)
 
 
+def _rule_files_exist(files) -> None:
+    from pathlib import Path
+
+    for f in files:
+        if not Path(f).is_file():
+            raise DexgroupError(f"no such rule file: {f}", path=f, label="no-file")
+
+
+@cli.command("check-rules")
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+def check_rules(files: tuple[str, ...], fmt: str) -> None:
+    """Check every rule of FILES numerically: holds, fails, or cannot be checked.
+
+    Exit code 0 when every rule holds, 2 otherwise, with a located message for each
+    rule that does not."""
+    from pathlib import Path
+
+    from .rulecheck import check_rule, refusal
+    from .ruleset import load_rules
+
+    _rule_files_exist(files)
+    rules = load_rules([Path(f) for f in files])
+    checks = [check_rule(r) for r in rules]
+    bad = [c for c in checks if not c.holds]
+    if fmt == "json":
+        click.echo(json.dumps({"rules": [c.to_json() for c in checks],
+                               "errors": [refusal(c).to_json() for c in bad]}, indent=2, ensure_ascii=False))
+    else:
+        width = max((len(r.id) for r in rules), default=0)
+        for c in checks:
+            verdict = {"holds": "holds", "fails": "FAILS", "cannot-check": "CANNOT CHECK"}[c.verdict]
+            click.echo(f"{c.rule.path}:{c.rule.line}: {c.rule.id:<{width}}  {verdict}: {c.evidence}"
+                       f"  ({c.seconds:.2f} s)")
+        counts = {v: sum(c.verdict == v for c in checks) for v in ("holds", "fails", "cannot-check")}
+        click.echo(f"{len(checks)} rule{'s' if len(checks) != 1 else ''}: {counts['holds']} hold"
+                   f"{'s' if counts['holds'] == 1 else ''}, {counts['fails']} fail{'s' if counts['fails'] == 1 else ''}, "
+                   f"{counts['cannot-check']} cannot be checked")
+        for c in bad:
+            click.echo(refusal(c).render(), err=True)
+    if bad:
+        sys.exit(2)
+
+
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--size", type=int, help="How many axes each scheme actuates (default: the structural mobility M).")
+@click.option("--certify", is_flag=True,
+              help="Settle each unreduced failing class by the finite survey of one of its schemes.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
-def schemes(file: str, size: int | None, fmt: str, ascii: bool) -> None:
+def schemes(file: str, size: int | None, certify: bool, fmt: str, ascii: bool) -> None:
     """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
     from .report import schemes_json, schemes_text
-    from .schemes import survey
+    from .schemes import certify_failing, survey
 
     hand = api.load(file)
     m = api.mobility(hand)

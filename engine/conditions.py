@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from .geometry import Geometry
 from .model import DirectionName, Line
-from .terms import Cross, Dir, LineDir
+from .terms import Cross, Dir, LineDir, Sub
 
 
 @dataclass(frozen=True)
@@ -83,6 +83,9 @@ def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
         if len(set(names)) < len(names):
             return False, None
         return True, f"{', '.join(names)} distinct" if len(names) > 2 else f"{names[0]} ≠ {names[1]}"
+    if name == "subgroup":  # a term, not a direction: a question of kind, never an assumption
+        (t,) = args
+        return isinstance(t, Sub) and t.is_subgroup, None
     if name == "ordered":
         return str(args[0]) < str(args[1]), None
     if name == "off-axis":

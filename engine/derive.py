@@ -3,9 +3,12 @@
 `derive(hand, rules)` is a pure function returning a Derivation; it prints
 nothing. Serial reduction rewrites each finger's product, palm to fingertip,
 with the product rules (absorption, insertion, generation); parallel reduction
-intersects finger constraints two at a time with the intersection rules. Where
-no rule reduces an intersection, the intersection stays, marked unresolved,
-with its dimension from the numeric certificate: never a guess.
+intersects finger constraints two at a time with the intersection rules, and
+where none applies to two constraints that begin with the same subgroup H, with
+the common-factor rule (H·A) ∩ (H·B) = H·((H·A) ∩ B) and then the rules on the
+inner intersection. Where no rule reduces an intersection, the intersection
+stays (inside a product, or as the result), marked unresolved, with its
+dimension from the numeric certificate: never a guess.
 """
 
 from __future__ import annotations
@@ -19,7 +22,8 @@ from .conditions import Context, check
 from .hand_terms import contact_term, finger_term
 from .model import Hand
 from .ruleset import Rule, default_rules
-from .terms import (Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, factors, meet, product)
+from .terms import (Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, factors, has_meet, meet,
+                    product)
 from .validate import geometry
 
 STEP_BUDGET = 200
@@ -280,26 +284,78 @@ def simplify(d: Derivation, label: str, t: Term, rules, ctx: Context, premise: i
 
 
 def intersect_pair(a: Term, b: Term, rules, ctx: Context):
-    """The first intersection rule that reduces a ∩ b, as (rule, result, assumptions).
+    """The reduction of a ∩ b to a term without intersections, as (rule, result, assumptions),
+    or None: an intersection rule, or the common-factor rule when its inner
+    intersection then reduces (the rule named is the first one taken).
     Memoised per hand and rule set: step 5 asks the same pairs many times."""
     key = ("∩", id(rules), a, b)
     if key not in ctx.memo:
-        ctx.memo[key] = _intersect_pair(a, b, rules, ctx)
+        steps = pair_steps(a, b, rules, ctx)
+        if steps is None or has_meet(steps[-1].result):
+            ctx.memo[key] = None
+        else:
+            ctx.memo[key] = (steps[0].rule, steps[-1].result,
+                             tuple(x for st in steps for x in st.assumptions))
     return ctx.memo[key]
 
 
+@dataclass(frozen=True)
+class PairStep:
+    """One step of the reduction of a pair: the rule, the whole term it gives, why."""
+
+    rule: Rule
+    result: Term
+    assumptions: tuple[str, ...]
+    note: str = ""
+
+
+def pair_steps(a: Term, b: Term, rules, ctx: Context) -> tuple[PairStep, ...] | None:
+    """How a ∩ b reduces: one intersection rule; or else, where a and b share their first
+    factor H, the common-factor step H·((H·A) ∩ B) followed by the reduction of that
+    inner intersection, if a rule reduces it (if none does, it stays inside the product).
+    None when neither applies. Memoised like intersect_pair."""
+    key = ("∩ steps", id(rules), a, b)
+    if key in ctx.memo:
+        return ctx.memo[key]
+    out = None
+    hit = _intersect_pair(a, b, rules, ctx, ("intersection",))
+    if hit is not None:
+        out = (PairStep(*hit),)
+    else:
+        hit = _intersect_pair(a, b, rules, ctx, ("common-factor",))
+        if hit is not None:
+            rule, result, assumptions = hit
+            out = (PairStep(rule, result, assumptions, "the common factor comes out"),)
+            fs = factors(result)
+            at = next((i for i, f in enumerate(fs) if isinstance(f, Meet) and len(f.parts) == 2), None)
+            # The inner intersection has one factor fewer than a ∩ b: the recursion ends.
+            inner = pair_steps(*fs[at].parts, rules, ctx) if at is not None else None
+            if inner:
+                out += tuple(PairStep(st.rule, normalize(product(*fs[:at], st.result, *fs[at + 1 :]), ctx),
+                                      st.assumptions, f"inside: {fs[at]} = {st.result}") for st in inner)
+    ctx.memo[key] = out
+    return out
+
+
 def match_whole(pat: Term, t: Term, b: dict, ctx: Context) -> dict | None:
-    """Match a pattern against a whole term: a term variable, or a word of the same length."""
+    """Match a pattern against a whole term: a term variable, or a word of the same length.
+    A term variable that ends a product pattern stands for the rest of the word (one
+    factor or more), so `_H · _A` matches any word of two factors or more."""
     if isinstance(pat, Var):
         return match_sub(pat, t, b, ctx)
-    if len(factors(pat)) != len(factors(t)):
+    pats, fs = factors(pat), factors(t)
+    if len(pats) > 1 and isinstance(pats[-1], Var) and len(fs) >= len(pats):
+        k = len(pats) - 1
+        b = match_word(pats[:k], fs[:k], b, ctx)
+        return b if b is None else match_sub(pats[-1], product(*fs[k:]), b, ctx)
+    if len(pats) != len(fs):
         return None
-    return match_word(factors(pat), factors(t), b, ctx)
+    return match_word(pats, fs, b, ctx)
 
 
-def _intersect_pair(a: Term, b: Term, rules, ctx: Context):
+def _intersect_pair(a: Term, b: Term, rules, ctx: Context, families=("intersection",)):
     for r in rules:
-        if r.family not in ("intersection", "common-factor") or not isinstance(r.lhs, Meet) or r.relation != "=":
+        if r.family not in families or not isinstance(r.lhs, Meet) or r.relation != "=":
             continue
         pa, pb = r.lhs.parts
         for x, y in ((a, b), (b, a)):
@@ -337,30 +393,40 @@ def serial_reduce(d: Derivation, f, locked: frozenset[str], rules, ctx: Context)
 
 def parallel_reduce(d: Derivation, reduced: list[tuple[str, Term, int]], rules, ctx: Context) -> int:
     """Intersect finger constraints two at a time, pairs in a canonical order so that
-    the result does not depend on the order of the fingers. Sets d.result and d.status;
-    returns the last step's number."""
+    the result does not depend on the order of the fingers. A pair that reduces to a
+    term without intersections is taken first; only where there is none, a pair whose
+    common factor comes out around an inner intersection no rule reduces. Sets
+    d.result and d.status; returns the last step's number."""
     count = 0
     reduced = list(reduced)
     while len(reduced) > 1:
         reduced.sort(key=lambda x: (str(x[1]), x[0]))
-        done = False
-        for (i, x), (j, y) in combinations(enumerate(reduced), 2):
-            hit = intersect_pair(x[1], y[1], rules, ctx)
-            if hit is None:
-                continue
-            rule, rhs, assumptions = hit
-            count += 1
-            label = f"P{count}"
-            s = d.add(label=label, lhs=Meet((x[1], y[1])), rhs=rhs, relation="=", rule=rule.id,
-                      premises=(x[2], y[2]), assumptions=assumptions, note=f"{x[0]} ∩ {y[0]}")
-            t, last = simplify(d, label, rhs, rules, ctx, s.number)
-            reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
-            done = True
+        found = None
+        for full in (True, False):
+            for (i, x), (j, y) in combinations(enumerate(reduced), 2):
+                steps = pair_steps(x[1], y[1], rules, ctx)
+                if steps is not None and has_meet(steps[-1].result) != full:
+                    found = (i, x, j, y, steps)
+                    break
+            if found:
+                break
+        if found is None:
             break
-        if not done:
-            break
+        i, x, j, y, steps = found
+        count += 1
+        label = f"P{count}"
+        lhs, premises = Meet((x[1], y[1])), (x[2], y[2])
+        for k, st in enumerate(steps):
+            s = d.add(label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
+                      assumptions=st.assumptions, note=f"{x[0]} ∩ {y[0]}" + (f"; {st.note}" if st.note else "")
+                      if k == 0 else st.note)
+            lhs, premises = st.result, (s.number,)
+        t, last = simplify(d, label, steps[-1].result, rules, ctx, s.number)
+        reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
     if len(reduced) == 1:
         d.result = reduced[0][1]
+        if has_meet(d.result):
+            d.status = "unresolved"  # an intersection inside the product that no rule reduces
         return reduced[0][2]
     d.result = meet(*(r[1] for r in reduced))
     d.status = "unresolved"

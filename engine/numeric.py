@@ -4,6 +4,9 @@ A subgroup's elements near the identity are products of exponentials of a
 basis of its Lie algebra (coordinates of the second kind), so every product
 term is a serial chain of one-parameter generators. An intersection is the
 closed chain of its parts: tuples of parameters whose displacements agree.
+An intersection inside a product, such as H·(X ∩ Y) from the common-factor
+rule, is a `Linkage`: serial chains and closure conditions in one parameter
+vector.
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import lie
-from .terms import Meet, Product, Sub, Term
+from .terms import Meet, Product, Sub, Term, has_meet
 from .witness import Witness
 
 # Sampled elements stay near the grasp, as gross motion means "equal near the
@@ -20,6 +23,10 @@ from .witness import Witness
 SAMPLE_SCALE = 0.02
 SURVEY_SCALE = 0.3  # perturbations of the closure variety's survey
 MEMBER_TOL = 1e-7
+
+
+class NumericLimit(ValueError):
+    """The numbers cannot answer honestly, e.g. a tangent space that would only be a guess."""
 
 
 def _perp_pair(u: np.ndarray, rng_vec: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -76,8 +83,8 @@ def _pitch(p, w: Witness) -> float:
 
 def chain(t: Term, w: Witness) -> np.ndarray:
     """The generators of a product term, in order, as rows."""
-    if isinstance(t, Meet):
-        raise TypeError("an intersection is not a serial chain")
+    if isinstance(t, Meet) or has_meet(t):
+        raise TypeError(f"{t} is not a serial chain (it has an intersection); see Linkage")
     fs = t.factors if isinstance(t, Product) else (t,)
     rows = [g for f in fs for g in (generators(f, w) if isinstance(f, Sub) else chain(f, w))]
     return np.array(rows).reshape(-1, 6)
@@ -143,6 +150,113 @@ class ClosedChain:
         return self.project(rng.uniform(-scale, scale, size=sum(self.sizes)))
 
 
+def nested(t: Term) -> bool:
+    """Does t have an intersection below its top, e.g. H·(X ∩ Y)? Then neither a serial
+    chain nor a ClosedChain of serial chains describes it, and a Linkage does."""
+    return any(has_meet(p) for p in t.parts) if isinstance(t, Meet) else has_meet(t)
+
+
+class Linkage:
+    """A term with intersections inside products, e.g. H·(X ∩ Y), as one mechanism.
+
+    Every subgroup factor anywhere in the term adds its generators' parameters to
+    one vector Θ. A product's displacement is the product of its factors', an
+    intersection's that of its first part; each intersection adds the closure
+    condition that its parts' displacements agree (residual log(g₁ gᵢ⁻¹), rows
+    J₁ − Jᵢ, as in ClosedChain). Near Θ = 0 the term's set is the image of the
+    closure variety; for a Meet of serial chains this is the ClosedChain again.
+    """
+
+    def __init__(self, t: Term, w: Witness):
+        self.term, self.w, self.n = t, w, 0
+        self.meets: list[Meet] = []
+        self.root = self._compile(t)
+
+    def _compile(self, t: Term):
+        if isinstance(t, Sub):
+            C = np.array(generators(t, self.w)).reshape(-1, 6)
+            node = ("sub", C, self.n)
+            self.n += C.shape[0]
+            return node
+        if isinstance(t, Product):
+            return ("product", [self._compile(f) for f in t.factors])
+        if isinstance(t, Meet):
+            self.meets.append(t)
+            return ("meet", [self._compile(p) for p in t.parts])
+        raise TypeError(f"no numeric model of {t}")
+
+    def _eval(self, node, Theta):
+        """(displacement, its spatial Jacobian in Θ, closure residuals, their Jacobian rows)."""
+        if node[0] == "sub":
+            _, C, off = node
+            theta = Theta[off : off + C.shape[0]]
+            J = np.zeros((6, self.n))
+            J[:, off : off + C.shape[0]] = lie.spatial_jacobian(C, theta)
+            return lie.product(C, theta), J, [], []
+        evals = [self._eval(c, Theta) for c in node[1]]
+        res = [r for e in evals for r in e[2]]
+        rows = [r for e in evals for r in e[3]]
+        if node[0] == "product":
+            g, J = np.eye(4), np.zeros((6, self.n))
+            for gc, Jc, _, _ in evals:
+                J = J + lie.adjoint(g) @ Jc
+                g = g @ gc
+            return g, J, res, rows
+        g1, J1 = evals[0][0], evals[0][1]
+        for g, J, _, _ in evals[1:]:  # a closure inside a product is the same wherever the product puts it
+            res.append(lie.log(g1 @ np.linalg.inv(g)))
+            rows.append(J1 - J)
+        return g1, J1, res, rows
+
+    def evaluate(self, Theta):
+        g, J, res, rows = self._eval(self.root, Theta)
+        r = np.concatenate(res) if res else np.zeros(0)
+        C = np.vstack(rows) if rows else np.zeros((0, self.n))
+        return g, J, r, C
+
+    def displacement(self, Theta) -> np.ndarray:
+        return self.evaluate(Theta)[0]
+
+    def residual(self, Theta) -> np.ndarray:
+        return self.evaluate(Theta)[2]
+
+    def tangent(self, Theta) -> np.ndarray:
+        """Twists reachable to first order at Θ: the displacement's Jacobian on the
+        null space of the linearised closure."""
+        _, J, _, C = self.evaluate(Theta)
+        N = lie.null_space(C) if C.shape[0] else np.eye(self.n)
+        return lie.span(J @ N) if N.size else np.zeros((6, 0))
+
+    def project(self, Theta, iterations: int = 60):
+        """Gauss–Newton onto the closure variety; None if it does not converge."""
+        for _ in range(iterations):
+            _, _, r, C = self.evaluate(Theta)
+            if r.size == 0 or np.linalg.norm(r) < 1e-13:
+                return Theta
+            Theta = Theta - np.linalg.lstsq(C, r, rcond=None)[0]
+        return Theta if np.linalg.norm(self.residual(Theta)) < 1e-10 else None
+
+    def sample(self, rng, scale: float = SAMPLE_SCALE):
+        return self.project(rng.uniform(-scale, scale, size=self.n))
+
+    def honest_tangent(self) -> np.ndarray:
+        """The tangent space at the identity, where it is an honest upper bound.
+
+        An intersection's tangent cone lies in each part's tangent space, hence in
+        their intersection, when every part is a manifold at the identity: its
+        chain's rank there is its generic rank. A part that is singular there may
+        have tangent directions its differential misses, and then the
+        intersection of differentials bounds nothing: NumericLimit."""
+        rng = np.random.default_rng(0)
+        for m in self.meets:
+            for p in m.parts:
+                at_identity = tangent_at_identity(p, self.w).shape[1]
+                if at_identity < generic_dim(p, self.w, rng):
+                    raise NumericLimit(f"{p} is singular at the identity (rank {at_identity} there), so the "
+                                       f"tangent space of {m} is not bounded by its parts'")
+        return self.tangent(np.zeros(self.n))
+
+
 def parts(t: Term) -> list[Term]:
     return list(t.parts) if isinstance(t, Meet) else [t]
 
@@ -152,22 +266,29 @@ def closed_chain(t: Term, w: Witness) -> ClosedChain:
 
 
 def tangent_at_identity(t: Term, w: Witness) -> np.ndarray:
+    if nested(t):
+        return Linkage(t, w).honest_tangent()
     return closed_chain(t, w).object_tangent(np.zeros(sum(closed_chain(t, w).sizes)))
 
 
 def generic_dim(t: Term, w: Witness, rng, samples: int = 4) -> int:
     """Dimension of the term's set at generic points near the identity."""
-    cc = closed_chain(t, w)
-    if len(cc.chains) == 1:
-        return max(lie.rank(lie.spatial_jacobian(cc.chains[0], rng.uniform(-1, 1, cc.sizes[0]))) for _ in range(samples))
+    if nested(t):
+        link = Linkage(t, w)
+        tangent, size = link.tangent, link.n
+    else:
+        cc = closed_chain(t, w)
+        if len(cc.chains) == 1:
+            return max(lie.rank(lie.spatial_jacobian(cc.chains[0], rng.uniform(-1, 1, cc.sizes[0]))) for _ in range(samples))
+        link, tangent, size = cc, cc.object_tangent, sum(cc.sizes)
     dims = []
     for _ in range(samples * 3):
-        Theta = cc.sample(rng, SURVEY_SCALE)
+        Theta = link.sample(rng, SURVEY_SCALE)
         if Theta is not None:
-            dims.append(cc.object_tangent(Theta).shape[1])
+            dims.append(tangent(Theta).shape[1])
         if len(dims) >= samples:
             break
-    return max(dims) if dims else cc.object_tangent(np.zeros(sum(cc.sizes))).shape[1]
+    return max(dims) if dims else tangent(np.zeros(size)).shape[1]
 
 
 PATH_STEPS = 16
@@ -180,6 +301,16 @@ def sample_path(t: Term, w: Witness, rng, steps: int = PATH_STEPS) -> list[np.nd
     solve from the last: an ill-conditioned chain has a small basin around the
     identity, and the path keeps every solve inside one.
     """
+    if nested(t):
+        link = Linkage(t, w)
+        Theta0 = rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, link.n)
+        path = []
+        for s in np.linspace(1.0 / steps, 1.0, steps):
+            Theta = link.project(s * Theta0)
+            if Theta is None:
+                return None
+            path.append(link.displacement(Theta))
+        return path
     cc = closed_chain(t, w)
     Theta0 = rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, sum(cc.sizes))
     path = []
@@ -207,6 +338,10 @@ def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
     path = g if isinstance(g, list) else [g]
     target = path[-1]
     for p in parts(t):
+        if has_meet(p):
+            if not _in_linkage(Linkage(p, w), path, rng, starts):
+                return False
+            continue
         C = chain(p, w)
         if C.shape[0] == 0:
             if np.linalg.norm(lie.log(target)) > MEMBER_TOL:
@@ -228,3 +363,36 @@ def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
         if best >= MEMBER_TOL:
             return False
     return True
+
+
+def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool:
+    """Membership in a Linkage's set: least squares over all its parameters, for the
+    displacement to reach the target while every closure holds (H's parameters and
+    the intersection's closed chain at once). Followed along the path, as `contains`."""
+    from scipy.optimize import least_squares
+
+    def fun(Theta, h):
+        g, J, r, C = link.evaluate(Theta)
+        return np.concatenate([lie.log(np.linalg.inv(g) @ h), r]), g, J, C
+
+    def solve(h, x0):
+        # The Jacobian to first order in the residual: −Ad(g⁻¹)·J for the displacement
+        # (its body twist), the closure rows as they are; exact at a solution.
+        res = lambda x: fun(x, h)[0]
+
+        def jac(x):
+            _, g, J, C = fun(x, h)
+            return np.vstack([-lie.adjoint(np.linalg.inv(g)) @ J, C])
+
+        sol = least_squares(res, x0, jac=jac, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
+        return sol.x, np.linalg.norm(res(sol.x))
+
+    theta = np.zeros(link.n)
+    for h in path:
+        theta, best = solve(h, theta)
+    target = path[-1]
+    for _ in range(starts):
+        if best < MEMBER_TOL:
+            break
+        best = min(best, solve(target, rng.uniform(-1, 1, link.n))[1])
+    return best < MEMBER_TOL

@@ -43,7 +43,10 @@ def _headline(a) -> str:
         what = "uncontrollable displacement set with " + ", ".join(a.actuated) + " actuated"
     else:
         what = "displacement set of the object"
-    verdict = "proved" if d.status == "proved" else "unresolved: no rule reduces the last intersection"
+    from .terms import Meet
+
+    verdict = "proved" if d.status == "proved" else "unresolved: no rule reduces the last intersection" \
+        if isinstance(d.result, Meet) else "unresolved: no rule reduces the intersection inside it"
     return f"{what}: {a.result} (dim {a.dim}; {verdict})"
 
 

@@ -2,14 +2,15 @@
 
 A rule says `lhs = rhs` (or `lhs ⊆ rhs`) for every geometry meeting its side
 conditions. The engine only ever rewrites with rules; each rule has a numeric
-property test (tests/test_rules.py) that instantiates random geometry meeting
-its conditions and checks both sides agree.
+property test (engine/rulecheck.py) that instantiates random geometry meeting
+its conditions and checks both sides agree. Rules and their conditions keep
+where they stand in their file, so that a check can point at them.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from .errors import DexgroupError, did_you_mean, source_lines
-from .model import Span
+from .model import NOWHERE, Span
 from .resources import data_dir
 from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, parse_term
 
@@ -28,6 +29,7 @@ FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection",
 class Condition:
     name: str
     args: tuple[str, ...]
+    span: Span = field(default=NOWHERE, compare=False)  # the condition in its `when` clause
 
     def __str__(self) -> str:
         return f"{self.name}({', '.join(self.args)})"
@@ -45,6 +47,12 @@ class Rule:
     cite: str
     path: str = ""
     line: int = 0
+    # Where the rule's id and clauses stand: (("rule", Span), ("match", Span), …).
+    spans: tuple = field(default=(), compare=False)
+
+    def span(self, what: str = "rule") -> Span:
+        """The span of the rule's id ("rule") or of a clause's expression ("match", "gives", …)."""
+        return dict(self.spans).get(what, dict(self.spans).get("rule", NOWHERE))
 
     def __str__(self) -> str:
         when = f"  if {', '.join(map(str, self.conditions))}" if self.conditions else ""
@@ -63,6 +71,7 @@ CONDITIONS = {
     "off-axis": 3,  # (A, B, u): A is not on the line through B along u
     "transversal": 2,  # (u, N): u is not tangent at the contact N (for S2(N))
     "ordered": 2,  # (A, B): A's name sorts before B's; makes a canonical choice
+    "subgroup": 1,  # (_H): the term bound to _H is one of Hervé's subgroups, not S2 nor a product
 }
 
 
@@ -79,6 +88,11 @@ def _fail(message: str, path: str, text: str, line: int, column: int, width: int
         text=text,
         label=label,
     )
+
+
+def _span(tok: Token) -> Span:
+    width = len(str(tok).rstrip())  # an expression token runs to the end of its line
+    return Span(line=tok.line, column=tok.column, end_line=tok.line, end_column=tok.column + max(width, 1))
 
 
 def _variables(t: Term, out: dict[str, str]) -> dict[str, str]:
@@ -217,7 +231,9 @@ class _ToRules(Transformer):
                         if v not in known and v not in ("line", "cross"):
                             _fail(f"rule {rid}: condition names '{v}', which `match` does not bind",
                                   self.path, self.text, tok.line, tok.column + _find_name(body, v, m.start(2)), len(v))
-                conditions.append(Condition(name, args))
+                end = tok.column + m.end(2) + 1  # just past the closing parenthesis
+                conditions.append(Condition(name, args, Span(line=tok.line, column=col, end_line=tok.line,
+                                                              end_column=end)))
                 pos = m.end()
         return Rule(
             id=str(rid),
@@ -230,6 +246,7 @@ class _ToRules(Transformer):
             cite=str(got["cite"])[1:-1],
             path=self.path,
             line=meta.line,
+            spans=(("rule", _span(rid)), *((k, _span(t)) for k, t in got.items())),
         )
 
 

@@ -186,6 +186,11 @@ def meet(*terms: Term) -> Term:
     return Meet(tuple(sorted(parts, key=str)))
 
 
+def has_meet(t: Term) -> bool:
+    """Is there an intersection anywhere in t (at its top, or inside a product)?"""
+    return isinstance(t, Meet) or (isinstance(t, Product) and any(has_meet(f) for f in t.factors))
+
+
 def factors(t: Term) -> tuple[Term, ...]:
     return t.factors if isinstance(t, Product) else (t,)
 

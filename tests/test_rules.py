@@ -1,12 +1,13 @@
 """A numeric property test for every rule of the shipped tables (ENGINE.md §3).
 
 Each rule is a theorem: for every geometry meeting its side conditions, both
-sides agree near the grasp. The test instantiates the rule's variables with
-random numbers that meet the conditions (the special positions exactly, the
-generic ones with a margin), and compares the two sides with the certificate's
-`compare_at`: same generic dimension, same tangent space at the identity, and
-sampled elements of each side found in the other (only lhs in rhs, and
-dim lhs ≤ dim rhs, for a `within` rule).
+sides agree near the grasp. The engine's property check (`dexgroup.rulecheck`,
+also behind `dexgroup check-rules` and `analyze --rules`) instantiates the
+rule's variables with random numbers that meet the conditions (the special
+positions exactly, the generic ones with a margin), and compares the two sides
+with the certificate's `compare_at`: same generic dimension, same tangent space
+at the identity, and sampled elements of each side found in the other (only lhs
+in rhs, and dim lhs ≤ dim rhs, for a `within` rule).
 
 The tests are parametrised by `default_rules()`, so a rule added to `rules/`
 gets its test without a line here; a rule whose variables or conditions the
@@ -18,272 +19,30 @@ check that the comparison then fails: the test can tell a wrong rule.
 from __future__ import annotations
 
 import re
-import zlib
-from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
 
-from dexgroup.certificate import Comparison, compare_at
+from dexgroup import rulecheck
 from dexgroup.resources import data_dir
-from dexgroup.ruleset import CONDITIONS, Rule, _variables, default_rules, parse_rules
-from dexgroup.derive import instantiate
-from dexgroup.terms import Cross, Dir, Pitch, Pt, Term, parse_term
-from dexgroup.witness import Valuation
+from dexgroup.rulecheck import compare_rule, holds, sound
+from dexgroup.ruleset import CONDITIONS, default_rules, parse_rules
 
 RULES = default_rules()
 BY_ID = {r.id: r for r in RULES}
-MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)
-EXACT = 1e-9  # special positions hold to this
-ATTEMPTS = 50  # draws before the instantiator gives up
-VALUATIONS = 2  # random geometries per rule
-SAMPLES = 1  # sampled elements per side and geometry (least squares over every factor: the cost)
-
-# A term variable `_X` stands for any term: it gets one of these, with fresh names.
-TERM_TEMPLATES = ("S(Q{s})", "C(Q{s}, q{s})", "R(Q{s}, q{s})·T(r{s})", "G(q{s})")
-
-
-SELF = {"point": Pt, "direction": Dir, "pitch": Pitch}  # a variable bound to itself
-
-
-class Uninstantiable(Exception):
-    """The instantiator does not know a variable kind or a condition, or cannot meet the conditions."""
-
-
-# -- directions named in conditions: `u`, `line(A, B)`, `cross(u, v)` --------------
-
-_LINE = re.compile(r"line\(\s*(\w+)\s*,\s*(\w+)\s*\)$")
-_CROSS = re.compile(r"cross\(\s*(\w+)\s*,\s*(\w+)\s*\)$")
-_NAME = re.compile(r"\w+$")
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def direction(arg: str, val: Valuation) -> np.ndarray:
-    if m := _LINE.match(arg):
-        return _unit(val.points[m[2]] - val.points[m[1]])
-    if m := _CROSS.match(arg):
-        return _unit(np.cross(val.directions[m[1]], val.directions[m[2]]))
-    if _NAME.match(arg) and arg in val.directions:
-        return val.directions[arg]
-    raise Uninstantiable(f"cannot read the direction '{arg}'")
-
-
-def _sine(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.linalg.norm(np.cross(a, b)))
-
-
-def _normal(val: Valuation, n: str) -> np.ndarray:
-    t1, t2 = val.tangents[n]
-    return np.cross(t1, t2)
-
-
-def _projected_area(u, a, b, c) -> float:
-    """Twice the area of the triangle of the axes through a, b, c along u, seen along u."""
-    return abs(float(np.dot(np.cross(b - a, c - a), u)))
-
-
-def _cosine(a: np.ndarray, b: np.ndarray) -> float:
-    return abs(float(np.dot(a, b)))
-
-
-# Conditions on two directions: the measure, and whether it must vanish (a special
-# position, exactly) or stay clear of zero (generic, by MARGIN).
-PAIRS = {"parallel": (_sine, True), "perpendicular": (_cosine, True),
-         "nonparallel": (_sine, False), "nonperpendicular": (_cosine, False)}
-
-
-def holds(name: str, args: tuple[str, ...], val: Valuation) -> bool:
-    """Does the condition hold at the valuation (generic ones with MARGIN to spare)?"""
-    P = val.points
-    if name in PAIRS:
-        measure, special = PAIRS[name]
-        m = measure(direction(args[0], val), direction(args[1], val))
-        return m < EXACT if special else m > MARGIN
-    if name == "distinct":
-        return all(np.linalg.norm(P[a] - P[b]) > MARGIN for i, a in enumerate(args) for b in args[i + 1 :])
-    if name == "noncollinear":
-        u, a, b, c = direction(args[0], val), P[args[1]], P[args[2]], P[args[3]]
-        return _projected_area(u, a, b, c) > MARGIN
-    if name == "noncoplanar":
-        return abs(float(np.linalg.det(np.array([direction(a, val) for a in args])))) > MARGIN
-    if name == "off-axis":
-        a, b, u = P[args[0]], P[args[1]], direction(args[2], val)
-        return _sine(a - b, u) > MARGIN
-    if name == "transversal":
-        return _cosine(direction(args[0], val), _normal(val, args[1])) > MARGIN
-    if name == "ordered":
-        return True  # about names: variables bind to points named by the rule's own names
-    raise Uninstantiable(f"the property test does not know the condition '{name}'")
-
-
-# -- instantiation -----------------------------------------------------------------
-
-
-class RuleValuation(Valuation):
-    """A Valuation that reads `cross(u, v)` of parallel u, v (a negative control puts them
-    there) as some direction perpendicular to u, where the plain one would give NaN."""
-
-    def direction(self, d):
-        if isinstance(d, Cross):
-            u, v = self.directions[d.u], self.directions[d.v]
-            if _sine(u, v) < EXACT:
-                return _unit(np.cross(u, np.eye(3)[np.argmin(np.abs(u))]))
-        return super().direction(d)
-
-
-@dataclass
-class Instance:
-    """A rule's two sides with term variables replaced, and what their names mean."""
-
-    lhs: Term
-    rhs: Term
-    kinds: dict[str, str]  # variable -> point, direction, pitch
-    conditions: list[tuple[str, tuple[str, ...]]] = field(default_factory=list)
-
-
-def instance(rule: Rule, rng) -> Instance:
-    """The rule's sides with each term variable `_X` bound to a random small term, every
-    other variable to itself (derive.instantiate, as the engine binds a match)."""
-    kinds = _variables(rule.rhs, _variables(rule.lhs, {}))
-    binding, fresh = {}, {}
-    for name, kind in kinds.items():
-        if kind == "term":
-            template = TERM_TEMPLATES[rng.integers(len(TERM_TEMPLATES))]
-            binding[name] = parse_term(template.format(s=name))
-            _variables(binding[name], fresh)
-        elif kind in SELF:
-            binding[name] = SELF[kind](name)
-        else:
-            raise Uninstantiable(f"variable '{name}' of unknown kind '{kind}'")
-    kinds = {n: k for n, k in kinds.items() if k != "term"} | fresh
-    conditions = [(c.name, c.args) for c in rule.conditions]
-    return Instance(instantiate(rule.lhs, binding), instantiate(rule.rhs, binding), kinds, conditions)
-
-
-class _Classes:
-    """Parallel classes of direction names (union-find)."""
-
-    def __init__(self, names):
-        self.parent = {n: n for n in names}
-
-    def find(self, n):
-        while self.parent[n] != n:
-            n = self.parent[n]
-        return n
-
-    def union(self, a, b):
-        self.parent[self.find(b)] = self.find(a)
-
-
-def _is_name(arg: str, kinds: dict, kind: str) -> bool:
-    return kinds.get(arg) == kind
-
-
-def _draw(inst: Instance, rng) -> Valuation:
-    """One random valuation that meets the special positions by construction."""
-    kinds = inst.kinds
-    dirs = sorted(n for n, k in kinds.items() if k == "direction")
-    points = sorted(n for n, k in kinds.items() if k == "point")
-    classes = _Classes(dirs)
-    perps: list[tuple[str, str]] = []  # between direction names
-    placed: list[tuple[str, str, str, str]] = []  # (B, A, relation, u): B placed from A along / across u
-    for name, args in inst.conditions:
-        if name not in ("parallel", "perpendicular"):
-            continue
-        a, b = args
-        if _is_name(a, kinds, "direction") and _is_name(b, kinds, "direction"):
-            if name == "parallel":
-                classes.union(a, b)
-            else:
-                perps.append((a, b))
-            continue
-        line, other = (a, b) if _LINE.match(a) else (b, a)
-        m = _LINE.match(line)
-        if m and _is_name(other, kinds, "direction"):
-            placed.append((m[2], m[1], name, other))
-            continue
-        raise Uninstantiable(f"cannot place {name}({a}, {b})")
-
-    # Directions: one random unit vector a class, orthogonal to the earlier classes it must be ⟂ to.
-    vectors: dict[str, np.ndarray] = {}
-    for d in dirs:
-        root = classes.find(d)
-        if root in vectors:
-            continue
-        against = [vectors[classes.find(o)] for a, b in perps for s, o in ((a, b), (b, a))
-                   if classes.find(s) == root and classes.find(o) in vectors]
-        v = rng.normal(size=3)
-        if against:
-            U, sv, _ = np.linalg.svd(np.array(against).T, full_matrices=False)
-            Q = U[:, sv > EXACT]  # the span of what v must be perpendicular to
-            v = v - Q @ (Q.T @ v)
-        vectors[root] = _unit(v)
-    directions = {d: vectors[classes.find(d)] for d in dirs}
-
-    pts = {p: rng.normal(size=3) for p in points}
-    for b, a, relation, u in placed:
-        w = directions[u]
-        step = w if relation == "parallel" else _unit(np.cross(w, rng.normal(size=3)))
-        pts[b] = pts[a] + rng.choice([-1, 1]) * rng.uniform(0.5, 1.5) * step
-    tangents = {}
-    for p in points:  # two orthonormal tangent axes at each point, about a random normal
-        n = _unit(rng.normal(size=3))
-        t1 = _unit(np.cross(n, rng.normal(size=3)))
-        tangents[p] = (t1, np.cross(n, t1))
-    pitches = {n: float(rng.choice([-1, 1]) * rng.uniform(0.2, 1.0)) for n, k in kinds.items() if k == "pitch"}
-    return RuleValuation(points=pts, directions=directions, tangents=tangents, pitches=pitches)
-
-
-def valuation(inst: Instance, rng, transform=None) -> Valuation:
-    """A random valuation meeting every condition of the instance (after `transform`, if given)."""
-    for _ in range(ATTEMPTS):
-        val = _draw(inst, rng)
-        if transform is not None:
-            transform(val)
-        if all(holds(name, args, val) for name, args in inst.conditions):
-            return val
-    raise Uninstantiable(f"no random geometry met {inst.conditions} in {ATTEMPTS} draws")
-
-
-def seed_of(rule: Rule) -> int:
-    return zlib.crc32(rule.id.encode())
-
-
-def compare_rule(rule: Rule, conditions=None, transform=None) -> list[tuple[Valuation, Comparison]]:
-    """The rule's two sides compared at VALUATIONS random geometries, one Comparison each.
-
-    `conditions` replace the rule's own (as (name, args) pairs) and `transform` moves
-    each drawn geometry before the conditions are checked: the negative controls."""
-    seed = seed_of(rule)
-    rng = np.random.default_rng(seed)
-    inst = instance(rule, rng)
-    if conditions is not None:
-        inst.conditions = list(conditions)
-    out = []
-    for k in range(VALUATIONS):
-        val = valuation(inst, rng, transform)
-        out.append((val, compare_at(inst.lhs, inst.rhs, [val], [seed + k], samples=SAMPLES)))
-    return out
-
-
-def sound(rule: Rule, cmp: Comparison) -> bool:
-    """`=`: same dimension, same tangent space, samples of each side in the other;
-    `⊆`: samples of the left side in the right one, and no larger dimension."""
-    if rule.relation == "=":
-        return cmp.equal
-    return cmp.lhs_in_rhs and cmp.lhs_dim <= cmp.rhs_dim
-
-
-def check_rule(rule: Rule) -> None:
-    try:
-        comparisons = compare_rule(rule)
-    except Uninstantiable as exc:
-        pytest.fail(f"rule {rule.id} ({rule.path}:{rule.line}) has no property test: {exc}")
-    for _, cmp in comparisons:
-        assert sound(rule, cmp), f"{rule} fails at seed {cmp.seeds}: {cmp}"
+def check_rule(rule) -> None:
+    """The engine's property check (dexgroup.rulecheck), as a test: a rule that cannot be
+    checked fails, it does not skip."""
+    result = rulecheck.check_rule(rule)
+    if result.verdict == "cannot-check":
+        pytest.fail(f"rule {rule.id} ({rule.path}:{rule.line}) has no property test: {result.evidence}")
+    assert result.holds, f"{rule} fails: {result.evidence}"
 
 
 @pytest.mark.parametrize("rule", [pytest.param(r, id=r.id) for r in RULES])
@@ -430,3 +189,51 @@ def test_a_rule_the_instantiator_cannot_handle_fails(monkeypatch, match, result,
     rule = _rule(match, result, when)
     with pytest.raises(pytest.fail.Exception, match="has no property test"):
         check_rule(rule)
+
+
+# -- the common factor (rules/common-factor.rules) ------------------------------------
+# (H·A) ∩ (H·B) = H·((H·A) ∩ B) for a subgroup H is a theorem (rule cf-H, tested above
+# like every rule). The paper's eq. (7) form H·(A ∩ B) is not: it can be too small.
+
+
+def _cf(rid, match, result, when=""):
+    text = f'rule {rid} "t" {{\n family common-factor\n match {match}\n gives {result}\n'
+    text += f" when {when}\n" if when else ""
+    return parse_rules(text + ' cite "test"\n}\n', "<test>")[0]
+
+
+def test_the_papers_common_factor_form_is_not_a_theorem():
+    """With term variables, as the rule would be written: the seeded check draws
+    H = S(Q), A = G(q), B = R(Q', q')·T(r) first, where (H·A) ∩ (H·B) is 4-dimensional
+    and H·(A ∩ B) only 3-dimensional."""
+    result = rulecheck.check_rule(_cf("paper-eq7", "_H · _A ∩ _H · _B", "_H · (_A ∩ _B)", "subgroup(_H)"))
+    assert result.verdict == "fails"
+    assert "the left side has dimension 4, the right side 3" in result.evidence
+
+
+@pytest.mark.parametrize("result, holds_", [
+    pytest.param("P(v) · (R(A, v) ∩ R(B, v))", False, id="paper-form-too-small"),
+    pytest.param("P(v) · (P(v) · R(A, v) ∩ R(B, v))", True, id="common-factor-form"),
+    pytest.param("G(v)", True, id="the-set-itself"),
+])
+def test_common_factor_at_two_parallel_rotations(result, holds_):
+    """P(v)·R(A, v) = P(v)·R(B, v) = G(v), so their intersection is G(v) (dim 3); but
+    R(A, v) ∩ R(B, v) = {I} for distinct parallel axes, and the paper's form gives P(v)."""
+    rule = _cf("cf-PR", "P(v) · R(A, v) ∩ P(v) · R(B, v)", result, "off-axis(B, A, v)")
+    comparisons = [cmp for _, cmp in compare_rule(rule)]
+    assert all(sound(rule, c) for c in comparisons) is holds_
+    assert all(c.lhs_dim == 3 and c.rhs_dim == (3 if holds_ else 2) for c in comparisons)
+
+
+def test_the_papers_form_happens_to_hold_for_2f_2rr():
+    """At eq. (7)'s own instance both forms give G(u)·R(A, line(A, B)): ENGINE.md §3."""
+    rule = _cf("paper-eq7-2F", "G(u) · S(A) ∩ G(u) · S(B)", "G(u) · (S(A) ∩ S(B))",
+               "distinct(A, B), nonparallel(line(A, B), u)")
+    assert rulecheck.check_rule(rule).holds
+
+
+def test_a_subgroup_condition_draws_a_subgroup():
+    rule = BY_ID["cf-H"]
+    for t in rulecheck.trials(rule):
+        assert t.instance.terms["_H"].is_subgroup
+        assert t.comparison.equal

@@ -1,0 +1,432 @@
+"""The numeric property check of a rule (ENGINE.md §3): a rule is trusted once it holds.
+
+A rule is a theorem: for every geometry meeting its side conditions, both sides
+agree near the identity. The check instantiates the rule's variables with
+random numbers that meet the conditions (the special positions exactly, the
+generic ones with a margin), and compares the two sides with the certificate's
+`compare_at`: same generic dimension, same tangent space at the identity, and
+sampled elements of each side found in the other (for a `within` rule, only
+left in right, and no larger dimension).
+
+A rule whose variables or conditions the instantiator does not know cannot be
+checked, and is not trusted: the verdict says so rather than passing it. The
+check is seeded by the rule's id, so a rule gets the same verdict every run.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import lie
+from .certificate import Comparison, compare_at
+from .errors import DexgroupError, Note
+from .numeric import NumericLimit, tangent_at_identity
+from .ruleset import Rule, _variables
+from .terms import Cross, Dir, Pitch, Pt, Term, parse_term
+from .witness import Valuation
+
+MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)
+EXACT = 1e-9  # special positions hold to this
+ATTEMPTS = 50  # draws before the instantiator gives up
+VALUATIONS = 2  # random geometries per rule
+SAMPLES = 1  # sampled elements per side and geometry (least squares over every factor: the cost)
+
+# A term variable `_X` stands for any term: it gets one of these, with fresh names;
+# one named by a `subgroup` condition gets one of the subgroups.
+TERM_TEMPLATES = ("S(Q{s})", "C(Q{s}, q{s})", "R(Q{s}, q{s})·T(r{s})", "G(q{s})")
+SUBGROUP_TEMPLATES = ("S(Q{s})", "C(Q{s}, q{s})", "G(q{s})", "R(Q{s}, q{s})", "T(q{s})")
+TERM_CONDITIONS = ("subgroup",)  # about the term a variable stands for, not about geometry
+
+SELF = {"point": Pt, "direction": Dir, "pitch": Pitch}  # a variable bound to itself
+
+
+class Uninstantiable(Exception):
+    """The instantiator does not know a variable kind or a condition, or cannot meet the conditions.
+    `condition` names the condition at fault, when one is."""
+
+    def __init__(self, message: str, condition: str | None = None):
+        super().__init__(message)
+        self.condition = condition
+
+
+# -- directions named in conditions: `u`, `line(A, B)`, `cross(u, v)` --------------
+
+_LINE = re.compile(r"line\(\s*(\w+)\s*,\s*(\w+)\s*\)$")
+_CROSS = re.compile(r"cross\(\s*(\w+)\s*,\s*(\w+)\s*\)$")
+_NAME = re.compile(r"\w+$")
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def direction(arg: str, val: Valuation) -> np.ndarray:
+    if m := _LINE.match(arg):
+        return _unit(val.points[m[2]] - val.points[m[1]])
+    if m := _CROSS.match(arg):
+        return _unit(np.cross(val.directions[m[1]], val.directions[m[2]]))
+    if _NAME.match(arg) and arg in val.directions:
+        return val.directions[arg]
+    raise Uninstantiable(f"cannot read the direction '{arg}'")
+
+
+def _sine(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.linalg.norm(np.cross(a, b)))
+
+
+def _normal(val: Valuation, n: str) -> np.ndarray:
+    t1, t2 = val.tangents[n]
+    return np.cross(t1, t2)
+
+
+def _projected_area(u, a, b, c) -> float:
+    """Twice the area of the triangle of the axes through a, b, c along u, seen along u."""
+    return abs(float(np.dot(np.cross(b - a, c - a), u)))
+
+
+def _cosine(a: np.ndarray, b: np.ndarray) -> float:
+    return abs(float(np.dot(a, b)))
+
+
+# Conditions on two directions: the measure, and whether it must vanish (a special
+# position, exactly) or stay clear of zero (generic, by MARGIN).
+PAIRS = {"parallel": (_sine, True), "perpendicular": (_cosine, True),
+         "nonparallel": (_sine, False), "nonperpendicular": (_cosine, False)}
+
+
+def holds(name: str, args: tuple[str, ...], val: Valuation) -> bool:
+    """Does the condition hold at the valuation (generic ones with MARGIN to spare)?"""
+    P = val.points
+    if name in PAIRS:
+        measure, special = PAIRS[name]
+        m = measure(direction(args[0], val), direction(args[1], val))
+        return m < EXACT if special else m > MARGIN
+    if name == "distinct":
+        return all(np.linalg.norm(P[a] - P[b]) > MARGIN for i, a in enumerate(args) for b in args[i + 1 :])
+    if name == "noncollinear":
+        u, a, b, c = direction(args[0], val), P[args[1]], P[args[2]], P[args[3]]
+        return _projected_area(u, a, b, c) > MARGIN
+    if name == "noncoplanar":
+        return abs(float(np.linalg.det(np.array([direction(a, val) for a in args])))) > MARGIN
+    if name == "off-axis":
+        a, b, u = P[args[0]], P[args[1]], direction(args[2], val)
+        return _sine(a - b, u) > MARGIN
+    if name == "transversal":
+        return _cosine(direction(args[0], val), _normal(val, args[1])) > MARGIN
+    if name == "ordered":
+        return True  # about names: variables bind to points named by the rule's own names
+    raise Uninstantiable(f"the property test does not know the condition '{name}'", name)
+
+
+# -- instantiation -----------------------------------------------------------------
+
+
+class RuleValuation(Valuation):
+    """A Valuation that reads `cross(u, v)` of parallel u, v (a negative control puts them
+    there) as some direction perpendicular to u, where the plain one would give NaN."""
+
+    def direction(self, d):
+        if isinstance(d, Cross):
+            u, v = self.directions[d.u], self.directions[d.v]
+            if _sine(u, v) < EXACT:
+                return _unit(np.cross(u, np.eye(3)[np.argmin(np.abs(u))]))
+        return super().direction(d)
+
+
+@dataclass
+class Instance:
+    """A rule's two sides with term variables replaced, and what their names mean."""
+
+    lhs: Term
+    rhs: Term
+    kinds: dict[str, str]  # variable -> point, direction, pitch
+    conditions: list[tuple[str, tuple[str, ...]]] = field(default_factory=list)  # on the geometry
+    terms: dict[str, Term] = field(default_factory=dict)  # term variable -> the term it stands for
+
+
+def instance(rule: Rule, rng, conditions=None) -> Instance:
+    """The rule's sides with each term variable `_X` bound to a random small term, every
+    other variable to itself (derive.instantiate, as the engine binds a match).
+
+    `conditions` (name, args) pairs replace the rule's own; those about terms
+    (`subgroup(_H)`) are met here, by the choice of template, and leave the list."""
+    from .derive import instantiate  # the engine's own substitution
+
+    conditions = [(c.name, c.args) for c in rule.conditions] if conditions is None else list(conditions)
+    kinds = _variables(rule.rhs, _variables(rule.lhs, {}))
+    wants_subgroup = set()
+    for name, args in conditions:
+        if name in TERM_CONDITIONS:
+            for a in args:
+                if kinds.get(a) != "term":
+                    raise Uninstantiable(f"condition {name}({', '.join(args)}) must name a term variable", name)
+                wants_subgroup.add(a)
+    binding, fresh, terms = {}, {}, {}
+    for name, kind in kinds.items():
+        if kind == "term":
+            pool = SUBGROUP_TEMPLATES if name in wants_subgroup else TERM_TEMPLATES
+            template = pool[rng.integers(len(pool))]
+            binding[name] = terms[name] = parse_term(template.format(s=name))
+            _variables(binding[name], fresh)
+        elif kind in SELF:
+            binding[name] = SELF[kind](name)
+        else:
+            raise Uninstantiable(f"variable '{name}' of unknown kind '{kind}'")
+    kinds = {n: k for n, k in kinds.items() if k != "term"} | fresh
+    geometric = [(n, a) for n, a in conditions if n not in TERM_CONDITIONS]
+    return Instance(instantiate(rule.lhs, binding), instantiate(rule.rhs, binding), kinds, geometric, terms)
+
+
+class _Classes:
+    """Parallel classes of direction names (union-find)."""
+
+    def __init__(self, names):
+        self.parent = {n: n for n in names}
+
+    def find(self, n):
+        while self.parent[n] != n:
+            n = self.parent[n]
+        return n
+
+    def union(self, a, b):
+        self.parent[self.find(b)] = self.find(a)
+
+
+def _is_name(arg: str, kinds: dict, kind: str) -> bool:
+    return kinds.get(arg) == kind
+
+
+def _draw(inst: Instance, rng) -> Valuation:
+    """One random valuation that meets the special positions by construction."""
+    kinds = inst.kinds
+    dirs = sorted(n for n, k in kinds.items() if k == "direction")
+    points = sorted(n for n, k in kinds.items() if k == "point")
+    classes = _Classes(dirs)
+    perps: list[tuple[str, str]] = []  # between direction names
+    placed: list[tuple[str, str, str, str]] = []  # (B, A, relation, u): B placed from A along / across u
+    for name, args in inst.conditions:
+        if name not in ("parallel", "perpendicular"):
+            continue
+        a, b = args
+        if _is_name(a, kinds, "direction") and _is_name(b, kinds, "direction"):
+            if name == "parallel":
+                classes.union(a, b)
+            else:
+                perps.append((a, b))
+            continue
+        line, other = (a, b) if _LINE.match(a) else (b, a)
+        m = _LINE.match(line)
+        if m and _is_name(other, kinds, "direction"):
+            placed.append((m[2], m[1], name, other))
+            continue
+        raise Uninstantiable(f"cannot place {name}({a}, {b})", name)
+
+    # Directions: one random unit vector a class, orthogonal to the earlier classes it must be ⟂ to.
+    vectors: dict[str, np.ndarray] = {}
+    for d in dirs:
+        root = classes.find(d)
+        if root in vectors:
+            continue
+        against = [vectors[classes.find(o)] for a, b in perps for s, o in ((a, b), (b, a))
+                   if classes.find(s) == root and classes.find(o) in vectors]
+        v = rng.normal(size=3)
+        if against:
+            U, sv, _ = np.linalg.svd(np.array(against).T, full_matrices=False)
+            Q = U[:, sv > EXACT]  # the span of what v must be perpendicular to
+            v = v - Q @ (Q.T @ v)
+        vectors[root] = _unit(v)
+    directions = {d: vectors[classes.find(d)] for d in dirs}
+
+    pts = {p: rng.normal(size=3) for p in points}
+    for b, a, relation, u in placed:
+        w = directions[u]
+        step = w if relation == "parallel" else _unit(np.cross(w, rng.normal(size=3)))
+        pts[b] = pts[a] + rng.choice([-1, 1]) * rng.uniform(0.5, 1.5) * step
+    tangents = {}
+    for p in points:  # two orthonormal tangent axes at each point, about a random normal
+        n = _unit(rng.normal(size=3))
+        t1 = _unit(np.cross(n, rng.normal(size=3)))
+        tangents[p] = (t1, np.cross(n, t1))
+    pitches = {n: float(rng.choice([-1, 1]) * rng.uniform(0.2, 1.0)) for n, k in kinds.items() if k == "pitch"}
+    return RuleValuation(points=pts, directions=directions, tangents=tangents, pitches=pitches)
+
+
+def _holds(name: str, args: tuple[str, ...], val: Valuation) -> bool:
+    try:
+        return holds(name, args, val)
+    except KeyError as exc:  # e.g. distinct(u, v) of directions: the loader does not check kinds
+        raise Uninstantiable(f"condition {name}({', '.join(args)}) names {exc}, which is not of the kind "
+                             f"{name} takes", name) from None
+
+
+def valuation(inst: Instance, rng, transform=None) -> Valuation:
+    """A random valuation meeting every condition of the instance (after `transform`, if given)."""
+    for _ in range(ATTEMPTS):
+        val = _draw(inst, rng)
+        if transform is not None:
+            transform(val)
+        if all(_holds(name, args, val) for name, args in inst.conditions):
+            return val
+    wanted = ", ".join(f"{n}({', '.join(a)})" for n, a in inst.conditions)
+    raise Uninstantiable(f"no random geometry met {wanted} in {ATTEMPTS} draws", "")
+
+
+def seed_of(rule: Rule) -> int:
+    return zlib.crc32(rule.id.encode())
+
+
+@dataclass
+class Trial:
+    """One random geometry of a check: the instance, its valuation and the comparison there."""
+
+    instance: Instance
+    valuation: Valuation
+    comparison: Comparison
+
+
+def trials(rule: Rule, conditions=None, transform=None) -> list[Trial]:
+    """The rule's two sides compared at VALUATIONS random geometries.
+
+    A rule with term variables draws its terms again for each geometry, so that
+    its check covers more than one shape of term. `conditions` replace the
+    rule's own (as (name, args) pairs) and `transform` moves each drawn
+    geometry before the conditions are checked: the negative controls."""
+    seed = seed_of(rule)
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(VALUATIONS):
+        inst = instance(rule, rng, conditions)
+        val = valuation(inst, rng, transform)
+        out.append(Trial(inst, val, compare_at(inst.lhs, inst.rhs, [val], [seed + k], samples=SAMPLES)))
+    return out
+
+
+def compare_rule(rule: Rule, conditions=None, transform=None) -> list[tuple[Valuation, Comparison]]:
+    """(valuation, comparison) for each geometry of `trials`."""
+    return [(t.valuation, t.comparison) for t in trials(rule, conditions, transform)]
+
+
+def sound(rule: Rule, cmp: Comparison) -> bool:
+    """`=`: same dimension, same tangent space, samples of each side in the other;
+    `⊆`: samples of the left side in the right one, and no larger dimension."""
+    if rule.relation == "=":
+        return cmp.equal
+    return cmp.lhs_in_rhs and cmp.lhs_dim <= cmp.rhs_dim
+
+
+# -- verdicts ------------------------------------------------------------------------
+
+
+@dataclass
+class RuleCheck:
+    """The verdict on one rule: 'holds', 'fails' or 'cannot-check', with the evidence."""
+
+    rule: Rule
+    verdict: str
+    evidence: str
+    seconds: float
+    condition: str | None = None  # for cannot-check: the condition the instantiator does not know
+    trials: list[Trial] = field(default_factory=list)
+
+    @property
+    def holds(self) -> bool:
+        return self.verdict == "holds"
+
+    def to_json(self) -> dict:
+        return {"id": self.rule.id, "file": self.rule.path, "line": self.rule.line, "verdict": self.verdict,
+                "evidence": self.evidence, "seconds": round(self.seconds, 3)}
+
+
+def _evidence(rule: Rule, trial: Trial, k: int) -> str:
+    """What the numbers say at a geometry where the rule does not hold."""
+    inst, val, cmp = trial.instance, trial.valuation, trial.comparison
+    tl, tr = tangent_at_identity(inst.lhs, val), tangent_at_identity(inst.rhs, val)
+    common = lie.intersect(tl, tr).shape[1] if tl.shape[1] and tr.shape[1] else 0
+    out = [f"at random geometry {k + 1} of {VALUATIONS} meeting its conditions"]
+    if inst.terms:
+        out[0] += " (" + ", ".join(f"{n} = {t}" for n, t in sorted(inst.terms.items())) + ")"
+    out.append(f"the left side has dimension {cmp.lhs_dim}, the right side {cmp.rhs_dim}")
+    if cmp.same_tangent:
+        out.append(f"their tangent spaces at the identity agree ({tl.shape[1]}-dimensional)")
+    else:
+        out.append(f"their tangent spaces at the identity differ: {tl.shape[1]} and {tr.shape[1]} dimensions, "
+                   f"{common} in common")
+    if not cmp.lhs_in_rhs:
+        out.append("a sampled element of the left side is not in the right side")
+    if rule.relation == "=" and not cmp.rhs_in_lhs:
+        out.append("a sampled element of the right side is not in the left side")
+    return "; ".join(out)
+
+
+def check_rule(rule: Rule) -> RuleCheck:
+    """Property-check one rule: seeded by its id, VALUATIONS geometries."""
+    start = time.perf_counter()
+    try:
+        done = trials(rule)
+    except Uninstantiable as exc:
+        return RuleCheck(rule, "cannot-check", str(exc), time.perf_counter() - start, exc.condition)
+    except (NumericLimit, np.linalg.LinAlgError) as exc:
+        return RuleCheck(rule, "cannot-check", f"the numbers cannot decide: {exc}", time.perf_counter() - start)
+    for k, t in enumerate(done):
+        if not sound(rule, t.comparison):
+            return RuleCheck(rule, "fails", _evidence(rule, t, k), time.perf_counter() - start, trials=done)
+    c = done[0].comparison
+    how = f"dimension {c.lhs_dim}" + (f" ⊆ {c.rhs_dim}" if rule.relation == "⊆" and c.rhs_dim != c.lhs_dim else "")
+    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries", time.perf_counter() - start,
+                     trials=done)
+
+
+def check_rules(rules) -> list[RuleCheck]:
+    return [check_rule(r) for r in rules]
+
+
+def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
+    """A located error for a rule that does not hold or cannot be checked: it points at the
+    rule's id on its line, with a note at the clause concerned."""
+    rule = check.rule
+    if text is None and rule.path and Path(rule.path).is_file():
+        text = Path(rule.path).read_text(encoding="utf-8")
+    notes = []
+    if check.verdict == "fails":
+        result = "gives" if rule.relation == "=" else "within"
+        message = f"rule {rule.id} does not hold, so it is not used: {check.evidence}"
+        notes.append(Note(f"the rule claims {rule.lhs} {rule.relation} {rule.rhs}"
+                          + (f" when {', '.join(map(str, rule.conditions))}" if rule.conditions else ""),
+                          rule.span(result)))
+        label = "rule-fails"
+    else:
+        message = f"rule {rule.id} cannot be checked numerically, so it is not used: {check.evidence}"
+        named = [c for c in rule.conditions if check.condition and c.name == check.condition]
+        if named:
+            notes.append(Note(f"the property check does not know how to meet {named[0]}", named[0].span))
+        elif check.condition == "" and rule.conditions:
+            notes.append(Note("no geometry met these conditions", rule.span("when")))
+        label = "rule-unchecked"
+    return DexgroupError(message, path=rule.path or "<rules>", span=rule.span("rule"), text=text, label=label,
+                         notes=notes)
+
+
+def trusted_rules(paths) -> tuple[Rule, ...]:
+    """The shipped tables and the rules of `paths`, once every rule of `paths` holds.
+
+    The shipped rules are checked by the test-suite; a user's rules are checked
+    here, every run (nothing is cached), and the first that does not hold is a
+    located error."""
+    from .resources import data_dir
+    from .ruleset import load_rules
+
+    paths = [Path(p) for p in paths]
+    rules = load_rules(sorted(data_dir("rules").glob("*.rules")) + paths)
+    mine = {str(p) for p in paths}
+    for r in rules:
+        if r.path in mine:
+            check = check_rule(r)
+            if not check.holds:
+                raise refusal(check)
+    return rules

@@ -1,0 +1,152 @@
+"""A user's rules are checked numerically before they are trusted (`dexgroup check-rules`,
+`analyze --rules`): holds, fails with the numbers, or cannot be checked; located errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from dexgroup.errors import DexgroupError
+from dexgroup.rulecheck import check_rule, refusal, trusted_rules
+
+from support import HANDS_DIR, caret_columns
+
+# A true rule that the engine takes for 2F-2RR: it sorts before gen-G-3R, which says the same.
+TRUE = """# my rules
+rule aaa-G-3R "three parallel rotations generate a planar gliding" {
+    family generation
+    match  R(A, u) · R(B, u) · R(C, u)
+    gives  G(u)
+    when   noncollinear(u, A, B, C)
+    cite   "Hervé (1978)"
+}
+"""
+
+# Two parallel rotations do not generate G(u): dimension 2, not 3.
+FALSE = """# my rules
+rule my-G2 "two parallel rotations (false)" {
+    family generation
+    match  R(A, u) · R(B, u)
+    gives  G(u)
+    when   off-axis(B, A, u)
+    cite   "wishful thinking"
+}
+"""
+
+# R(A, u) ∩ S(B) is R(A, u) only when B is on the axis; `distinct` is the wrong side condition.
+WRONG_CONDITION = """rule my-RS "a rotation about an axis through B lies in S(B)" {
+    family intersection
+    match  R(A, u) ∩ S(B)
+    gives  R(A, u)
+    when   distinct(A, B)
+    cite   "x"
+}
+"""
+
+CANNOT = """rule my-place "a position the instantiator cannot place" {
+    family absorption
+    match  R(A, u) · R(B, u) · R(C, v)
+    gives  R(A, u)
+    when   ordered(A, B), perpendicular(line(A, B), line(B, C))
+    cite   "x"
+}
+"""
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "dexgroup.cli", *map(str, args)], capture_output=True, text=True)
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_check_rules_passes_a_true_rule(tmp_path):
+    path = write(tmp_path, "mine.rules", TRUE)
+    r = run("check-rules", path)
+    assert r.returncode == 0, r.stderr
+    assert f"{path}:2: aaa-G-3R  holds" in r.stdout and "1 rule: 1 holds, 0 fail" in r.stdout
+
+
+@pytest.mark.parametrize("text, rule_id, evidence", [
+    pytest.param(FALSE, "my-G2", "the left side has dimension 2, the right side 3", id="false-result"),
+    pytest.param(WRONG_CONDITION, "my-RS", "the left side has dimension 0, the right side 1", id="wrong-condition"),
+])
+def test_check_rules_refuses_a_false_rule_where_it_stands(tmp_path, text, rule_id, evidence):
+    path = write(tmp_path, "mine.rules", text)
+    before = path.read_bytes(), path.stat().st_mtime_ns
+    r = run("check-rules", path)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "FAILS" in r.stdout and evidence in r.stdout
+    line = text.split("\n").index(next(x for x in text.split("\n") if x.startswith(f"rule {rule_id}"))) + 1
+    assert f"{path}:{line}:6: error[rule-fails]: rule {rule_id} does not hold" in r.stderr
+    assert evidence in r.stderr and "tangent spaces at the identity differ" in r.stderr
+    # The excerpt is the rule's own line with the caret under its id, then the claim.
+    excerpts = caret_columns(r.stderr)
+    assert excerpts[0] == (text.split("\n")[line - 1], 6)
+    assert excerpts[1][0].strip().startswith("gives")
+    assert (path.read_bytes(), path.stat().st_mtime_ns) == before
+
+
+def test_check_rules_says_what_it_cannot_check(tmp_path):
+    path = write(tmp_path, "mine.rules", TRUE + "\n" + CANNOT)
+    r = run("check-rules", "--format", "json", path)
+    assert r.returncode == 2
+    data = json.loads(r.stdout)
+    assert [(x["id"], x["verdict"]) for x in data["rules"]] == [("aaa-G-3R", "holds"), ("my-place", "cannot-check")]
+    [err] = data["errors"]
+    assert err["error"] == "rule-unchecked" and err["line"] == 10 and err["column"] == 6
+    assert "cannot place perpendicular(line(A, B), line(B, C))" in err["message"]
+    # The note points at the condition the instantiator does not know how to meet.
+    assert err["notes"][0]["line"] == 14 and err["notes"][0]["column"] == 27
+
+
+def test_analyze_uses_a_true_rule(tmp_path):
+    path = write(tmp_path, "mine.rules", TRUE)
+    r = run("analyze", HANDS_DIR / "2F-2RR.hand", "--rules", path, "--no-certificate")
+    assert r.returncode == 0, r.stderr
+    assert "[aaa-G-3R; from (5)" in r.stdout and "{G(y)}·{R(C1, line(C1,C2))}" in r.stdout
+
+
+@pytest.mark.parametrize("text", [pytest.param(FALSE, id="false"), pytest.param(WRONG_CONDITION, id="condition"),
+                                  pytest.param(CANNOT, id="cannot-check")])
+def test_analyze_refuses_a_rule_that_does_not_hold(tmp_path, text):
+    path = write(tmp_path, "mine.rules", text)
+    before = path.read_bytes()
+    r = run("analyze", HANDS_DIR / "2F-2RR.hand", "--rules", path, "--no-certificate")
+    assert r.returncode == 2 and r.stdout == "" and "Traceback" not in r.stderr
+    assert f"{path}:" in r.stderr and ("error[rule-fails]" in r.stderr or "error[rule-unchecked]" in r.stderr)
+    assert caret_columns(r.stderr)[0][1] == 6  # under the rule's id
+    assert path.read_bytes() == before
+
+
+def test_the_shipped_rules_are_not_checked_again(monkeypatch, tmp_path):
+    """analyze --rules checks only the user's file; the test-suite checks rules/."""
+    import dexgroup.rulecheck as rc
+
+    seen = []
+    monkeypatch.setattr(rc, "check_rule", lambda r: seen.append(r.id) or rc.RuleCheck(r, "holds", "", 0.0))
+    rules = trusted_rules([write(tmp_path, "mine.rules", TRUE)])
+    assert seen == ["aaa-G-3R"] and len(rules) > 100
+
+
+def test_the_check_is_seeded():
+    [rule] = load_rules_text(FALSE)
+    a, b = check_rule(rule), check_rule(rule)
+    assert (a.verdict, a.evidence) == (b.verdict, b.evidence) == ("fails", a.evidence)
+
+
+def test_refusal_is_a_located_error():
+    [rule] = load_rules_text(FALSE, "mine.rules")
+    err = refusal(check_rule(rule), FALSE)
+    assert isinstance(err, DexgroupError) and (err.path, err.span.line, err.span.column) == ("mine.rules", 2, 6)
+    assert err.notes[0].span.line == 5 and "R(B, u)}" in err.notes[0].message
+
+
+def load_rules_text(text, path="<test>"):
+    from dexgroup.ruleset import parse_rules
+
+    return parse_rules(text, path)
