@@ -167,10 +167,18 @@ def schemes(file: str, size: int | None, certify: bool, fmt: str, ascii: bool) -
 
     try:
         result = survey(hand, k, progress=progress)
+        if certify and result.complete:
+            try:
+                certify_failing(result, progress=progress)
+            except KeyboardInterrupt:
+                result.complete = False
     finally:
         if bar is not None:
             bar.__exit__(None, None, None)
-    _emit(fmt, schemes_text(hand, result, m, ascii), schemes_json(hand, result, m, ascii))
+    from .analysis import analyze as run
+
+    obj = run(hand, certificate=False).dim
+    _emit(fmt, schemes_text(hand, result, m, obj, ascii), schemes_json(hand, result, m, obj, ascii))
     if not result.complete:
         click.echo("interrupted: the summary above covers the schemes classified so far", err=True)
         sys.exit(130)

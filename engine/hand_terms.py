@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 from .graph import contact_equivalent, joint_subgroup
 from .model import Finger
 from .terms import Term, parse_term, product
 
 
+@lru_cache(maxsize=4096)
 def joint_term(j) -> Term:
     return parse_term(joint_subgroup(j))
 
 
+@lru_cache(maxsize=4096)
 def contact_term(c) -> Term:
     return parse_term(contact_equivalent(c))
 

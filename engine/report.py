@@ -73,34 +73,56 @@ def verify_json(hand: Hand, cert: Certificate, term, comparison: Comparison | No
     return data
 
 
-def schemes_text(hand: Hand, s, m, ascii: bool = False) -> str:
+def _how(o) -> str:
+    if o.status == "proved":
+        return "proved"
+    if o.status == "certified":
+        return f"by the finite survey near the grasp; tangent space {o.tangent}-dimensional"
+    return "unreduced; the dimension of its tangent space at the grasp, an upper bound"
+
+
+def schemes_text(hand: Hand, s, m, obj: int | None = None, ascii: bool = False) -> str:
     out = [f'hand "{hand.name}": {s.total} schemes of {s.size} actuated axes'
-           + (" (the structural mobility M)" if s.size == m.M else "")]
-    out.append(f"  {s.controlling} control the object; {s.total - s.controlling} do not"
-               + ("" if s.complete else "  [INTERRUPTED: partial counts]"))
-    for term, classes in s.failing().items():
+           + (" (K = M, the structural mobility, as step 5 prescribes)" if s.size == m.M else "")]
+    if obj is not None and obj != m.M:
+        out.append(f"  note: the object's mobility is {obj}, not M = {m.M} (ε = {obj - m.M:+d}); "
+                   + (f"the fingers have {m.M - obj} idle motions, so fewer than M actuators may control it"
+                      if obj < m.M else "the grasp is more mobile than eq. (2) predicts"))
+    if not s.complete:
+        out.append(f"  INTERRUPTED: {s.rigid + s.derived} of {s.total} schemes classified; the counts below are partial")
+    derived_ok = s.controlling - s.rigid
+    out.append(f"  {s.controlling} control the object: {s.rigid} rigid at first order at the grasp (the fingers'"
+               f" excluded twists span all six directions)"
+               + (f", {derived_ok} more by the rules or the finite survey" if derived_ok else ""))
+    failing = s.failing()
+    out.append(f"  {sum(c.count for cs in failing.values() for c in cs)} do not" + (":" if failing else ""))
+    for term, classes in failing.items():
         count = sum(c.count for c in classes)
         o = classes[0].outcome
         example = next(classes[0].schemes())
-        how = "proved" if o.status == "proved" else "unreduced; dimension of the tangent space at the grasp"
-        out.append(f"  {count} leave {term.render(ascii)} uncontrolled (dim {o.dim}, {how}); e.g. actuating {' '.join(example)}")
+        out.append(f"    {count} leave {term.render(ascii)} uncontrolled (dim {o.dim}, {_how(o)}); "
+                   f"e.g. actuating {' '.join(example)}")
     return "\n".join(out)
 
 
-def schemes_json(hand: Hand, s, m, ascii: bool = False) -> dict:
+def schemes_json(hand: Hand, s, m, obj: int | None = None, ascii: bool = False) -> dict:
     failing = []
     for c in s.classes:
         if c.outcome.controls:
             continue
-        unc = {"expression": c.outcome.term.render(ascii), "dim": c.outcome.dim, "status": c.outcome.status}
+        o = c.outcome
+        unc = {"expression": o.term.render(ascii), "dim": o.dim, "status": o.status}
+        if o.tangent is not None:
+            unc["tangent_dim"] = o.tangent
         failing.extend({"actuated": list(x), "uncontrollable": unc} for x in c.schemes())
     return {
         "hand": hand.name,
-        "mobility": m.model_dump(),
+        "mobility": {**m.model_dump(), **({"object": obj} if obj is not None else {})},
         "schemes": {
             "size": s.size,
             "total": s.total,
             "controlling": s.controlling,
+            "rigid_at_first_order": s.rigid,
             "complete": s.complete,
             "failing": failing,
         },

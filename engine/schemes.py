@@ -1,17 +1,26 @@
 """Step 5 at scale: every actuation scheme of a hand, by its per-finger structure.
 
 A finger's constraint depends only on which of its own axes are locked
-(ENGINE.md §6). So each finger's locked subsets are reduced once, grouped by
-the constraint they give; a scheme is a choice of one group per finger with
-the right total count, and the parallel reduction is memoised on the tuple of
-finger constraints. The number of schemes is counted, never iterated.
+(ENGINE.md §6). The survey has two stages.
+
+1. Counting. A scheme controls the object when the fingers' tangent spaces at
+   the grasp meet only in 0: first-order rigidity, which implies rigidity when
+   each finger's set is a manifold there (checked per finger, see
+   `_excluded`). Equivalently the twists the fingers exclude span all six
+   directions. These excluded spaces depend finger by finger on the locked
+   subset, so a dynamic programme over the fingers carries, for each sum of
+   excluded spaces reached so far, how many locked subsets of each size reach
+   it. Schemes are counted, never iterated.
+2. Deriving. The schemes that keep a common tangent direction are read back
+   from the programme and derived by the rules, per tuple of finger
+   constraints (memoised): what escapes them, proved or kept unreduced.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
-from itertools import combinations, product as cartesian
+from itertools import product as cartesian
 from math import comb, prod
 
 import numpy as np
@@ -30,7 +39,10 @@ class Outcome:
 
     term: Term
     dim: int
-    status: str  # "proved", "unresolved" (a kept intersection, dimension numeric)
+    # "proved" (by the rules), "unresolved" (a kept intersection; dim is its tangent
+    # space's at the grasp, an upper bound), "certified" (dim from the finite survey)
+    status: str
+    tangent: int | None = None  # for "certified": the tangent dimension it replaced
 
     @property
     def controls(self) -> bool:
@@ -58,12 +70,17 @@ class Survey:
     hand: Hand
     size: int
     total: int
-    classes: list[SchemeClass] = field(default_factory=list)
+    rigid: int = 0  # schemes counted as controlling by first-order rigidity (stage 1)
+    classes: list[SchemeClass] = field(default_factory=list)  # the rest, derived (stage 2)
     complete: bool = True
 
     @property
+    def derived(self) -> int:
+        return sum(c.count for c in self.classes)
+
+    @property
     def controlling(self) -> int:
-        return sum(c.count for c in self.classes if c.outcome.controls)
+        return self.rigid + sum(c.count for c in self.classes if c.outcome.controls)
 
     def failing(self) -> dict[Term, list[SchemeClass]]:
         out: dict[Term, list[SchemeClass]] = {}
@@ -82,31 +99,166 @@ class _Scratch(Derivation):
         return Step(number=0, **kw)
 
 
-def finger_groups(hand: Hand, rules=None) -> list[dict[int, dict[Term, list[frozenset[str]]]]]:
-    """For each finger: lock count -> constraint -> the locked subsets that give it."""
-    rules = rules or default_rules()
-    ctx = context(hand)
-    out = []
-    for f in hand.fingers:
-        names = [a.name for a in f.axes()]
-        groups: dict[int, dict[Term, list[frozenset[str]]]] = {}
-        for k in range(len(names) + 1):
-            for subset in combinations(names, k):
-                locked = frozenset(subset)
-                _, t, _ = serial_reduce(_Scratch(hand=hand), f, locked, rules, ctx)
-                groups.setdefault(k, {}).setdefault(t, []).append(locked)
-        out.append(groups)
+# -- stage 1: the counting programme ---------------------------------------------
+
+
+def _excluded(J: np.ndarray, rng) -> np.ndarray:
+    """Orthonormal rows spanning the twists a chain's tangent space at the grasp
+    excludes. When the chain is singular there (its rank at the grasp is below
+    its rank at random parameters) its set may have more tangent directions than
+    the span shows, so no constraint is claimed: zero rows."""
+    if J.shape[0] == 0:
+        return np.eye(6)
+    r0 = lie.rank(J.T)
+    if r0 < min(6, J.shape[0]) and lie.rank(lie.spatial_jacobian(J, rng.uniform(-1, 1, len(J)))) > r0:
+        return np.zeros((0, 6))
+    return lie.null_space(J).T
+
+
+EIG_TOL = 1e-12  # eigenvalues of a sum of projectors below this count as zero (σ ≲ 1e-6)
+
+
+def _key(P: np.ndarray) -> np.ndarray:
+    """Row spaces by their projectors, rounded to integers of 1e-6: equal spaces
+    give equal keys (up to rounding at a boundary, which only costs a duplicate
+    state, never a wrong count)."""
+    return np.round(P.reshape(len(P), 36) * 1e6).astype(np.int64)
+
+
+@dataclass
+class _Option:
+    """Locked subsets of one finger that exclude the same twists."""
+
+    P: np.ndarray  # (6, 6): the projector onto the excluded twists
+    rank: int
+    masks: list[int] = field(default_factory=list)  # bit b set: the finger's b-th axis is locked
+    sizes: np.ndarray | None = None  # sizes[k]: how many of the masks lock k axes
+
+
+@lru_cache(maxsize=64)
+def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option]]:
+    from .hand_terms import finger_term
+    from .witness import make_witness
+
+    w = make_witness(hand, seed)
+    rng = np.random.default_rng(seed)
+    f = hand.fingers[i]
+    names = [a.name for a in f.axes()]
+    by_key: dict[bytes, _Option] = {}
+    for mask in range(1 << len(names)):
+        locked = frozenset(n for b, n in enumerate(names) if mask >> b & 1)
+        rows = _excluded(chain(finger_term(f, locked), w), rng)
+        P = rows.T @ rows
+        by_key.setdefault(_key(P[None]).tobytes(), _Option(P, len(rows))).masks.append(mask)
+    for opt in by_key.values():
+        opt.sizes = np.bincount([m.bit_count() for m in opt.masks], minlength=len(names) + 1)
+    return names, list(by_key.values())
+
+
+@dataclass
+class _Layer:
+    """The programme after one more finger, over the states that are not yet
+    rigid: transitions (state before, option, state after) and, per state after,
+    how many locked subsets of each size reach it."""
+
+    parent: np.ndarray
+    option: np.ndarray
+    child: np.ndarray
+    counts: np.ndarray  # (states, size + 1)
+
+
+def _convolve(counts: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Row by row: subsets of the fingers so far, by size, times one finger's subsets."""
+    out = np.zeros_like(counts)
+    L = counts.shape[1]
+    for k in range(min(sizes.shape[1], L)):
+        out[:, k:] += counts[:, : L - k] * sizes[:, k : k + 1]
     return out
 
 
-def _compositions(caps: list[int], total: int):
-    if not caps:
-        if total == 0:
+def _order(hand: Hand) -> list[int]:
+    """The fingers in the programme's order: fewest distinct options first, so
+    that the states multiply as late as possible (measured: thumb last is faster)."""
+    return sorted(range(len(hand.fingers)), key=lambda i: len(_options(hand, i)[1]))
+
+
+def _programme(hand: Hand, size: int, order: list[int]) -> tuple[list[_Layer], list[list[_Option]], int]:
+    """The layers over the fingers in `order`, and how many schemes are rigid at first order."""
+    options = [_options(hand, i)[1] for i in order]
+    caps = [len(_options(hand, i)[0]) for i in order]
+    L = size + 1
+    P = np.zeros((1, 6, 6))  # the states: projectors onto the excluded twists so far
+    rank = np.zeros(1, dtype=np.int64)  # and their ranks
+    counts = np.zeros((1, L), dtype=np.int64)
+    counts[0, 0] = 1
+    rigid = np.zeros((1, L), dtype=np.int64)  # subsets that already exclude every twist
+    layers: list[_Layer] = []
+    for i, opts in enumerate(options):
+        sizes = np.array([o.sizes for o in opts])
+        rigid = _convolve(rigid, sizes.sum(axis=0, keepdims=True))
+        S, C = len(P), len(opts)
+        parent, option = np.repeat(np.arange(S), C), np.tile(np.arange(C), S)
+        last = i == len(options) - 1
+        if last:  # only the schemes of exactly `size` axes matter now
+            k = np.arange(min(caps[i], size) + 1)
+            reach = np.zeros((len(parent), L), dtype=np.int64)
+            reach[:, size] = (counts[parent][:, size - k] * sizes[option][:, k]).sum(axis=1)
+        else:
+            reach = _convolve(counts[parent], sizes[option])
+            reach[:, : max(0, size - sum(caps[i + 1 :]))] = 0  # too few axes remain to reach `size`
+        used = reach.any(axis=1)
+        parent, option, reach = parent[used], option[used], reach[used]
+        if last:  # only whether each is rigid: too few excluded twists settle many, then a
+            # determinant (> 1e-6 bounds the least eigenvalue far above EIG_TOL), then eigenvalues
+            full = rank[parent] + np.array([o.rank for o in opts])[option] >= 6
+            M = P[parent[full]] + np.array([o.P for o in opts])[option[full]]
+            sure = np.linalg.det(M) > 1e-6
+            sure[~sure] = np.linalg.eigvalsh(M[~sure])[:, 0] > EIG_TOL
+            full[full] = sure
+        else:
+            M = P[parent] + np.array([o.P for o in opts])[option]
+            lam, V = np.linalg.eigh(M)
+            keep = lam > EIG_TOL
+            full = keep.all(axis=1)
+        rigid += reach[full].sum(axis=0)
+        live = ~full
+        if last:
+            child = np.arange(int(live.sum()))
+            layers.append(_Layer(parent[live], option[live], child, reach[live]))
+            break
+        Vk = V[live] * keep[live][:, None, :]
+        Pn = np.einsum("pik,pjk->pij", Vk, Vk)
+        keys = _key(Pn)
+        h = keys @ np.random.default_rng(1).integers(1, 1 << 62, 36)  # wraps: a 64-bit hash
+        _, first, child = np.unique(h, return_index=True, return_inverse=True)
+        child = child.reshape(-1)
+        if not np.array_equal(keys[first[child]], keys):  # a hash collision: fall back to exact keys
+            _, first, child = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+            child = child.reshape(-1)
+        counts = np.zeros((len(first), L), dtype=np.int64)
+        np.add.at(counts, child, reach[live])
+        layers.append(_Layer(parent[live], option[live], child, counts))
+        P, rank = Pn[first], keep[live][first].sum(axis=1)
+    return layers, options, int(rigid[0, size])
+
+
+def _paths(layers: list[_Layer], options, state: int, need: int, i: int):
+    """Tuples ((option, size) per finger ≤ i) that reach `state` with `need` locked axes."""
+    if i < 0:
+        if need == 0:
             yield ()
         return
-    for k in range(min(caps[0], total) + 1):
-        for rest in _compositions(caps[1:], total - k):
-            yield (k, *rest)
+    lay = layers[i]
+    before = layers[i - 1].counts if i else np.eye(1, lay.counts.shape[1], dtype=np.int64)
+    for t in np.flatnonzero(lay.child == state):
+        s, c = int(lay.parent[t]), int(lay.option[t])
+        for k, n in enumerate(options[i][c].sizes[: need + 1]):
+            if n and before[s, need - k]:
+                for head in _paths(layers, options, s, need - k, i - 1):
+                    yield head + ((c, k),)
+
+
+# -- stage 2: the derivation of the schemes that keep a tangent direction -----------
 
 
 def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
@@ -114,9 +266,13 @@ def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
     called as schemes are accounted for; KeyboardInterrupt returns what is done."""
     rules = rules or default_rules()
     ctx = context(hand)
-    groups = finger_groups(hand, rules)
-    caps = [max(g) for g in groups]
-    result = Survey(hand, size, comb(sum(caps), size))
+    result = Survey(hand, size, comb(len(hand.axes()), size))
+
+    @lru_cache(maxsize=None)
+    def finger(i: int, mask: int) -> Term:
+        names = _options(hand, i)[0]
+        locked = frozenset(n for b, n in enumerate(names) if mask >> b & 1)
+        return serial_reduce(_Scratch(hand=hand), hand.fingers[i], locked, rules, ctx)[1]
 
     @lru_cache(maxsize=None)
     def add(parts: tuple[Term, ...], t: Term) -> tuple[Term, ...]:
@@ -125,8 +281,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
         for i, p in enumerate(parts):
             hit = intersect_pair(p, t, rules, ctx)
             if hit is not None:
-                d = _Scratch(hand=hand)
-                reduced, _ = simplify(d, "P", hit[1], rules, ctx, None)
+                reduced, _ = simplify(_Scratch(hand=hand), "P", hit[1], rules, ctx, None)
                 rest = parts[:i] + parts[i + 1 :]
                 return add(rest, reduced) if rest else (reduced,)
         return tuple(sorted(parts + (t,), key=str))
@@ -138,22 +293,51 @@ def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
         t = meet(*parts)
         return Outcome(t, tangent_dim(hand, t), "unresolved")
 
-    done = 0
     try:
-        for ks in _compositions(caps, size):
-            options = [list(groups[i][k].items()) for i, k in enumerate(ks)]
-            for choice in cartesian(*options):
-                parts: tuple[Term, ...] = ()
-                for t, _ in choice:
-                    parts = add(parts, t) if parts else (t,)
-                cls = SchemeClass(outcome(parts), tuple(tuple(subsets) for _, subsets in choice))
-                result.classes.append(cls)
-                done += cls.count
-                if progress:
-                    progress(done, result.total)
+        order = _order(hand)
+        layers, options, result.rigid = _programme(hand, size, order)
+        if progress:
+            progress(result.rigid, result.total)
+        last = layers[-1]
+        for state in np.flatnonzero(last.counts[:, size] > 0):
+            for path in _paths(layers, options, int(state), size, len(layers) - 1):
+                # each finger: its locked subsets of this option and size, grouped by the constraint
+                groups = [None] * len(order)
+                for layer, (i, (c, k)) in enumerate(zip(order, path)):
+                    by_term: dict[Term, list[frozenset[str]]] = {}
+                    names = _options(hand, i)[0]
+                    for m in options[layer][c].masks:
+                        if m.bit_count() == k:
+                            locked = frozenset(n for b, n in enumerate(names) if m >> b & 1)
+                            by_term.setdefault(finger(i, m), []).append(locked)
+                    groups[i] = list(by_term.items())
+                for choice in cartesian(*groups):
+                    parts: tuple[Term, ...] = ()
+                    for t, _ in choice:
+                        parts = add(parts, t) if parts else (t,)
+                    cls = SchemeClass(outcome(parts), tuple(tuple(subsets) for _, subsets in choice))
+                    result.classes.append(cls)
+                    if progress:
+                        progress(result.rigid + result.derived, result.total)
     except KeyboardInterrupt:
         result.complete = False
     return result
+
+
+def certify_failing(s: Survey, progress=None) -> None:
+    """Settle each unreduced failing class by the finite survey of one of its schemes
+    (every scheme of a class has the same finger constraints, so one stands for all).
+    A class whose set is 0-dimensional near the grasp controls the object after all:
+    its tangent space was larger only because the grasp is a branch point."""
+    from .certificate import certify
+
+    todo = [c for c in s.classes if c.outcome.status == "unresolved" and not c.outcome.controls]
+    for n, c in enumerate(todo):
+        cert = certify(s.hand, locked=frozenset(next(c.schemes())))
+        if "finite_dim" not in cert.unstable:
+            c.outcome = Outcome(c.outcome.term, cert.finite_dim, "certified", tangent=c.outcome.dim)
+        if progress:
+            progress(n + 1, len(todo))
 
 
 def _proved_dim(t: Term, hand: Hand) -> int:
@@ -164,11 +348,18 @@ def _proved_dim(t: Term, hand: Hand) -> int:
 
 @lru_cache(maxsize=None)
 def _complement(hand: Hand, part: Term) -> np.ndarray:
-    """Rows spanning the twists that a part's tangent space at the grasp excludes."""
+    """Rows spanning the twists that a part's tangent space at the grasp excludes
+    (none claimed where the part is singular at the grasp, or is a product with
+    an intersection inside, whose tangent cone the spans do not bound)."""
     from .witness import make_witness
 
-    U = lie.span(chain(part, make_witness(hand, 0)).T)
-    return lie.null_space(U.T).T if U.shape[1] else np.eye(6)
+    if _has_meet(part):
+        return np.zeros((0, 6))
+    return _excluded(chain(part, make_witness(hand, 0)), np.random.default_rng(0))
+
+
+def _has_meet(t: Term) -> bool:
+    return isinstance(t, Meet) or any(_has_meet(f) for f in getattr(t, "factors", ()))
 
 
 def tangent_dim(hand: Hand, t: Term) -> int:
@@ -176,43 +367,52 @@ def tangent_dim(hand: Hand, t: Term) -> int:
     witness: 6 minus the rank of the parts' excluded twists. Zero means first-order
     rigid, hence rigid: the scheme controls the object although no rule reduced the
     intersection to {I}. A positive value is an upper bound at a branch point; the
-    finite survey (`--certify`) says what the set does nearby."""
+    finite survey (`verify`) says what the set does nearby."""
     parts = t.parts if isinstance(t, Meet) else (t,)
     return 6 - lie.rank(np.vstack([_complement(hand, p) for p in parts]))
 
 
-def numeric_baseline(hand: Hand, size: int, chunk: int = 40000) -> np.ndarray:
-    """Object mobility of every scheme at the witness, the plain numeric way: each
-    finger's span with each locked subset removed is cached, then one batched SVD
-    per chunk of schemes. Returns the dimensions in the order of itertools.combinations."""
+# -- the numeric baseline of the benchmark ---------------------------------------
+
+
+def scheme_masks(n_axes: int, size: int) -> np.ndarray:
+    """Every n_axes-bit mask with `size` bits set, increasing (bit j: the hand's j-th axis)."""
+    m = np.arange(1 << n_axes, dtype=np.uint64)
+    bits = np.zeros_like(m)
+    for j in range(n_axes):
+        bits += (m >> np.uint64(j)) & np.uint64(1)
+    return m[bits == size]
+
+
+def numeric_baseline(hand: Hand, size: int, chunk: int = 1 << 15) -> np.ndarray:
+    """Object mobility of every scheme at the witness, the plain numeric way, as
+    fast as numpy makes it: each finger's excluded twists for each locked subset
+    are cached as a Gram matrix, and every scheme's rank comes from one batched
+    eigen-decomposition of the sum of its fingers' matrices (the Gram matrix of
+    the stacked excluded twists: same rank as the batched SVD, three times
+    faster). Returns the dimensions in the order of `scheme_masks`."""
     from .hand_terms import finger_term
     from .witness import make_witness
 
     w = make_witness(hand, 0)
-    names = [a.name for a in hand.axes()]
-    owner = {a.name: i for i, f in enumerate(hand.fingers) for a in f.axes()}
-    complements: dict[tuple[int, frozenset], np.ndarray] = {}
-
-    def complement(i: int, locked: frozenset) -> np.ndarray:
-        key = (i, locked)
-        if key not in complements:
-            J = chain(finger_term(hand.fingers[i], locked), w).T
-            U = lie.span(J)
-            N = lie.null_space(U.T).T if U.shape[1] < 6 else np.zeros((0, 6))
-            complements[key] = np.vstack([N, np.zeros((6 - N.shape[0], 6))])  # pad to 6 rows
-        return complements[key]
-
-    n = len(hand.fingers)
-    out = []
-    batch = []
-    for scheme in combinations(names, size):
-        parts = [set() for _ in range(n)]
-        for a in scheme:
-            parts[owner[a]].add(a)
-        batch.append(np.vstack([complement(i, frozenset(p)) for i, p in enumerate(parts)]))
-        if len(batch) == chunk:
-            out.append(6 - np.linalg.matrix_rank(np.array(batch), tol=1e-8))
-            batch = []
-    if batch:
-        out.append(6 - np.linalg.matrix_rank(np.array(batch), tol=1e-8))
-    return np.concatenate(out) if out else np.zeros(0, dtype=int)
+    grams, shift = [], []
+    offset = 0
+    for f in hand.fingers:
+        names = [a.name for a in f.axes()]
+        G = np.zeros((1 << len(names), 6, 6))
+        for mask in range(1 << len(names)):
+            J = chain(finger_term(f, frozenset(n for b, n in enumerate(names) if mask >> b & 1)), w)
+            N = lie.null_space(J).T if len(J) else np.eye(6)
+            G[mask] = N.T @ N
+        grams.append(G)
+        shift.append((offset, (1 << len(names)) - 1))
+        offset += len(names)
+    masks = scheme_masks(offset, size)
+    out = np.empty(len(masks), dtype=np.int64)
+    for a in range(0, len(masks), chunk):
+        m = masks[a : a + chunk]
+        total = np.zeros((len(m), 6, 6))
+        for G, (o, full) in zip(grams, shift):
+            total += G[(m >> np.uint64(o)) & np.uint64(full)]
+        out[a : a + chunk] = 6 - np.sum(np.linalg.eigvalsh(total) > EIG_TOL, axis=1)
+    return out

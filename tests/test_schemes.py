@@ -1,16 +1,20 @@
 """Step 5: actuation schemes. Expected values by reasoning, confirmed by the numeric baseline."""
 
+import io
 import json
 import subprocess
 import sys
+from itertools import combinations
+from math import comb
 
 import numpy as np
 import pytest
 
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify
-from dexgroup.schemes import numeric_baseline, survey
-from dexgroup.terms import parse_term
+from dexgroup.certificate import certify, verify_claim
+from dexgroup.mobility import mobility
+from dexgroup.schemes import certify_failing, numeric_baseline, scheme_masks, survey
+from dexgroup.terms import Meet, parse_term
 from support import HANDS_DIR, catalog_hand
 
 
@@ -38,13 +42,184 @@ def test_3f_2ur1rr_two_schemes_of_five_fail_contrary_to_the_paper():
     assert (c.tangent_dim, c.finite_dim) == (1, 1)
 
 
-@pytest.mark.parametrize("name, size", [("2F-2RR", 4), ("3F-2UR1RR", 5), ("4F-4RRR", 2), ("3F-3RR-planar", 3)])
-def test_symbolic_classification_agrees_with_the_numeric_baseline(name, size):
+CATALOG_HANDS = sorted(p.stem for p in HANDS_DIR.glob("*.hand"))
+
+
+@pytest.mark.parametrize("name", CATALOG_HANDS)
+def test_every_catalog_hand_agrees_with_the_numeric_baseline_at_k_equal_m(name):
+    """The survey (counting programme, then the rules) against brute force: every
+    scheme's rank at the witness. Every scheme is accounted for exactly once."""
     h = catalog_hand(name)
+    m = mobility(h).M
+    s = survey(h, m)
+    dims = numeric_baseline(h, m)
+    assert s.complete and s.total == len(dims) == comb(len(h.axes()), m)
+    assert s.rigid + s.derived == s.total
+    if not any(c.outcome.status == "unresolved" for c in s.classes):
+        assert s.controlling == int(np.sum(dims == 0))
+    else:  # an unreduced class counts as failing on its tangent space, as the baseline does
+        assert s.controlling == int(np.sum(dims == 0)) - sum(c.count for c in s.classes if c.outcome.controls and c.outcome.status != "proved")
+
+
+@pytest.mark.parametrize("size", range(0, 9))
+def test_every_size_agrees_with_the_baseline_scheme_by_scheme(size):
+    """All sizes of 3F-2UR1RR, scheme by scheme: the failing schemes the survey lists are
+    exactly those the baseline finds mobile, with the same dimension."""
+    h = catalog_hand("3F-2UR1RR")
     s = survey(h, size)
+    names = [a.name for f in h.fingers for a in f.axes()]
     dims = numeric_baseline(h, size)
-    assert s.total == len(dims)
-    assert s.controlling == int(np.sum(dims == 0))
+    masks = scheme_masks(len(names), size)
+    baseline = {tuple(sorted(names[j] for j in range(len(names)) if int(x) >> j & 1)): int(d)
+                for x, d in zip(masks, dims) if d}
+    listed = {x: c.outcome.dim for c in s.classes if not c.outcome.controls for x in c.schemes()}
+    assert listed == baseline
+
+
+def test_dclaw_fails_exactly_when_two_whole_fingers_are_locked():
+    """Three RRR fingers, six of nine axes actuated. A finger with a free axis and its
+    contact give D (three rotations and S(C) span everything); a fully locked finger is
+    S(Ci). Two fully locked fingers leave S(Ci) ∩ S(Cj), the rotation about their line;
+    one or none leaves at most one S(C) inside D's, which is rigid with the others."""
+    h = catalog_hand("3F-3RRR-dclaw")
+    s = survey(h, 6)
+    assert (s.total, s.controlling) == (84, 81)
+    fingers = {f.name: {a.name for a in f.axes()} for f in h.fingers}
+    expected = {}
+    for i, j in combinations(sorted(fingers), 2):
+        expected[tuple(sorted(fingers[i] | fingers[j]))] = parse_term(f"{{R(C{i}, line(C{i},C{j}))}}")
+    listed = {x: t for t, cs in s.failing().items() for c in cs for x in c.schemes()}
+    assert listed == expected
+    assert all(c.outcome.status == "proved" for cs in s.failing().values() for c in cs)
+
+
+@pytest.mark.parametrize("name", ["2F-2P-gripper", "2F-1CR1HR"])
+def test_two_finger_hands_with_every_axis_actuated_leave_the_line_rotation(name):
+    """K = M = J here: the one scheme locks everything, so each finger is its contact S(Ci)
+    and what escapes is S(C1) ∩ S(C2), the rotation about the line through the contacts."""
+    h = catalog_hand(name)
+    s = survey(h, mobility(h).M)
+    assert (s.total, s.controlling) == (1, 0)
+    (term,) = s.failing()
+    assert verify_claim(h, term, locked=frozenset(a.name for a in h.axes()))[0].verdict == "holds"
+    assert term.dim == 1 and term.kind == "R"
+
+
+def test_level_4f_no_pair_is_rigid_at_first_order_because_the_grasp_is_a_branch_point():
+    """The level 4F grasp has a 3-dimensional tangent space (a branch point: the set is
+    2-dimensional nearby). Locking two axes removes at most two tangent directions, so no
+    scheme is rigid at first order; every one stays unreduced, tangent dimension ≥ 1."""
+    h = catalog_hand("4F-4RRR-level")
+    s = survey(h, 2)
+    assert (s.total, s.rigid) == (66, 0)
+    assert all(c.outcome.status == "unresolved" and c.outcome.dim >= 1 for c in s.classes)
+
+
+def test_certify_failing_settles_a_branch_point_class_of_the_level_4f_hand():
+    """The finite survey settles some of those classes: a 0-dimensional set near the grasp
+    (controls, although the tangent space is 1-dimensional) or a stable positive dimension."""
+    h = catalog_hand("4F-4RRR-level")
+    s = survey(h, 2)
+    s.classes = s.classes[:6]
+    certify_failing(s)
+    settled = [c for c in s.classes if c.outcome.status == "certified"]
+    assert settled
+    for c in settled:
+        assert c.outcome.tangent >= c.outcome.dim
+        assert certify(h, locked=frozenset(next(c.schemes()))).finite_dim == c.outcome.dim
+
+
+def test_5f_failing_schemes_lock_two_whole_fingers_and_free_their_line():
+    """The 21-axis hand, K = M = 12. What a failing scheme leaves free is the rotation about
+    the line through two contacts whose fingers are fully locked (S(Ci) ∩ S(Cj)), alone or
+    intersected with a thumb constraint no rule reduces."""
+    h = catalog_hand("5F-21axes")
+    s = survey(h, 12)
+    fingers = [{a.name for a in f.axes()} for f in h.fingers]
+    contact = [f.contact.name for f in h.fingers]
+    assert s.total == 293930
+    for term, classes in s.failing().items():
+        line = (term.parts if isinstance(term, Meet) else (term,))[0]
+        assert line.kind == "R" and line.dim == 1
+        for c in classes:
+            for x in c.schemes():
+                full = [i for i, f in enumerate(fingers) if f <= set(x)]
+                assert len(full) == 2
+                assert {line.args[1].p, line.args[1].q} == {contact[i] for i in full}
+
+
+def test_progress_reaches_the_total():
+    seen = []
+    s = survey(catalog_hand("3F-2UR1RR"), 5, progress=lambda done, total: seen.append((done, total)))
+    assert seen and seen[-1] == (56, 56)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+    assert s.complete
+
+
+def test_interrupt_returns_a_partial_survey():
+    calls = []
+
+    def stop(done, total):
+        calls.append(done)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    s = survey(catalog_hand("3F-2UR1RR"), 5, progress=stop)
+    assert not s.complete
+    assert s.rigid == 54 and s.rigid + s.derived < s.total
+
+
+def _run_cli(args, monkeypatch, tty: bool):
+    """Run the CLI in-process with stderr a terminal or not; (exit code, stdout, stderr)."""
+    from dexgroup import cli
+
+    class Stream(io.StringIO):
+        def isatty(self):
+            return tty
+
+    out, err = Stream(), Stream()
+    monkeypatch.setattr(sys, "stdout", out)
+    monkeypatch.setattr(sys, "stderr", err)
+    code = 0
+    try:
+        cli.main(args)
+    except SystemExit as exc:
+        code = exc.code or 0
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_progress_bar_on_a_terminal_only(monkeypatch):
+    hand = str(HANDS_DIR / "3F-2UR1RR.hand")
+    code, out, err = _run_cli(["schemes", hand], monkeypatch, tty=True)
+    assert code == 0 and "schemes" in err and "54 control the object" in out
+    code, out, err = _run_cli(["schemes", hand], monkeypatch, tty=False)
+    assert code == 0 and err == "" and "54 control the object" in out
+
+
+def test_ctrl_c_prints_the_partial_summary_and_exits_130(monkeypatch):
+    from dexgroup import schemes
+
+    real = schemes.survey
+
+    def interrupted(hand, size, rules=None, progress=None):
+        def stop(done, total):
+            raise KeyboardInterrupt
+
+        return real(hand, size, rules, progress=stop)
+
+    monkeypatch.setattr(schemes, "survey", interrupted)
+    code, out, err = _run_cli(["schemes", str(HANDS_DIR / "3F-2UR1RR.hand")], monkeypatch, tty=False)
+    assert code == 130
+    assert "INTERRUPTED" in out and "interrupted" in err and "Traceback" not in err
+
+
+def test_schemes_says_when_the_object_mobility_differs_from_m(monkeypatch):
+    code, out, _ = _run_cli(["schemes", str(HANDS_DIR / "5F-21axes.hand")], monkeypatch, tty=False)
+    c = certify(catalog_hand("5F-21axes"))
+    assert code == 0 and c.finite_dim == 6
+    assert "the object's mobility is 6, not M = 12" in out
+    code, out, _ = _run_cli(["schemes", str(HANDS_DIR / "3F-2UR1RR.hand")], monkeypatch, tty=False)
+    assert "mobility is" not in out
 
 
 def test_general_4f_every_pair_controls():
