@@ -238,15 +238,43 @@ class Rewrite:
     assumptions: tuple[str, ...]
 
 
+_INDEXES: dict[tuple, tuple] = {}
+
+
+def _head(t: Term) -> str | None:
+    """What a pattern's first factor needs of a term's: its kind (None for a term variable)."""
+    f = factors(t)[0]
+    return f.kind if isinstance(f, Sub) else None
+
+
+def _index(rules, what: str, families) -> dict[str | None, list]:
+    """The rules of `families` keyed by the kind of their pattern's first factor, in table
+    order: a word can match a rule only at a factor of that kind. Kept per rule set."""
+    key = (id(rules), what, families)
+    hit = _INDEXES.get(key)
+    if hit is None or hit[0] is not rules:
+        index: dict[str | None, list] = {}
+        for n, r in enumerate(rules):
+            if r.family not in families or r.relation != "=" or isinstance(r.lhs, Meet) != (what == "meet"):
+                continue
+            heads = {_head(p) for p in r.lhs.parts} if what == "meet" else {_head(r.lhs)}
+            for h in heads:
+                index.setdefault(h, []).append((n, r))
+        hit = _INDEXES[key] = (rules, index)
+    return hit[1]
+
+
 def product_rewrites(t: Term, rules, ctx: Context, families) -> list[Rewrite]:
     fs = factors(t)
     out = []
-    for r in rules:
-        if r.family not in families or r.relation != "=" or isinstance(r.lhs, Meet):
-            continue
-        pats = factors(r.lhs)
-        k = len(pats)
-        for i in range(len(fs) - k + 1):
+    index = _index(rules, "product", tuple(families))
+    for i in range(len(fs)):
+        head = fs[i].kind if isinstance(fs[i], Sub) else "?"
+        for _, r in index.get(head, []) + index.get(None, []):
+            pats = factors(r.lhs)
+            k = len(pats)
+            if i + k > len(fs):
+                continue
             b = match_word(pats, fs[i : i + k], {}, ctx)
             if b is None:
                 continue
@@ -354,9 +382,10 @@ def match_whole(pat: Term, t: Term, b: dict, ctx: Context) -> dict | None:
 
 
 def _intersect_pair(a: Term, b: Term, rules, ctx: Context, families=("intersection",)):
-    for r in rules:
-        if r.family not in families or not isinstance(r.lhs, Meet) or r.relation != "=":
-            continue
+    index = _index(rules, "meet", tuple(families))
+    heads = {None} | {_head(t) for t in (a, b)}
+    candidates = sorted({nr for h in heads for nr in index.get(h, [])}, key=lambda nr: nr[0])
+    for _, r in candidates:  # in table order: the first rule that applies is taken
         pa, pb = r.lhs.parts
         for x, y in ((a, b), (b, a)):
             bind = match_whole(pa, x, {}, ctx)

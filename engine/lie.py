@@ -16,9 +16,14 @@ def hat(w: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
+def _cross(p, w) -> list[float]:
+    # np.cross costs ~10 µs on 3-vectors (axis handling); the twists need thousands
+    return [p[1] * w[2] - p[2] * w[1], p[2] * w[0] - p[0] * w[2], p[0] * w[1] - p[1] * w[0]]
+
+
 def rotation_twist(p, w) -> np.ndarray:
     w = np.asarray(w, float)
-    return np.concatenate([w, np.cross(p, w)])
+    return np.array([w[0], w[1], w[2], *_cross(p, w)])
 
 
 def translation_twist(u) -> np.ndarray:
@@ -27,7 +32,8 @@ def translation_twist(u) -> np.ndarray:
 
 def screw_twist(p, w, h: float) -> np.ndarray:
     w = np.asarray(w, float)
-    return np.concatenate([w, np.cross(p, w) + h * w])
+    m = _cross(p, w)
+    return np.array([w[0], w[1], w[2], m[0] + h * w[0], m[1] + h * w[1], m[2] + h * w[2]])
 
 
 def exp(xi: np.ndarray, theta: float = 1.0) -> np.ndarray:

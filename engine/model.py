@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Literal, Union
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import PrivateAttr, BaseModel, ConfigDict
 
 
 class Frozen(BaseModel):
@@ -162,6 +162,20 @@ class Hand(Frozen):
     actuations: tuple[Actuation, ...] = ()
     path: str = "<string>"
     span: Span = NOWHERE
+    _hash: int | None = PrivateAttr(default=None)
+
+    def __hash__(self) -> int:
+        # A hand keys many caches (witness, context, schemes); hashing its whole
+        # tree of frozen models each time costs more than the look-ups themselves.
+        private = self.__pydantic_private__  # direct: attribute access to it is slow
+        if private["_hash"] is None:
+            private["_hash"] = hash((self.name, self.fingers, self.relations, self.actuations, self.path, self.span))
+        return private["_hash"]
+
+    def model_copy(self, *args, **kwargs) -> "Hand":
+        out = super().model_copy(*args, **kwargs)
+        out.__pydantic_private__ = {**out.__pydantic_private__, "_hash": None}  # fields may differ now
+        return out
 
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for f in self.fingers for a in f.axes())

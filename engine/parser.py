@@ -47,7 +47,8 @@ class _WholeWords(PostLex):
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     return Lark.open_from_package(
-        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True, postlex=_WholeWords()
+        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True, postlex=_WholeWords(),
+        cache=True,  # Lark keeps the compiled tables in the temp dir: start-up 0.1 s faster
     )
 
 

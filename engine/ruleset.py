@@ -77,7 +77,7 @@ CONDITIONS = {
 
 @lru_cache(maxsize=None)
 def _parser() -> Lark:
-    return Lark.open_from_package("dexgroup.grammar", "rules.lark", ("",), parser="lalr", propagate_positions=True)
+    return Lark.open_from_package("dexgroup.grammar", "rules.lark", ("",), parser="lalr", propagate_positions=True, cache=True)
 
 
 def _fail(message: str, path: str, text: str, line: int, column: int, width: int = 1, label: str = "bad-rule"):

@@ -216,7 +216,7 @@ def sub(kind: str, *args) -> Sub:
 
 @lru_cache(maxsize=None)
 def _parser() -> Lark:
-    return Lark.open_from_package("dexgroup.grammar", "terms.lark", ("",), parser="lalr", propagate_positions=True)
+    return Lark.open_from_package("dexgroup.grammar", "terms.lark", ("",), parser="lalr", propagate_positions=True, cache=True)
 
 
 class _ToTerm(Transformer):

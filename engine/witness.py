@@ -17,6 +17,7 @@ from itertools import combinations
 
 import numpy as np
 
+from . import lie
 from .errors import DexgroupError, Note
 from .geometry import PALM, Geometry
 from .model import Hand
@@ -143,9 +144,41 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
             out.extend(np.cross(d / max(np.linalg.norm(d), 1e-9), vec[g.find(k)]))
         return np.array(out) if out else np.zeros(1)
 
+    index = {r: 3 * i for i, r in enumerate(free_roots)}  # where each free direction sits in x
+    at = {p: n_dir + 3 * i for i, p in enumerate(line_points)}
+
+    def jacobian(x):
+        """The residuals' derivatives, in closed form (finite differences cost 2n solves)."""
+        vec, pts = unpack(x)
+        rows = []
+        for r in free_roots:
+            row = np.zeros(x.size)
+            row[index[r] : index[r] + 3] = 2 * vec[r]
+            rows.append(row)
+        for a, b in perps:
+            row = np.zeros(x.size)
+            if a in index:
+                row[index[a] : index[a] + 3] += vec[b]
+            if b in index:
+                row[index[b] : index[b] + 3] += vec[a]
+            rows.append(row)
+        for k in lines:
+            d = pts[k[2]] - pts[k[1]]
+            n = max(np.linalg.norm(d), 1e-9)
+            dhat, v = d / n, vec[g.find(k)]
+            block = np.zeros((3, x.size))
+            if g.find(k) in index:  # ∂(d̂ × v)/∂v = [d̂]×
+                i = index[g.find(k)]
+                block[:, i : i + 3] = lie.hat(dhat)
+            dd = -lie.hat(v) @ (np.eye(3) - np.outer(dhat, dhat)) / n  # ∂(d̂ × v)/∂d
+            block[:, at[k[2]] : at[k[2]] + 3] += dd
+            block[:, at[k[1]] : at[k[1]] + 3] -= dd
+            rows.extend(block)
+        return np.array(rows) if rows else np.zeros((1, x.size))
+
     x0 = rng.normal(size=n_dir + n_pt)
     if n_dir + n_pt:
-        x = _gauss_newton(residuals, x0)
+        x = _gauss_newton(residuals, x0, jacobian)
         r = residuals(x)
         if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > SOLVE_TOL:
             return None, "the least-squares solve did not reach zero residual"
@@ -182,7 +215,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
     return Witness(hand, seed, points, vec, normals, tangents, pitches, g), ""
 
 
-def _gauss_newton(f, x: np.ndarray, iterations: int = 50) -> np.ndarray:
+def _gauss_newton(f, x: np.ndarray, jacobian=None, iterations: int = 50) -> np.ndarray:
     """Minimum-norm Gauss–Newton steps: the relations leave gauge freedoms (a direction
     free to turn about z), where least-norm steps converge and trust regions crawl."""
     h = 1e-7
@@ -190,11 +223,14 @@ def _gauss_newton(f, x: np.ndarray, iterations: int = 50) -> np.ndarray:
         r = f(x)
         if not np.all(np.isfinite(r)) or np.max(np.abs(r)) < SOLVE_TOL / 10:
             break
-        J = np.empty((r.size, x.size))
-        for i in range(x.size):
-            e = np.zeros(x.size)
-            e[i] = h
-            J[:, i] = (f(x + e) - f(x - e)) / (2 * h)
+        if jacobian is not None:
+            J = jacobian(x)
+        else:
+            J = np.empty((r.size, x.size))
+            for i in range(x.size):
+                e = np.zeros(x.size)
+                e[i] = h
+                J[:, i] = (f(x + e) - f(x - e)) / (2 * h)
         if not np.all(np.isfinite(J)):
             break
         try:

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-import dexgroup
 from dexgroup.analysis import analyze, certify_derivation
 from dexgroup.derive import derive
 from dexgroup.ruleset import default_rules
@@ -74,7 +73,7 @@ def test_final_dimension_agrees_with_the_certificate(name):
     assert a.dim == a.certificate.finite_dim, a.text()
 
 
-@pytest.mark.parametrize("name", ["2F-2RR", "3F-2UR1RR", "2F-2P-gripper", "3F-2RRR1RR-soft", "4F-4RRR"])
+@pytest.mark.parametrize("name", CATALOG)
 def test_no_step_fails_its_certificate(name):
     verdicts = certify_derivation(derive(catalog_hand(name)))
     assert set(verdicts.values()) == {"holds"}, verdicts
