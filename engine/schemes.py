@@ -125,6 +125,11 @@ def _key(P: np.ndarray) -> np.ndarray:
     return np.round(P.reshape(len(P), 36) * 1e6).astype(np.int64)
 
 
+def _locked(names: list[str], mask: int) -> frozenset[str]:
+    """The axes a mask locks: bit b stands for the finger's b-th axis."""
+    return frozenset(n for b, n in enumerate(names) if mask >> b & 1)
+
+
 @dataclass
 class _Option:
     """Locked subsets of one finger that exclude the same twists."""
@@ -146,8 +151,7 @@ def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option
     names = [a.name for a in f.axes()]
     by_key: dict[bytes, _Option] = {}
     for mask in range(1 << len(names)):
-        locked = frozenset(n for b, n in enumerate(names) if mask >> b & 1)
-        rows = _excluded(chain(finger_term(f, locked), w), rng)
+        rows = _excluded(chain(finger_term(f, _locked(names, mask)), w), rng)
         P = rows.T @ rows
         by_key.setdefault(_key(P[None]).tobytes(), _Option(P, len(rows))).masks.append(mask)
     for opt in by_key.values():
@@ -270,8 +274,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
 
     @lru_cache(maxsize=None)
     def finger(i: int, mask: int) -> Term:
-        names = _options(hand, i)[0]
-        locked = frozenset(n for b, n in enumerate(names) if mask >> b & 1)
+        locked = _locked(_options(hand, i)[0], mask)
         return serial_reduce(_Scratch(hand=hand), hand.fingers[i], locked, rules, ctx)[1]
 
     @lru_cache(maxsize=None)
@@ -308,8 +311,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None) -> Survey:
                     names = _options(hand, i)[0]
                     for m in options[layer][c].masks:
                         if m.bit_count() == k:
-                            locked = frozenset(n for b, n in enumerate(names) if m >> b & 1)
-                            by_term.setdefault(finger(i, m), []).append(locked)
+                            by_term.setdefault(finger(i, m), []).append(_locked(names, m))
                     groups[i] = list(by_term.items())
                 for choice in cartesian(*groups):
                     parts: tuple[Term, ...] = ()
@@ -401,7 +403,7 @@ def numeric_baseline(hand: Hand, size: int, chunk: int = 1 << 15) -> np.ndarray:
         names = [a.name for a in f.axes()]
         G = np.zeros((1 << len(names), 6, 6))
         for mask in range(1 << len(names)):
-            J = chain(finger_term(f, frozenset(n for b, n in enumerate(names) if mask >> b & 1)), w)
+            J = chain(finger_term(f, _locked(names, mask)), w)
             N = lie.null_space(J).T if len(J) else np.eye(6)
             G[mask] = N.T @ N
         grams.append(G)
