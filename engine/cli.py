@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+from contextlib import contextmanager
 
 import click
 
@@ -137,6 +138,20 @@ def check_rules(files: tuple[str, ...], fmt: str) -> None:
         sys.exit(2)
 
 
+@contextmanager
+def _progress(label: str, fmt: str):
+    """A progress callback `(done, total)`: a bar on stderr when it is a terminal, else silent."""
+    if not (sys.stderr.isatty() and fmt == "text"):
+        yield lambda done, total: None
+        return
+    with click.progressbar(length=1, label=label, file=sys.stderr) as bar:
+        def update(done, total):
+            bar.length = total
+            bar.update(done - bar.pos)
+
+        yield update
+
+
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--size", type=int, help="How many axes each scheme actuates (default: the structural mobility M).")
@@ -155,26 +170,14 @@ def schemes(file: str, size: int | None, certify: bool, fmt: str, ascii: bool) -
     n_axes = len(hand.axes())
     if not 0 <= k <= n_axes:
         raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
-    bar = None
-    if sys.stderr.isatty() and fmt == "text":
-        bar = click.progressbar(length=1, label="schemes", file=sys.stderr)
-        bar.__enter__()
-
-    def progress(done, total):
-        if bar is not None:
-            bar.length = total
-            bar.update(done - bar.pos)
-
-    try:
+    with _progress("schemes", fmt) as progress:
         result = survey(hand, k, progress=progress)
-        if certify and result.complete:
+    if certify and result.complete:
+        with _progress("finite surveys", fmt) as progress:
             try:
                 certify_failing(result, progress=progress)
-            except KeyboardInterrupt:
-                result.complete = False
-    finally:
-        if bar is not None:
-            bar.__exit__(None, None, None)
+            except KeyboardInterrupt:  # what is certified so far stays, the rest stays unreduced
+                click.echo("interrupted: some unreduced classes were not surveyed", err=True)
     from .analysis import analyze as run
 
     obj = run(hand, certificate=False).dim
