@@ -117,6 +117,8 @@ def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
             if all(ctx.perpendicular(probe, d) for d in ds):
                 return False, None
         return True, f"{', '.join(map(str, ds))} are not coplanar"
+    if name in ("spanning", "spanning-c"):
+        return _spanning(name, args, ctx)
     if name == "transversal":
         u, n = args
         normal = ctx.normals.get(n.name)
@@ -124,3 +126,45 @@ def check(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
             return False, None
         return True, f"{u} is not tangent to the contact at {n}"
     raise ValueError(f"unknown condition {name}")
+
+
+def _on_axis(ctx: Context, p, a, u) -> bool:
+    """Is the point p on the axis through a along u, by the relations?"""
+    return p.name == a.name or ctx.parallel(LineDir(p.name, a.name), u)
+
+
+def _coplanar_axes(ctx: Context, u, *pts) -> bool:
+    """Are the axes along u through these points in one plane, by the relations?"""
+    names = [p.name for p in pts]
+    if len(set(names)) < len(names):
+        return True
+    if any(ctx.parallel(LineDir(a, b), u) for i, a in enumerate(names) for b in names[i + 1 :]):
+        return True
+    return ctx.parallel(LineDir(names[0], names[1]), LineDir(names[0], names[2]))
+
+
+def _spanning(name: str, args: list, ctx: Context) -> tuple[bool, str | None]:
+    """The moments about N of the axes (with S(N), the rotations about N) span the
+    translations. It fails where the relations put an axis through N, or make two
+    moments parallel (parallel axes in one plane with N, or three parallel axes);
+    otherwise it holds generically."""
+    n, *rest = args
+    axes = [(rest[i], rest[i + 1]) for i in range(0, len(rest), 2)]
+    if any(_on_axis(ctx, n, a, u) for a, u in axes):
+        return False, None
+    if name == "spanning":
+        if ctx.parallel(axes[0][1], axes[1][1]) and ctx.parallel(axes[0][1], axes[2][1]):
+            return False, None  # all moments perpendicular to the common direction
+        pairs = [(x, y) for i, x in enumerate(axes) for y in axes[i + 1 :]]
+    else:  # C(A, u): the translation u, the moment of (A, u), and that of (B, v)
+        (a, u), (b, v) = axes
+        if ctx.parallel(u, v) and _coplanar_axes(ctx, u, a, b, n):
+            return False, None
+        pairs = []
+    for (a, u), (b, v) in pairs:
+        if ctx.parallel(u, v) and _coplanar_axes(ctx, u, a, b, n):
+            return False, None  # parallel moments
+    if name == "spanning-c":
+        (a, u), (b, v) = axes
+        return True, f"C({a}, {u}), R({b}, {v}) and S({n}) span every direction"
+    return True, f"the axes {', '.join(f'({a}, {u})' for a, u in axes)} have independent moments about {n}"

@@ -119,6 +119,13 @@ def holds(name: str, args: tuple[str, ...], val: Valuation) -> bool:
         return _sine(a - b, u) > MARGIN
     if name == "transversal":
         return _cosine(direction(args[0], val), _normal(val, args[1])) > MARGIN
+    if name in ("spanning", "spanning-c"):
+        n, rest = P[args[0]], args[1:]
+        axes = [(P[rest[i]], direction(rest[i + 1], val)) for i in range(0, len(rest), 2)]
+        moments = [np.cross(a - n, u) for a, u in axes]
+        if name == "spanning-c":
+            moments.append(axes[0][1])  # the translation of C(A, u)
+        return abs(float(np.linalg.det(np.array(moments)))) > MARGIN
     if name == "ordered":
         return True  # about names: variables bind to points named by the rule's own names
     raise Uninstantiable(f"the property test does not know the condition '{name}'", name)

@@ -72,6 +72,11 @@ CONDITIONS = {
     "transversal": 2,  # (u, N): u is not tangent at the contact N (for S2(N))
     "ordered": 2,  # (A, B): A's name sorts before B's; makes a canonical choice
     "subgroup": 1,  # (_H): the term bound to _H is one of Hervé's subgroups, not S2 nor a product
+    # (N, A, u, B, v, E, w): the rotations about (A, u), (B, v), (E, w) have independent moments
+    # about N, so with S(N) their twists span all six directions
+    "spanning": 7,
+    # (N, A, u, B, v): C(A, u), R(B, v) and S(N) span all six (u, (A−N)×u, (B−N)×v independent)
+    "spanning-c": 5,
 }
 
 

@@ -135,6 +135,8 @@ NEGATIVE = [
     pytest.param("hv-T-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-T-G:u-perpendicular-v"),
     pytest.param("hv-C-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-C-G:u-perpendicular-v"),
     pytest.param("abs-T-G", "perpendicular", _tilted("v", "u"), id="abs-T-G:v-not-perpendicular"),
+    pytest.param("gen-D-RRRS", "spanning", _on_axis("A", "N", "u"), id="gen-D-RRRS:an-axis-through-N"),
+    pytest.param("gen-D-CRS", "spanning-c", _on_axis("B", "N", "v"), id="gen-D-CRS:the-rotation-through-N"),
 ]
 
 

@@ -14,7 +14,7 @@ from dexgroup.analysis import analyze
 from dexgroup.certificate import certify, verify_claim
 from dexgroup.mobility import mobility
 from dexgroup.schemes import certify_failing, numeric_baseline, scheme_masks, survey
-from dexgroup.terms import Meet, parse_term
+from dexgroup.terms import parse_term
 from support import HANDS_DIR, catalog_hand
 
 
@@ -130,22 +130,30 @@ def test_certify_failing_settles_a_branch_point_class_of_the_level_4f_hand():
 
 
 def test_5f_failing_schemes_lock_two_whole_fingers_and_free_their_line():
-    """The 21-axis hand, K = M = 12. What a failing scheme leaves free is the rotation about
-    the line through two contacts whose fingers are fully locked (S(Ci) ∩ S(Cj)), alone or
-    intersected with a thumb constraint no rule reduces."""
+    """The 21-axis hand, K = M = 12. Two fully locked fingers i, j leave S(Ci) ∩ S(Cj), the
+    rotation about their contacts' line; it escapes when every other finger is D. An index
+    finger (U + 2R, four axes) is D with its abduction axis free and at most one other lock:
+    3 of its 4 single locks (locking the abduction leaves G(u)·S(C), 5-dimensional). The
+    thumb is D with three free axes unless they are its three parallel ones: 9 of its 10
+    double locks. Two index fingers locked: 4 locks remain, one per other index finger and
+    two on the thumb, 3 · 3 · 9 = 81 schemes per pair. An index finger and the thumb: one
+    lock on each other index finger, 3 · 3 · 3 = 27. In all 6 · 81 + 4 · 27 = 594."""
     h = catalog_hand("5F-21axes")
     s = survey(h, 12)
     fingers = [{a.name for a in f.axes()} for f in h.fingers]
     contact = [f.contact.name for f in h.fingers]
-    assert s.total == 293930
+    per_pair: dict[frozenset, int] = {}
     for term, classes in s.failing().items():
-        line = (term.parts if isinstance(term, Meet) else (term,))[0]
-        assert line.kind == "R" and line.dim == 1
+        assert term.kind == "R" and all(c.outcome.status == "proved" for c in classes)
         for c in classes:
             for x in c.schemes():
                 full = [i for i, f in enumerate(fingers) if f <= set(x)]
                 assert len(full) == 2
-                assert {line.args[1].p, line.args[1].q} == {contact[i] for i in full}
+                assert {term.args[1].p, term.args[1].q} == {contact[i] for i in full}
+                per_pair[frozenset(full)] = per_pair.get(frozenset(full), 0) + 1
+    thumb = len(fingers) - 1
+    assert per_pair == {frozenset(p): 27 if thumb in p else 81 for p in combinations(range(len(fingers)), 2)}
+    assert s.controlling == s.total - 594 == int(np.sum(numeric_baseline(h, 12) == 0))
 
 
 def test_progress_reaches_the_total():
