@@ -1,0 +1,59 @@
+"""What a cold `dexgroup check` and `analyze --no-certificate` import.
+
+The start-up time of the command line (issue 12; timed by benchmarks/bench_startup.py) rests
+on heavy libraries being imported only by the commands and functions that need them. These
+tests run the commands in a fresh interpreter and read `sys.modules` at the end, so that an
+eager import slipped into a module at start-up fails here rather than silently costing a
+tenth of a second.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from support import CATALOG, HANDS_DIR
+
+# Imported by neither command: the certificate's least squares (scipy), the drawings
+# (matplotlib), MJCF import (mujoco), the graphs of kinematic constraints (networkx).
+NEVER = ("scipy", "matplotlib", "mujoco", "networkx")
+# `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
+NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
+
+# Runs each command in this one process, as `dexgroup ARGS` would, then prints the top-level
+# names of every module imported.
+CHILD = """
+import json, sys
+from dexgroup.cli import main
+for args in json.loads(sys.argv[1]):
+    try:
+        main(args)
+    except SystemExit as exit:
+        if exit.code:
+            raise
+print("\\nMODULES " + json.dumps(sorted({m.split(".")[0] for m in sys.modules})))
+"""
+
+
+def imported_by(commands: list[list[str]]) -> set[str]:
+    run = subprocess.run([sys.executable, "-c", CHILD, json.dumps(commands)], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr
+    return set(json.loads(run.stdout.rsplit("\nMODULES ", 1)[1]))
+
+
+def test_check_of_every_catalog_hand_imports_nothing_heavy():
+    modules = imported_by([["check", str(HANDS_DIR / h)] for h in CATALOG]
+                          + [["check", "--format", "json", str(HANDS_DIR / CATALOG[0])]])
+    assert "dexgroup" in modules and "click" in modules  # the commands did run
+    assert not (heavy := modules & set(NOT_FOR_CHECK)), f"check imported {sorted(heavy)}"
+
+
+@pytest.mark.parametrize("fmt", ["text", "json"])
+def test_analyze_without_certificate_imports_nothing_heavy(fmt):
+    modules = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / h)] for h in CATALOG])
+    assert "numpy" in modules  # the steps' numeric dimensions: the command did compute
+    assert not (heavy := modules & set(NEVER)), f"analyze --no-certificate imported {sorted(heavy)}"
