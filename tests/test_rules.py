@@ -118,6 +118,16 @@ def _perpendicular(v, u):
     return move
 
 
+def _normal_to_line(u, a, b):
+    """Make direction `u` perpendicular to line(a, b)."""
+
+    def move(val):
+        d, w = _unit(val.points[b] - val.points[a]), val.directions[u]
+        val.directions[u] = _unit(w - np.dot(w, d) * d)
+
+    return move
+
+
 # (rule, the condition given up, how the geometry is moved where it fails)
 NEGATIVE = [
     pytest.param("gen-G-3R", "noncollinear", _on_plane("C", "A", "B", "u"), id="gen-G-3R:C-on-the-plane-of-A,B"),
@@ -138,6 +148,8 @@ NEGATIVE = [
     pytest.param("abs-T-G", "perpendicular", _tilted("v", "u"), id="abs-T-G:v-not-perpendicular"),
     pytest.param("gen-D-RRRS", "spanning", _on_axis("A", "N", "u"), id="gen-D-RRRS:an-axis-through-N"),
     pytest.param("gen-D-CRS", "spanning-c", _on_axis("B", "N", "v"), id="gen-D-CRS:the-rotation-through-N"),
+    *[pytest.param(r, "nonperpendicular", _normal_to_line("u", "A", "B"), id=f"{r}:u-normal-to-line(A,B)")
+      for r in ("gen-D-TSS", "gen-D-STS", "gen-D-SST")],
 ]
 
 
