@@ -172,7 +172,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
 
     x0 = rng.normal(size=n_dir + n_pt)
     if n_dir + n_pt:
-        x = _gauss_newton(residuals, x0, jacobian)
+        x = _gauss_newton(residuals, x0, jacobian, _blocks(free_roots, perps, lines, g, index, at))
         r = residuals(x)
         if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > SOLVE_TOL:
             return None, "the least-squares solve did not reach zero residual", 0.0
@@ -221,9 +221,59 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
     return w, "", ratio
 
 
-def _gauss_newton(f, x: np.ndarray, jacobian=None, iterations: int = 50) -> np.ndarray:
+def _blocks(free_roots, perps, lines, g: Geometry, index, at) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The residuals (rows) and unknowns (columns) of `_draw`'s system that form independent
+    blocks: unknowns are joined when one residual involves both (a perpendicularity its two
+    free directions, a `line(P, Q)` its points and its class). The palm's axes are constants
+    and join nothing, so the fingers of a hand usually solve apart."""
+    parent: dict = {}
+
+    def find(k):
+        while parent.setdefault(k, k) != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    rows: list[tuple] = []  # the unknowns of each residual row, in `residuals`' order
+    rows += [[("d", r)] for r in free_roots]
+    rows += [[("d", r) for r in pair if r in index] for pair in perps]
+    for k in lines:
+        rows += [[("p", k[1]), ("p", k[2])] + ([("d", g.find(k))] if g.find(k) in index else [])] * 3
+    for keys in rows:
+        for k in keys[1:]:
+            parent[find(k)] = find(keys[0])
+    cols: dict = {}
+    for kind, r in [("d", r) for r in free_roots] + [("p", p) for p in at]:
+        start = index[r] if kind == "d" else at[r]
+        cols.setdefault(find((kind, r)), []).extend(range(start, start + 3))
+    members: dict = {}
+    for i, keys in enumerate(rows):
+        if keys:  # a row of constants only (two palm axes) moves nothing
+            members.setdefault(find(keys[0]), []).append(i)
+    return [(np.array(members.get(b, []), dtype=int), np.array(c)) for b, c in cols.items()]
+
+
+def _min_norm_step(J: np.ndarray, r: np.ndarray, blocks, rcond: float = 1e-9) -> np.ndarray:
+    """`lstsq(J, r, rcond)`, one independent block at a time. J is block diagonal up to
+    the order of rows and columns, so its singular values are those of its blocks, and the
+    minimum-norm solution is the blocks' own with one cutoff (rcond times the largest
+    singular value of all). The same step, at the cost of the blocks' sizes cubed instead of
+    the whole system's: for a hand of many fingers, linear instead of cubic."""
+    if blocks is None:
+        return np.linalg.lstsq(J, r, rcond=rcond)[0]
+    parts = [np.linalg.svd(J[np.ix_(rows, cols)], full_matrices=False) for rows, cols in blocks]
+    cut = rcond * max((s[0] for _, s, _ in parts if s.size), default=0.0)
+    step = np.zeros(J.shape[1])
+    for (rows, cols), (U, s, Vt) in zip(blocks, parts):
+        k = s > cut
+        step[cols] = Vt[k].T @ ((U[:, k].T @ r[rows]) / s[k])
+    return step
+
+
+def _gauss_newton(f, x: np.ndarray, jacobian=None, blocks=None, iterations: int = 50) -> np.ndarray:
     """Minimum-norm Gauss–Newton steps: the relations leave gauge freedoms (a direction
-    free to turn about z), where least-norm steps converge and trust regions crawl."""
+    free to turn about z), where least-norm steps converge and trust regions crawl.
+    `blocks`, when given, are the system's independent parts (`_blocks`)."""
     h = 1e-7
     for _ in range(iterations):
         r = f(x)
@@ -240,7 +290,7 @@ def _gauss_newton(f, x: np.ndarray, jacobian=None, iterations: int = 50) -> np.n
         if not np.all(np.isfinite(J)):
             break
         try:
-            step = np.linalg.lstsq(J, r, rcond=1e-9)[0]
+            step = _min_norm_step(J, r, blocks)
         except np.linalg.LinAlgError:
             break
         x = x - step / max(1.0, np.linalg.norm(step))  # at most a unit step: stay near the start
