@@ -7,28 +7,32 @@ with its file and line like any other input error.
 
 from __future__ import annotations
 
+import dataclasses
 import tomllib
+import typing
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Literal
-
-from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .errors import DexgroupError
 from .span import Span
 from .resources import data_file
 
 
-class _Entry(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+@dataclass(frozen=True, kw_only=True)
+class _Entry:
+    """A catalog entry: its table's fields, checked against the annotations by `_build`."""
 
 
+@dataclass(frozen=True, kw_only=True)
 class AxisSpec(_Entry):
     name: str
     motion: Literal["R", "T", "H"]
     direction: Literal["u", "v"]
 
 
+@dataclass(frozen=True, kw_only=True)
 class JointKind(_Entry):
     name: str
     dof: int
@@ -39,6 +43,7 @@ class JointKind(_Entry):
 Shape = Literal["point", "edge", "sphere", "cylinder", "plane", "any"]
 
 
+@dataclass(frozen=True, kw_only=True)
 class ContactType(_Entry):
     name: str
     aliases: tuple[str, ...] = ()
@@ -74,6 +79,55 @@ def _field_span(text: str, table_line: int, field: str) -> Span | None:
     return None
 
 
+class _Invalid(Exception):
+    """A value of an entry that its annotation refuses: where (the keys and indices) and why."""
+
+    def __init__(self, loc: tuple, msg: str):
+        super().__init__(msg)
+        self.loc, self.msg = loc, msg
+
+
+@lru_cache(maxsize=None)
+def _hints(cls: type) -> dict:
+    return typing.get_type_hints(cls)
+
+
+def _value(tp, value, loc: tuple):
+    """`value` as the annotation `tp` wants it (a list read from TOML becomes a tuple), or _Invalid.
+    The annotations used are str, int, Literal[...], tuple[X, ...] and entries."""
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin is Literal:
+        if value not in args:
+            *most, last = map(repr, args)
+            raise _Invalid(loc, f"Input should be {' or '.join(filter(None, [', '.join(most), last]))}")
+        return value
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise _Invalid(loc, "Input should be a valid tuple")
+        return tuple(_value(args[0], v, loc + (i,)) for i, v in enumerate(value))
+    if isinstance(tp, type) and issubclass(tp, _Entry):
+        if not isinstance(value, dict):
+            raise _Invalid(loc, "Input should be a table")
+        return _build(tp, value, loc)
+    if tp is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise _Invalid(loc, "Input should be a valid integer")
+    if tp is str and not isinstance(value, str):
+        raise _Invalid(loc, "Input should be a valid string")
+    return value
+
+
+def _build(cls: type[_Entry], data: dict, loc: tuple = ()) -> _Entry:
+    hints = _hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    for key in data:
+        if key not in fields:
+            raise _Invalid(loc + (key,), "Extra inputs are not permitted")
+    for name, f in fields.items():
+        if name not in data and f.default is dataclasses.MISSING:
+            raise _Invalid(loc + (name,), "Field required")
+    return cls(**{name: _value(hints[name], value, loc + (name,)) for name, value in data.items()})
+
+
 def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
     try:
         text = path.read_text(encoding="utf-8")
@@ -99,14 +153,15 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
         line = _table_line(text, key)
         span = Span(line=line, column=1, end_line=line, end_column=len(key) + 3)
         try:
-            entries[key] = model(name=key, **value) if isinstance(value, dict) else model(name=key)
-        except (ValidationError, TypeError) as exc:
-            detail = exc.errors()[0] if isinstance(exc, ValidationError) else {"msg": str(exc), "loc": ()}
-            where = ".".join(map(str, detail["loc"]))
-            if detail["loc"] and line:
-                span = _field_span(text, line, str(detail["loc"][0])) or span
+            if isinstance(value, dict) and "name" in value:  # the table's key is its name
+                raise _Invalid(("name",), "Extra inputs are not permitted")
+            entries[key] = _build(model, {"name": key, **value} if isinstance(value, dict) else {"name": key})
+        except _Invalid as exc:
+            where = ".".join(map(str, exc.loc))
+            if exc.loc and line:
+                span = _field_span(text, line, str(exc.loc[0])) or span
             raise DexgroupError(
-                f"entry '{key}': {where + ': ' if where else ''}{detail['msg']}",
+                f"entry '{key}': {where + ': ' if where else ''}{exc.msg}",
                 path=str(path),
                 span=span,
                 text=text,

@@ -2,18 +2,18 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+from dataclasses import dataclass
 
 from .catalog import contact_names, load_contacts
 from .model import Hand
+from .span import Frozen
 
 T_SPATIAL = 6  # motion type t_i of a spatial loop
 
 
-class Mobility(BaseModel):
+@dataclass(frozen=True, kw_only=True)
+class Mobility(Frozen):
     """L links, J joints, F joint freedoms, λ = J − L + 1 loops, M = F − Σ t_i (≥ 0)."""
-
-    model_config = ConfigDict(frozen=True)
 
     L: int
     J: int
@@ -22,8 +22,8 @@ class Mobility(BaseModel):
     M: int
     couplings: int = 0  # `couple` lines: each one more holonomic constraint, M = F − Σ t_i − c
 
-    def model_dump(self, **kw) -> dict:
-        out = super().model_dump(**kw)
+    def model_dump(self) -> dict:
+        out = super().model_dump()
         if not self.couplings:  # the JSON of an uncoupled hand keeps its keys
             out.pop("couplings", None)
         return out

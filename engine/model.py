@@ -10,13 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Union
 
-from pydantic import PrivateAttr, BaseModel, ConfigDict
-
-
 from .span import NOWHERE, Frozen, Span  # noqa: F401  (re-exported: models carry spans)
 
+# Every model is a frozen dataclass built by keywords (see span.Frozen).
 
 
+@dataclass(frozen=True, kw_only=True)
 class DirectionName(Frozen):
     """A named unit direction: `u1`, or one of the palm's `x`, `y`, `z`."""
 
@@ -32,6 +31,7 @@ class DirectionName(Frozen):
         return ("name", self.name)
 
 
+@dataclass(frozen=True, kw_only=True)
 class Line(Frozen):
     """`line(P, Q)`: the direction from point P to point Q."""
 
@@ -52,6 +52,7 @@ class Line(Frozen):
 Direction = Union[DirectionName, Line]
 
 
+@dataclass(frozen=True, kw_only=True)
 class Axis(Frozen):
     """One actuable degree of freedom of a joint: a rotation, translation or screw.
 
@@ -66,6 +67,7 @@ class Axis(Frozen):
     pitch: float | str | None = None
 
 
+@dataclass(frozen=True, kw_only=True)
 class Joint(Frozen):
     kind: Literal["revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"]
     point: str | None
@@ -99,6 +101,7 @@ class Joint(Frozen):
         return tuple(out)
 
 
+@dataclass(frozen=True, kw_only=True)
 class Contact(Frozen):
     """`contact C TYPE [normal n] [along w]`: the fingertip touches the object at C."""
 
@@ -111,6 +114,7 @@ class Contact(Frozen):
     type_span: Span = NOWHERE
 
 
+@dataclass(frozen=True, kw_only=True)
 class Finger(Frozen):
     name: str
     joints: tuple[Joint, ...]
@@ -128,6 +132,7 @@ class Finger(Frozen):
     __str__ = __repr__
 
 
+@dataclass(frozen=True, kw_only=True)
 class Relation(Frozen):
     kind: Literal["parallel", "perpendicular"]
     terms: tuple[Direction, ...]
@@ -137,11 +142,13 @@ class Relation(Frozen):
         return " ".join([self.kind, *map(str, self.terms)])
 
 
+@dataclass(frozen=True, kw_only=True)
 class AxisRef(Frozen):
     text: str
     span: Span = NOWHERE
 
 
+@dataclass(frozen=True, kw_only=True)
 class Actuation(Frozen):
     """An actuation scheme: the axes whose motion the actuators control."""
 
@@ -150,6 +157,7 @@ class Actuation(Frozen):
     span: Span = NOWHERE
 
 
+@dataclass(frozen=True, kw_only=True)
 class Coupling(Frozen):
     """`couple D1 = 1.0 * B1`: the follower axis moves as a linear combination of its leaders'
     motions (θ_D1 = 1.0 θ_B1), as a URDF mimic joint or an MJCF joint equality does."""
@@ -163,6 +171,7 @@ class Coupling(Frozen):
         return f"couple {self.axis.text} = {rhs[2:] if rhs.startswith('+') else '-' + rhs[1:]}"
 
 
+@dataclass(frozen=True, kw_only=True)
 class Hand(Frozen):
     name: str
     fingers: tuple[Finger, ...]
@@ -171,26 +180,21 @@ class Hand(Frozen):
     couplings: tuple[Coupling, ...] = ()  # follower and leaders by their axis names (resolved)
     path: str = "<string>"
     span: Span = NOWHERE
-    _hash: int | None = PrivateAttr(default=None)
 
     def __hash__(self) -> int:
         # A hand keys many caches (witness, context, schemes); hashing its whole
         # tree of frozen models each time costs more than the look-ups themselves.
-        private = self.__pydantic_private__  # direct: attribute access to it is slow
-        if private["_hash"] is None:
-            private["_hash"] = hash((self.name, self.fingers, self.relations, self.actuations, self.couplings, self.path,
-                                      self.span))
-        return private["_hash"]
-
-    def model_copy(self, *args, **kwargs) -> "Hand":
-        out = super().model_copy(*args, **kwargs)
-        out.__pydantic_private__ = {**out.__pydantic_private__, "_hash": None}  # fields may differ now
-        return out
+        # Kept beside the fields (a copy with other fields is a new object, without it).
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = self.__dict__["_hash"] = hash((self.name, self.fingers, self.relations, self.actuations,
+                                               self.couplings, self.path, self.span))
+        return h
 
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for f in self.fingers for a in f.axes())
 
-    def __repr__(self) -> str:  # short: the pydantic dump of a hand runs to thousands of characters
+    def __repr__(self) -> str:  # short: the fields of a hand run to thousands of characters
         n, k = len(self.fingers), len(self.axes())
         return f'<Hand "{self.name}": {n} finger{"s" * (n != 1)}, {k} ax{"es" if k != 1 else "is"}, from {self.path}>'
 

@@ -6,13 +6,29 @@ into source text, and none of them needs the others for that.
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+import dataclasses
+from dataclasses import dataclass
 
 
-class Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+@dataclass(frozen=True)
+class Frozen:
+    """The base of the immutable models: frozen dataclasses, compared and hashed by value.
+
+    Plain dataclasses rather than a validating library: every model is built by dexgroup's own
+    parser and checks from text already checked, and building the classes of such a library
+    cost a tenth of a second of every command's start-up. `model_dump` and `model_copy` are
+    kept for callers of the Python API."""
+
+    def model_dump(self) -> dict:
+        """The fields as plain data, models as dicts (recursively), tuples kept."""
+        return dataclasses.asdict(self)
+
+    def model_copy(self, update: dict | None = None):
+        """A copy with the fields of `update` replaced."""
+        return dataclasses.replace(self, **(update or {}))
 
 
+@dataclass(frozen=True, kw_only=True)
 class Span(Frozen):
     """Where a piece of the model stands in its source: 1-based lines and columns."""
 
