@@ -18,8 +18,9 @@ import pytest
 from support import CATALOG, HANDS_DIR
 
 # Imported by neither command: the certificate's least squares (scipy), the drawings
-# (matplotlib), MJCF import (mujoco), the graphs of kinematic constraints (networkx).
-NEVER = ("scipy", "matplotlib", "mujoco", "networkx")
+# (matplotlib), MJCF import (mujoco), the graphs of kinematic constraints (networkx); and
+# pydantic, which the models no longer use (its import and classes cost 0.08 s).
+NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
 # `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
 
