@@ -33,6 +33,13 @@ class Actuation:
     status: str
     relation: str = "="  # "⊆" with coupled joints: the result is an outer bound
     identification: object | None = None  # dexgroup.identify's findings, where no rule proved it
+    contradicted_at: int | None = None  # the first step of its derivation its own certificate refutes
+    agrees: bool | None = None  # the certificate's dimension with those axes locked is the derived one; None without
+
+    @property
+    def ok(self) -> bool:
+        """Nothing contradicts this outcome (as `Analysis.ok`)."""
+        return self.status != "contradicted" and self.agrees is not False
 
 
 @dataclass
@@ -86,8 +93,9 @@ class Analysis:
 
     @property
     def ok(self) -> bool:
-        """Nothing contradicts the analysis: what the CLI's exit code 0 means."""
-        return self.status != "contradicted" and self.agrees is not False
+        """Nothing contradicts the analysis, nor any of its `actuate` lines: what the CLI's
+        exit code 0 means."""
+        return self.status != "contradicted" and self.agrees is not False and all(x.ok for x in self.actuation)
 
     def displacement(self, ascii: bool = False) -> dict:
         out = {"expression": self.result.render(ascii), "dim": self.dim, "status": self.status}
@@ -206,11 +214,12 @@ def analyze(
     if not actuate:
         for act in hand.actuations:
             axes = [resolve_axis(hand, r)[0].name for r in act.axes]
-            sub = analyze(hand, actuate=axes, certificate=False, rules=rules)
-            if certificate and sub.derivation.status != "proved" and sub.derivation.relation == "=":
-                _identify(sub)
+            # With the certificate, each line has its own, and the same guard as the analysis.
+            sub = analyze(hand, actuate=axes, certificate=certificate, rules=rules,
+                          progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"))
             a.actuation.append(Actuation(act.name, tuple(sorted(axes)), sub.result, sub.dim, sub.status,
-                                       sub.derivation.relation, sub.identification))
+                                       sub.derivation.relation, sub.identification, sub.contradicted_at,
+                                       sub.agrees))
     if certificate:
         progress("certificate")
         a.certificate = certify(hand, locked=locked)

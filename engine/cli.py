@@ -211,12 +211,24 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
         bad = [str(n) for n, v in a.step_certificates.items() if v != "holds"]
         click.echo(f"warning: steps {', '.join(bad)} are NOT certified by the numeric certificate", err=True)
     if not a.ok:
-        if a.contradicted_at is not None:
-            why = f"step ({a.contradicted_at}) fails its own certificate"
-        else:
-            why = f"the certificate finds dimension {a.certificate.finite_dim} near the grasp, the derivation {a.dim}"
-        click.echo(f"error: the analysis is contradicted: {why}", err=True)
+        for why in _contradictions(a):
+            click.echo(f"error: the analysis is contradicted: {why}", err=True)
         sys.exit(DISAGREES)
+
+
+def _contradictions(a) -> list[str]:
+    """Why `a` is not ok: the derivation, then each `actuate` line that its certificate refutes."""
+    out = []
+    if a.status == "contradicted" or a.agrees is False:
+        out.append(f"step ({a.contradicted_at}) fails its own certificate" if a.contradicted_at is not None else
+                   f"the certificate finds dimension {a.certificate.finite_dim} near the grasp, the derivation {a.dim}")
+    for x in a.actuation:
+        if not x.ok:
+            line = f"actuate {x.name + ': ' if x.name else ''}{' '.join(x.actuated)}"
+            out.append(f"{line}: step ({x.contradicted_at}) of `analyze --actuate {','.join(x.actuated)}` fails its"
+                       " own certificate" if x.contradicted_at is not None else
+                       f"{line}: the certificate disagrees with the derived dimension {x.dim}")
+    return out
 
 
 def api_certify(hand):

@@ -47,7 +47,9 @@ class Code(str):
 
 def _contradicted(x) -> str:
     at = getattr(x, "contradicted_at", None)
-    return "CONTRADICTED: " + (f"the certificate refutes step ({at})" if at is not None else
+    # An `actuate` line's steps are those of `analyze --actuate` with its axes, not printed here.
+    of = "" if hasattr(x, "derivation") else f" of `analyze --actuate {','.join(x.actuated)}`"
+    return "CONTRADICTED: " + (f"the certificate refutes step ({at}){of}" if at is not None else
                                "the certificate disagrees, though no single step fails its own check at the witness")
 
 
@@ -147,7 +149,7 @@ def _actuation(a) -> tuple[Phrase, ...]:
         head = ["actuate "] + ([f"{x.name}: "] if x.name else [])
         for k, axis in enumerate(x.actuated):
             head += [" "] * (k > 0) + [Code(axis)]
-        if x.dim == 0:
+        if x.dim == 0 and x.status != "contradicted":  # a refuted {I} claims no control
             tail = ([": controls the object"] if x.status == "proved" else
                     [": controls the object (", status_phrase(x), "; no rule reduces ", x.result, ")"]
                     if x.status == "identified" else
@@ -643,7 +645,8 @@ def to_json(a, ascii: bool = False) -> dict:
          "uncontrollable": {"expression": p.doprint(x.result), "dim": x.dim, "status": x.status,
                             **({"named": p.doprint(x.identification.name)} if x.identification is not None
                                and x.identification.name is not None else {}),
-                            **({"relation": x.relation} if x.relation != "=" else {})}}
+                            **({"relation": x.relation} if x.relation != "=" else {}),
+                            **({"contradicted_at": x.contradicted_at} if x.status == "contradicted" else {})}}
         for x in a.actuation
     ]
     data["rules_used"] = [{"id": r.id, "title": r.name, "cite": r.cite} for r in rules_used(a)]

@@ -83,6 +83,63 @@ def test_a_contradicted_analysis_exits_1(wrong_rules, monkeypatch, capsys):
     assert (shown["status"], shown["contradicted_at"]) == ("contradicted", 11)
 
 
+# A false rule that only step 5 takes: with 2F-2RR's four axes locked, each finger is its
+# contact S(Ci), and S(C1) ∩ S(C2) is the rotation about line(C1, C2) (dim 1), not {I}.
+WRONG_STEP_5 = '''rule aaa-wrong-S-S "two spherical subgroups meet in the identity only (false)" {
+    family intersection
+    match  S(A) ∩ S(B)
+    gives  I
+    when   distinct(A, B)
+    cite   "a deliberately wrong rule"
+}
+'''
+LOCKED = ["A1:u1", "A2:u2", "B1:v1", "B2:v2"]  # the file's `actuate A1 B1 A2 B2`
+
+
+@pytest.fixture
+def wrong_step_5(tmp_path):
+    path = tmp_path / "wrong.rules"
+    path.write_text(WRONG_STEP_5, encoding="utf-8")
+    return load_rules([path, *sorted(data_dir("rules").glob("*.rules"))])
+
+
+def test_the_guard_covers_the_actuate_lines(wrong_step_5):
+    a = dexgroup.analyze(dexgroup.load(HANDS_DIR / "2F-2RR.hand"), rules=wrong_step_5)
+    assert (a.status, a.agrees) == ("proved", True)  # steps 1-4 do not take the wrong rule
+    (x,) = a.actuation
+    alone = dexgroup.analyze(a.hand, actuate=LOCKED, rules=wrong_step_5)  # its steps, as `--actuate` prints them
+    assert alone.derivation.steps[alone.contradicted_at - 1].rule == "aaa-wrong-S-S"
+    assert (x.actuated, str(x.result), x.dim) == (tuple(LOCKED), "{I}", 0)
+    assert (x.status, x.agrees, x.contradicted_at) == ("contradicted", False, alone.contradicted_at)
+    assert not x.ok and not a.ok
+    line = next(t for t in a.text().splitlines() if t.startswith("actuate "))
+    assert f"CONTRADICTED: the certificate refutes step ({x.contradicted_at}) of `analyze --actuate" in line
+    assert "controls the object" not in line and "proved" not in line
+    shown = a.to_json()["actuation"][0]["uncontrollable"]
+    assert (shown["status"], shown["contradicted_at"]) == ("contradicted", x.contradicted_at)
+
+
+def test_the_true_rules_do_not_contradict_the_actuate_lines():
+    a = dexgroup.analyze(dexgroup.load(HANDS_DIR / "2F-2RR.hand"))
+    (x,) = a.actuation
+    assert (x.status, x.agrees, x.contradicted_at, x.ok, x.dim) == ("proved", True, None, True, 1)
+    assert "contradicted_at" not in a.to_json()["actuation"][0]["uncontrollable"]
+    assert dexgroup.analyze(a.hand, certificate=False).actuation[0].agrees is None  # no certificate, no verdict
+
+
+def test_a_contradicted_actuate_line_exits_1(wrong_step_5, monkeypatch, capsys):
+    monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: wrong_step_5)
+    assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
+    out, err = capsys.readouterr()
+    assert "agrees with dim 4" in out and "CONTRADICTED" in out
+    assert ("error: the analysis is contradicted: actuate A1:u1 A2:u2 B1:v1 B2:v2: step (5) of"
+            " `analyze --actuate A1:u1,A2:u2,B1:v1,B2:v2` fails its own certificate") in err
+    assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand", "--format", "json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["displacement"]["status"] == "proved"
+    assert data["actuation"][0]["uncontrollable"]["status"] == "contradicted"
+
+
 def test_an_analysis_that_agrees_exits_0():
     r = run("analyze", HANDS_DIR / "2F-2RR.hand")
     assert r.returncode == 0, r.stderr
