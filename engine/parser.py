@@ -51,140 +51,126 @@ class _WholeWords(PostLex):
 
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
-    return Lark.open_from_package(
-        "dexgroup.grammar", "hand.lark", ("",), parser="lalr", propagate_positions=True, postlex=_WholeWords(),
-        cache=True,  # Lark keeps the compiled tables in the temp dir: start-up 0.1 s faster
-    )
+    """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
+    from .grammars import parser
+
+    return parser("hand", postlex=_WholeWords(), transformer=_ToModel())
 
 
-def _span(item) -> Span:
-    """Where a token or a tree's meta stands (both carry the same four positions)."""
-    return Span(line=item.line, column=item.column, end_line=item.end_line, end_column=item.end_column)
+def _span(first, last=None) -> Span:
+    """From the start of `first` to the end of `last` (default `first`): tokens, or models with a span."""
+    a = first.span if hasattr(first, "span") else first
+    b = a if last is None else last.span if hasattr(last, "span") else last
+    return Span(line=a.line, column=a.column, end_line=b.end_line, end_column=b.end_column)
 
 
 class _ToModel:
-    """Maps each grammar alias to a model constructor, bottom-up: `method(meta, children)`.
+    """Lark's callbacks, one per grammar alias: `method(children)` builds the model as the parser
+    reduces. The grammar keeps every token (`keep_all_tokens`), keywords and braces too, so a
+    model's span runs from its first token to the end of its last child."""
 
-    A plain walk rather than Lark's Transformer, whose `v_args` wrapper is rebuilt at every
-    node: on a 1 MB file that wrapping cost more than building the models."""
+    def start(self, c):
+        return c[0]
 
-    def __init__(self, path: str):
-        self.path = path
-        self._methods: dict = {}
+    def hand(self, c):  # "hand" STRING "{" statement* "}"
+        return RawHand(name=str(c[1])[1:-1], statements=c[3:-1], span=_span(c[0], c[-1]))
 
-    def transform(self, tree: Tree):
-        children = [self.transform(c) if isinstance(c, Tree) else c for c in tree.children]
-        method = self._methods.get(tree.data)
-        if method is None:
-            method = self._methods[tree.data] = getattr(self, tree.data)
-        return method(tree.meta, children)
-
-    def start(self, meta, children):
-        return children[0]
-
-    def hand(self, meta, children):
-        name, *statements = children
-        return RawHand(name=str(name)[1:-1], statements=statements, span=_span(meta))
-
-    def finger(self, meta, children):
-        name, *items = children
+    def finger(self, c):  # "finger" FINGER_NAME "{" finger_item* "}"
         # The finger's shape (one contact, at the end) is checked by validate.py;
         # here the items are kept in order with their positions.
-        return RawFinger(str(name), items, _span(name), _span(meta))
+        return RawFinger(str(c[1]), c[3:-1], _span(c[1]), _span(c[0], c[-1]))
 
-    # joints
-    def _joint(self, meta, kind, point, directions, pitch=None):
+    # joints: the keyword, the point, "along", the directions
+    @staticmethod
+    def _joint(c, kind, point, directions, pitch=None):
+        span = _span(c[0], c[-1])
         return Joint(
             kind=kind,
             point=str(point) if point is not None else None,
             directions=tuple(directions),
             pitch=pitch,
-            span=_span(meta),
-            point_span=_span(point) if point is not None else _span(meta),
+            span=span,
+            point_span=_span(point) if point is not None else span,
         )
 
-    def revolute(self, meta, c):
-        return self._joint(meta, "revolute", c[0], c[1:])
+    def revolute(self, c):
+        return self._joint(c, "revolute", c[1], c[3:])
 
-    def prismatic(self, meta, c):
-        point = c[0] if isinstance(c[0], Token) else None
-        return self._joint(meta, "prismatic", point, [d for d in c if not isinstance(d, Token)])
+    def prismatic(self, c):  # "prismatic" NAME? "along" axis_dir
+        return self._joint(c, "prismatic", c[1] if len(c) == 4 else None, c[-1:])
 
-    def helical(self, meta, c):
-        return self._joint(meta, "helical", c[0], [c[1]], pitch=c[2])
+    def helical(self, c):  # "helical" NAME "along" axis_dir "pitch" pitch
+        pitch = c[5]
+        return self._joint(c, "helical", c[1], [c[3]], pitch=float(pitch) if pitch.type == "SIGNED_NUMBER" else str(pitch))
 
-    def cylindrical(self, meta, c):
-        return self._joint(meta, "cylindrical", c[0], c[1:])
+    def cylindrical(self, c):
+        return self._joint(c, "cylindrical", c[1], c[3:])
 
-    def universal(self, meta, c):
-        return self._joint(meta, "universal", c[0], c[1:])
+    def universal(self, c):  # "universal" NAME "along" axis_dir "," axis_dir
+        return self._joint(c, "universal", c[1], c[3::2])
 
-    def spherical(self, meta, c):
-        return self._joint(meta, "spherical", c[0], [])
+    def spherical(self, c):
+        return self._joint(c, "spherical", c[1], [])
 
-    def pitch_number(self, meta, c):
-        return float(c[0])
+    def pitch_number(self, c):  # the token: helical reads it, and its span ends there
+        return c[0]
 
-    def pitch_symbol(self, meta, c):
-        return str(c[0])
+    pitch_symbol = pitch_number
 
-    def contact(self, meta, c):
-        name, ctype, *options = c
-        opts = dict(options)
+    def contact(self, c):  # "contact" NAME CONTACT_TYPE contact_option*
+        name, ctype = c[1], c[2]
+        opts = dict(c[3:])
         return Contact(
             name=str(name),
             type=str(ctype),
             normal=opts.get("normal"),
             along=opts.get("along"),
-            span=_span(meta),
+            span=_span(c[0], c[-1][1] if len(c) > 3 else ctype),
             name_span=_span(name),
             type_span=_span(ctype),
         )
 
-    def contact_normal(self, meta, c):
-        return ("normal", c[0])
+    def contact_normal(self, c):  # "normal" axis_dir
+        return ("normal", c[1])
 
-    def contact_along(self, meta, c):
-        return ("along", c[0])
+    def contact_along(self, c):
+        return ("along", c[1])
 
     # relations
-    def parallel(self, meta, c):
-        return Relation(kind="parallel", terms=tuple(c), span=_span(meta))
+    def parallel(self, c):
+        return Relation(kind="parallel", terms=tuple(c[1:]), span=_span(c[0], c[-1]))
 
-    def perpendicular(self, meta, c):
-        return Relation(kind="perpendicular", terms=tuple(c), span=_span(meta))
+    def perpendicular(self, c):
+        return Relation(kind="perpendicular", terms=tuple(c[1:]), span=_span(c[0], c[-1]))
 
-    def axis_dir(self, meta, c):
+    def axis_dir(self, c):
         return DirectionName(name=str(c[0]), span=_span(c[0]))
 
-    def direction_name(self, meta, c):
-        return DirectionName(name=str(c[0]), span=_span(c[0]))
+    direction_name = axis_dir
 
-    def line(self, meta, c):
-        return Line(p=str(c[0]), q=str(c[1]), span=_span(meta))
+    def line(self, c):  # "line" "(" NAME "," NAME ")"
+        return Line(p=str(c[2]), q=str(c[4]), span=_span(c[0], c[5]))
 
     # actuation
-    def actuation(self, meta, c):
-        name = None
-        if len(c) >= 2 and isinstance(c[0], Token) and c[0].type == "NAME":
-            name, c = str(c[0]), c[1:]
-        return Actuation(name=name, axes=tuple(c), span=_span(meta))
+    def actuation(self, c):  # "actuate" (NAME ":")? axis+
+        named = isinstance(c[1], Token)
+        return Actuation(name=str(c[1]) if named else None, axes=tuple(c[3:] if named else c[1:]),
+                         span=_span(c[0], c[-1]))
 
     # couplings
-    def coupling(self, meta, c):
-        return Coupling(axis=c[0], terms=tuple(c[1:]), span=_span(meta))
+    def coupling(self, c):  # "couple" axis "=" coupling_first coupling_more*
+        return Coupling(axis=c[1], terms=tuple(c[3:]), span=_span(c[0], c[-1][1]))
 
-    def coupling_first(self, meta, c):
-        return (float(c[0]), c[1])
+    def coupling_first(self, c):  # SIGNED_NUMBER "*" axis
+        return (float(c[0]), c[2])
 
-    def coupling_more(self, meta, c):
-        return ((-1.0 if str(c[0]) == "-" else 1.0) * float(c[1]), c[2])
+    def coupling_more(self, c):  # SIGN NUMBER "*" axis
+        return ((-1.0 if str(c[0]) == "-" else 1.0) * float(c[1]), c[3])
 
-    def axis_point(self, meta, c):
+    def axis_point(self, c):
         return AxisRef(text=str(c[0]), span=_span(c[0]))
 
-    def axis_qualified(self, meta, c):
-        return AxisRef(text=str(c[0]), span=_span(c[0]))
+    axis_qualified = axis_point
 
 
 _WORDS = {
@@ -304,10 +290,9 @@ def parse_text(text: str, path: str = "<string>") -> Hand:
     text = unicodedata.normalize("NFC", text.removeprefix("\ufeff"))
     with _collector_paused():
         try:
-            tree = hand_parser().parse(text)
+            raw = hand_parser().parse(text)
         except UnexpectedInput as exc:
             raise _syntax_error(exc, text, path) from None
-        raw = _ToModel(path).transform(tree)
         return validate(raw, text, path)
 
 

@@ -79,13 +79,16 @@ class Rule:
 
 @lru_cache(maxsize=None)
 def _parser() -> Lark:
-    return Lark.open_from_package("dexgroup.grammar", "rules.lark", ("",), parser="lalr", propagate_positions=True, cache=True)
+    from .grammars import parser
+
+    return parser("rules", propagate_positions=True)
 
 
 @lru_cache(maxsize=None)
 def _condition_parser() -> Lark:
-    return Lark.open_from_package("dexgroup.grammar", "conditions.lark", ("",), parser="lalr",
-                                  propagate_positions=True, cache=True)
+    from .grammars import parser
+
+    return parser("conditions", propagate_positions=True)
 
 
 def _fail(message: str, path: str, text: str, line: int, column: int, width: int = 1, label: str = "bad-rule"):

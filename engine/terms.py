@@ -304,7 +304,9 @@ def sub(kind: str, *args) -> Sub:
 
 @lru_cache(maxsize=None)
 def _parser() -> Lark:
-    return Lark.open_from_package("dexgroup.grammar", "terms.lark", ("",), parser="lalr", propagate_positions=True, cache=True)
+    from .grammars import parser
+
+    return parser("terms", propagate_positions=True)
 
 
 class _ToTerm(Transformer):

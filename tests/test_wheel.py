@@ -35,9 +35,9 @@ def test_wheel_installs_and_checks_a_catalog_hand(tmp_path):
         f"dexgroup/{p.relative_to(ROOT).as_posix()}"
         for folder in ("grammar", "rules", "catalogs")
         for p in (ROOT / folder).rglob("*")
-        if p.suffix in (".lark", ".rules", ".toml", ".hand", ".py") and "__pycache__" not in p.parts
+        if p.suffix in (".lark", ".json", ".rules", ".toml", ".hand", ".py") and "__pycache__" not in p.parts
     }
-    assert {"dexgroup/grammar/hand.lark", "dexgroup/rules/__init__.py", "dexgroup/catalogs/contacts.toml",
+    assert {"dexgroup/grammar/hand.lark", "dexgroup/grammar/hand.lark.json", "dexgroup/rules/__init__.py", "dexgroup/catalogs/contacts.toml",
             "dexgroup/catalogs/joints.toml", "dexgroup/catalogs/hands/2F-2RR.hand"} <= shipped
     assert shipped <= names
 
