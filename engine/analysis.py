@@ -214,8 +214,9 @@ def analyze(
     if not actuate:
         for act in hand.actuations:
             axes = [resolve_axis(hand, r)[0].name for r in act.axes]
-            # With the certificate, each line has its own, and the same guard as the analysis.
-            sub = analyze(hand, actuate=axes, certificate=certificate, rules=rules,
+            # With the certificate, each line has its own, and the same guard as the analysis
+            # (with `certify_steps`, a step of its derivation that fails contradicts it too).
+            sub = analyze(hand, actuate=axes, certificate=certificate, certify_steps=certify_steps, rules=rules,
                           progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"))
             a.actuation.append(Actuation(act.name, tuple(sorted(axes)), sub.result, sub.dim, sub.status,
                                        sub.derivation.relation, sub.identification, sub.contradicted_at,

@@ -127,6 +127,23 @@ def test_the_true_rules_do_not_contradict_the_actuate_lines():
     assert dexgroup.analyze(a.hand, certificate=False).actuation[0].agrees is None  # no certificate, no verdict
 
 
+@pytest.mark.slow  # every step of the derivation and of the actuate line, at the witness
+def test_with_certify_steps_a_false_step_of_an_actuate_line_contradicts_it(tmp_path):
+    """A false rule of the right dimension: S(C1) ∩ S(C2) is a rotation about line(C1, C2),
+    not the translation along it. The dimensions agree, so only the step certificates tell."""
+    path = tmp_path / "wrong.rules"
+    path.write_text(WRONG_STEP_5.replace("gives  I", "gives  T(line(A, B))"), encoding="utf-8")
+    rules = load_rules([path, *sorted(data_dir("rules").glob("*.rules"))])
+    hand = dexgroup.load(HANDS_DIR / "2F-2RR.hand")
+    (x,) = dexgroup.analyze(hand, rules=rules).actuation
+    assert (str(x.result), x.dim, x.agrees, x.status) == ("{T(line(C1,C2))}", 1, True, "proved")
+    a = dexgroup.analyze(hand, rules=rules, certify_steps=True)
+    (x,) = a.actuation
+    steps = dexgroup.analyze(hand, actuate=LOCKED, rules=rules, certificate=False).derivation.steps
+    assert x.status == "contradicted" and steps[x.contradicted_at - 1].rule == "aaa-wrong-S-S"
+    assert a.status == "proved" and not a.ok
+
+
 def test_a_contradicted_actuate_line_exits_1(wrong_step_5, monkeypatch, capsys):
     monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: wrong_step_5)
     assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
