@@ -14,6 +14,7 @@ that satisfies the relations.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -449,9 +450,32 @@ def _line_distance(l1, l2) -> float:
 
 
 def _angle(a, b) -> float:
-    """Degrees between two lines' directions (0 to 90, sign ignored)."""
-    c = abs(np.dot(a, b)) / (np.linalg.norm(a) * np.linalg.norm(b))
+    """Degrees between two lines' directions (0 to 90, sign ignored). (`norm(a)` is
+    `sqrt(a·a)`, as numpy computes it, without its overhead: this is called per pair.)"""
+    c = abs(a.dot(b)) / (math.sqrt(a.dot(a)) * math.sqrt(b.dot(b)))
     return float(np.degrees(np.arccos(min(1.0, c))))
+
+
+# Two ways of computing an angle differ by the arccos of a cosine off by a few ulps: at
+# most about 2e-6° (at 0°, where arccos is steepest), far below this, and any tolerance.
+EPS_DEG = 1e-5
+
+
+def _at_most(approx: float, exact, tol: float) -> bool:
+    """Is a worst angle at most tol? `approx` (computed for all pairs at once) decides
+    wherever it is clearly on one side; `exact()` (the per-pair `_angle`, whose values
+    the file prints) decides near the tolerance, so the answer is the exact one."""
+    if abs(approx - tol) > EPS_DEG:
+        return approx <= tol
+    return exact() <= tol
+
+
+def _angles(geos, names) -> np.ndarray:
+    """`_angle` between every two of the named directions at each geometry, as an array
+    (geometry, name, name): within rounding of the per-pair values."""
+    U = np.array([[g[1][n] for n in names] for g in geos], float).reshape(len(geos), len(names), 3)
+    U /= np.linalg.norm(U, axis=2, keepdims=True)
+    return np.degrees(np.arccos(np.minimum(1.0, np.abs(U @ U.transpose(0, 2, 1)))))
 
 
 def _concurrent(sources: list[JointSpec], j: JointSpec, at, opts: Options) -> bool:
@@ -476,30 +500,47 @@ def _relations(fingers, samples, reference, opts: Options, warnings):
     dirs = list(samples[0][1])  # x, y, z first, then the joint axes in finger order
     worst_par = lambda a, b, geos: max(_angle(g[1][a], g[1][b]) for g in geos)
     worst_perp = lambda a, b, geos: max(90.0 - _angle(g[1][a], g[1][b]) for g in geos)
-    classes: list[list[str]] = []
-    for d in dirs:
-        for c in classes:
-            if all(worst_par(d, e, samples) <= opts.tol_deg for e in c):
-                c.append(d)
+    # Every pair's worst angles at once (numpy), to decide; the printed residuals, and any
+    # decision near the tolerance, come from the per-pair `_angle`.
+    tol = opts.tol_deg
+    A, A_ref = _angles(samples, dirs), _angles([reference], dirs)[0]
+    par, perp = A.max(axis=0), 90.0 - A.min(axis=0)
+    classes: list[list[int]] = []
+    class_of: dict[int, int] = {}
+    for i, d in enumerate(dirs):
+        near = sorted({class_of[j] for j in np.flatnonzero(par[i, :i] <= tol + EPS_DEG)})  # others fail
+        for k in near:
+            if all(_at_most(par[i, j], lambda: worst_par(d, dirs[j], samples), tol) for j in classes[k]):
+                classes[k].append(i)
+                class_of[i] = k
                 break
         else:
-            classes.append([d])
+            class_of[i] = len(classes)
+            classes.append([i])
     kept, comments = [], []
-    for c in classes:
-        if len(c) > 1 and not (len(c) == 1):
+    named = [[dirs[i] for i in c] for c in classes]
+    for c in named:
+        if len(c) > 1:
             res = max(worst_par(a, b, samples) for i, a in enumerate(c) for b in c[i + 1:])
             kept.append((f"parallel {' '.join(c)}", res, "angle"))
-    for i, a in enumerate(classes):
-        for b in classes[i + 1:]:
-            if a[0] in PALM_AXES and b[0] in PALM_AXES:
-                continue
-            res = max(worst_perp(p, q, samples) for p in a for q in b)
-            if res <= opts.tol_deg:
-                kept.append((f"perpendicular {a[0]} {b[0]}", res, "angle"))
-            elif max(worst_perp(p, q, [reference]) for p in a for q in b) <= opts.tol_deg:
-                comments.append((f"perpendicular {a[0]} {b[0]}", res, "angle"))
-            if max(worst_par(p, q, [reference]) for p in a for q in b) <= opts.tol_deg:
-                comments.append((f"parallel {a[0]} {b[0]}", max(worst_par(p, q, samples) for p in a for q in b), "angle"))
+    # the worst over the members of two classes, for every two classes
+    order = [i for c in classes for i in c]
+    starts = np.cumsum([0] + [len(c) for c in classes[:-1]])
+    over = lambda M, ufunc: ufunc.reduceat(ufunc.reduceat(M[np.ix_(order, order)], starts, axis=0), starts, axis=1)
+    perp_c, perp_ref_c, par_ref_c = over(perp, np.maximum), over(90.0 - A_ref, np.maximum), over(A_ref, np.maximum)
+    candidates = np.minimum(np.minimum(perp_c, perp_ref_c), par_ref_c) <= tol + EPS_DEG
+    for ia, ib in zip(*np.nonzero(np.triu(candidates, 1))):  # in the order of the classes, as pairs (a, b)
+        a, b = named[ia], named[ib]
+        if a[0] in PALM_AXES and b[0] in PALM_AXES:
+            continue
+        res = lambda: max(worst_perp(p, q, samples) for p in a for q in b)
+        if _at_most(perp_c[ia, ib], res, tol):
+            kept.append((f"perpendicular {a[0]} {b[0]}", res(), "angle"))
+        elif _at_most(perp_ref_c[ia, ib], lambda: max(worst_perp(p, q, [reference]) for p in a for q in b), tol):
+            comments.append((f"perpendicular {a[0]} {b[0]}", res(), "angle"))
+        if _at_most(par_ref_c[ia, ib], lambda: max(worst_par(p, q, [reference]) for p in a for q in b), tol):
+            comments.append((f"parallel {a[0]} {b[0]}", max(worst_par(p, q, samples) for p in a for q in b), "angle"))
+    classes = named
     rep = {d: c[0] for c in classes for d in c}
     # Points: a revolute or prismatic joint's point is only a point of its axis (the
     # model's joint origin; any other would do), so relations between such points say
@@ -609,16 +650,12 @@ def _check_witness(hand, text, tree, opts, report, fingers, relations, comments,
     """The relations must admit generic random geometry (the certificate's witness). Where
     the point relations defeat it, they are kept as comments instead, and the file says so."""
     from .parser import parse_text
-    from .witness import make_witness
+    from .witness import admits_witness
 
     if not any("line(" in r[0] for r in relations):
         return hand, text  # directions alone: the witness's solve handles them (and is the analysis's cost)
-    try:
-        for seed in (0, 1, 2):  # the certificate's seeds
-            make_witness(hand, seed)
+    if all(admits_witness(hand, seed) for seed in (0, 1, 2)):  # the certificate's seeds
         return hand, text
-    except DexgroupError:
-        pass
     direction_only = [r for r in relations if "line(" not in r[0]]
     dropped = [r for r in relations if "line(" in r[0]]
     text = _write(tree, opts, report, fingers, direction_only, comments + dropped, couplings, palm,

@@ -86,7 +86,19 @@ def make_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> Witness:
     return _make_witness(hand, seed, attempts)
 
 
-def _make_witness(hand: Hand, seed: int, attempts: int) -> Witness:
+def admits_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> bool:
+    """Does `make_witness(hand, seed)` find generic geometry, rather than raise? The same
+    draws, stopping at the first generic one instead of looking on for one that is also
+    well conditioned (which, with many fingers, takes many draws)."""
+    try:
+        _make_witness(hand, seed, attempts, condition=0.0)
+        return True
+    except DexgroupError:
+        return False
+
+
+def _make_witness(hand: Hand, seed: int, attempts: int, condition: float | None = None) -> Witness:
+    condition = CONDITION if condition is None else condition
     g = geometry(hand)
     points, _ = declared_names(hand)
     rng = np.random.default_rng(seed)
@@ -94,7 +106,7 @@ def _make_witness(hand: Hand, seed: int, attempts: int) -> Witness:
     for _ in range(attempts):
         w, problem, ratio = _draw(hand, g, list(points), rng, seed)
         if w is not None:
-            if ratio >= CONDITION:
+            if ratio >= condition:
                 return w
             if best is None or ratio > best[0]:
                 best = (ratio, w)

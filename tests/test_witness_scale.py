@@ -1,0 +1,89 @@
+"""The witness at scale: its least squares solved one independent block at a time, and the
+importer's check that stops at the first generic draw. Both must answer what the whole
+computation would: the same step, the same yes or no."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dexgroup.errors import DexgroupError
+from dexgroup.importer import EPS_DEG, _angle, _angles, _at_most
+from dexgroup.parser import parse_text
+from dexgroup.witness import _blocks, _min_norm_step, admits_witness, make_witness
+from support import catalog_hand
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_block_step_is_the_whole_systems_minimum_norm_step(seed):
+    """Block diagonal up to a shuffle of rows and columns, blocks of every shape, some
+    rank deficient and one far smaller than the rest (below the cutoff it is zero)."""
+    rng = np.random.default_rng(seed)
+    shapes = [(4, 6), (7, 3), (2, 2), (5, 5), (3, 8)]
+    m, n = sum(s[0] for s in shapes), sum(s[1] for s in shapes)
+    rows, cols = rng.permutation(m), rng.permutation(n)
+    J, blocks, i, j = np.zeros((m, n)), [], 0, 0
+    for k, (a, b) in enumerate(shapes):
+        B = rng.normal(size=(a, b))
+        if k == 1:
+            B[:, 2] = B[:, 0] + B[:, 1]  # rank deficient
+        if k == 2:
+            B *= 1e-12  # under rcond times the largest singular value: no step there
+        r, c = rows[i:i + a], cols[j:j + b]
+        J[np.ix_(r, c)] = B
+        blocks.append((r, c))
+        i, j = i + a, j + b
+    r = rng.normal(size=m)
+    expected = np.linalg.lstsq(J, r, rcond=1e-9)[0]
+    got = _min_norm_step(J, r, blocks)
+    assert np.allclose(got, expected, atol=1e-10)
+    assert np.allclose(got[blocks[2][1]], 0.0)
+
+
+def test_blocks_of_a_hand_are_its_fingers():
+    """Each finger's directions and points form one block; the palm's axes join none."""
+    from dexgroup.validate import geometry
+
+    text = "hand \"h\" {\n" + "".join(
+        f"    finger {k} {{\n        spherical P{k}\n        revolute A{k} along u{k}\n"
+        f"        contact C{k} point-with-friction\n    }}\n" for k in range(3)) + "".join(
+        f"    perpendicular u{k} z\n    perpendicular line(P{k}, C{k}) u{k}\n" for k in range(3)) + "}\n"
+    hand = parse_text(text)
+    g = geometry(hand)
+    fixed = {g.find(("name", a)) for a in "xyz"}
+    free = [r for r in g.roots() if r not in fixed]
+    points = sorted({p for k in g.lines() for p in k[1:]})
+    index = {r: 3 * i for i, r in enumerate(free)}
+    at = {p: 3 * len(free) + 3 * i for i, p in enumerate(points)}
+    blocks = _blocks(free, g.perpendicular_pairs(), g.lines(), g, index, at)
+    assert len(blocks) == 3
+    assert sorted(c for _, cs in blocks for c in cs) == list(range(3 * len(free) + 3 * len(points)))
+    assert all(len(cs) == 12 for _, cs in blocks)  # u_k, line(P_k, C_k)'s class, P_k, C_k
+
+
+def test_the_importers_check_answers_as_make_witness():
+    """A hand the validator accepts but no geometry satisfies (line(P, R) = line(P, Q) +
+    line(Q, R) lies in the x-y plane, so it can be along z only if the points meet): both
+    say no. A catalog hand: both say yes."""
+    bad = parse_text('hand "bad" {\n    finger 1 {\n        spherical P\n        revolute Q along u\n'
+                     '        contact C point-with-friction\n    }\n    finger 2 {\n        spherical R\n'
+                     '        contact D point-with-friction\n    }\n    parallel line(P, Q) x\n'
+                     '    parallel line(Q, R) y\n    parallel line(P, R) z\n}\n')
+    assert not admits_witness(bad, 0, attempts=3)
+    with pytest.raises(DexgroupError, match="no geometry satisfies"):
+        make_witness(bad, 0, 3)
+    good = catalog_hand("3F-2UR1RR")
+    assert admits_witness(good, 0) and make_witness(good, 0) is not None
+
+
+def test_all_pairs_angles_agree_with_the_per_pair_angle_and_decide_only_far_from_the_tolerance():
+    rng = np.random.default_rng(3)
+    names = [f"d{i}" for i in range(12)]
+    geos = [({}, {n: rng.normal(size=3) for n in names}) for _ in range(4)]
+    geos[0][1]["d5"] = 2.5 * geos[0][1]["d2"]  # parallel, with another length
+    A = _angles(geos, names)
+    exact = np.array([[[_angle(g[1][a], g[1][b]) for b in names] for a in names] for g in geos])
+    assert np.max(np.abs(A - exact)) < EPS_DEG / 4  # even at 0° (d2, d5), where arccos is steepest
+    never = lambda: pytest.fail("the exact angle is not needed far from the tolerance")
+    assert _at_most(0.2, never, 0.5) and not _at_most(0.8, never, 0.5)
+    assert _at_most(0.5 + EPS_DEG / 2, lambda: 0.5, 0.5) and not _at_most(0.5 - EPS_DEG / 2, lambda: 0.5 + 1e-12, 0.5)
