@@ -256,7 +256,7 @@ def _value(r: SeedReport, name: str):
     return r.local.key() if name == "verdict" else getattr(r, name)
 
 
-@single_threaded(uses_scipy=True)
+@single_threaded()
 def certify(hand: Hand, seeds=SEEDS, locked: frozenset[str] = frozenset(), witness: Witness | None = None) -> Certificate:
     """The certificate at the seeds' witnesses, or at the one given `witness`."""
     reports = [certify_seed(hand, s, locked, witness) for s in (seeds if witness is None else (witness.seed,))]
@@ -303,7 +303,7 @@ class Comparison:
         return "inconclusive"
 
 
-@single_threaded(uses_scipy=True)
+@single_threaded()
 def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples: int = 4) -> Comparison:
     """Compare two terms at each valuation (a Witness, or a rule's random Valuation)."""
     results = []

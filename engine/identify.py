@@ -359,7 +359,7 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
     contact and sampled finite motions of the hand must lie in t. A membership that fails is
     'inconclusive' (least squares can lose their way), one that holds everywhere is 'holds'."""
     from .certificate import object_term
-    from .numeric import NumericLimit, contains, generic_dim, sample_path, tangent_at_identity
+    from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, generic_dim, sample_path, tangent_at_identity
 
     obj = object_term(hand, locked)
     try:
@@ -378,7 +378,8 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
                 path = sample_path(t, w, rng)
                 if path is not None and not contains(obj, path, w, rng):
                     return "inconclusive", f"a sampled element breaks a contact at seed {seed}"
-                path = sample_path(obj, w, rng)
+                # a path's end is its sampled element: the steps before it only guide solves
+                path = sample_path(obj, w, rng, PATH_STEPS if follows_path(t, w) else 1)
                 if path is not None and not contains(t, path, w, rng):
                     return "inconclusive", f"a finite motion of the hand is not in it at seed {seed}"
     except (NumericLimit, np.linalg.LinAlgError) as exc:

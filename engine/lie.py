@@ -85,6 +85,15 @@ def _axis_at_pi(R: np.ndarray) -> np.ndarray:
     return B[:, k] / np.linalg.norm(B[:, k])
 
 
+def inverse(g: np.ndarray) -> np.ndarray:
+    """g⁻¹ of a displacement, (Rᵀ, −Rᵀp): exact, and cheaper than a general inverse."""
+    R, p = g[:3, :3], g[:3, 3]
+    h = _I4.copy()
+    h[:3, :3] = R.T
+    h[:3, 3] = -R.T @ p
+    return h
+
+
 def adjoint(g: np.ndarray) -> np.ndarray:
     """Ad_g, acting on twists (ω, v): (Rω, p × Rω + Rv)."""
     R, p = g[:3, :3], g[:3, 3]
@@ -95,21 +104,64 @@ def adjoint(g: np.ndarray) -> np.ndarray:
     return A
 
 
+def exps(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """exp(θᵢ ξ̂ᵢ) for every row of a chain at once (n×4×4): Rodrigues' formula as in `exp`,
+    on arrays. A chain is evaluated thousands of times per analysis, and one call per joint
+    cost more in numpy's dispatch than in arithmetic."""
+    X = np.asarray(twists, float).reshape(-1, 6) * np.asarray(theta, float).reshape(-1, 1)
+    n = X.shape[0]
+    w, v = X[:, :3], X[:, 3:]
+    t = np.sqrt(np.einsum("ij,ij->i", w, w))
+    W = np.zeros((n, 3, 3))
+    W[:, 0, 1], W[:, 0, 2], W[:, 1, 2] = -w[:, 2], w[:, 1], -w[:, 0]
+    W[:, 1, 0], W[:, 2, 0], W[:, 2, 1] = w[:, 2], -w[:, 1], w[:, 0]
+    WW = W @ W
+    sin, cos = np.sin(t), np.cos(t)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b, c = sin / t, (1 - cos) / t**2, (t - sin) / t**3
+    bp = b.copy()
+    small = t < 1e-12  # exp's first-order branch: R = I + W, p = v + W v / 2
+    if small.any():
+        a[small], b[small], bp[small], c[small] = 1.0, 0.0, 0.5, 0.0
+    g = np.zeros((n, 4, 4))
+    g[:, :3, :3] = _I3 + a[:, None, None] * W + b[:, None, None] * WW
+    g[:, :3, 3] = v + np.einsum("nij,nj->ni", bp[:, None, None] * W + c[:, None, None] * WW, v)
+    g[:, 3, 3] = 1.0
+    return g
+
+
+def forward(twists: np.ndarray, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A serial chain's displacement exp(θ₁ξ₁)·exp(θ₂ξ₂)··· and its spatial Jacobian (6×n,
+    columns Ad_{exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)} ξᵢ), from one set of exponentials."""
+    twists = np.asarray(twists, float).reshape(-1, 6)
+    n = twists.shape[0]
+    if n == 0:
+        return _I4.copy(), np.zeros((6, 0))
+    E = exps(twists, theta)
+    prefix = np.empty((n, 4, 4))  # exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)
+    g = _I4
+    for i in range(n):
+        prefix[i] = g
+        g = g @ E[i]
+    R, p = prefix[:, :3, :3], prefix[:, :3, 3]
+    Rw = np.einsum("nij,nj->ni", R, twists[:, :3])
+    Rv = np.einsum("nij,nj->ni", R, twists[:, 3:])
+    m = np.stack([p[:, 1] * Rw[:, 2] - p[:, 2] * Rw[:, 1], p[:, 2] * Rw[:, 0] - p[:, 0] * Rw[:, 2],
+                  p[:, 0] * Rw[:, 1] - p[:, 1] * Rw[:, 0]], axis=1)  # p × Rω
+    return g, np.hstack([Rw, m + Rv]).T
+
+
 def product(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """exp(θ₁ξ₁)·exp(θ₂ξ₂)···, the forward map of a serial chain."""
     g = _I4
-    for xi, t in zip(twists, theta):
-        g = g @ exp(xi, t)
+    for E in exps(twists, theta):
+        g = g @ E
     return g
 
 
 def spatial_jacobian(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """Columns Ad_{exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)} ξᵢ: d/dθ of the chain's displacement, in the palm frame."""
-    cols, g = [], _I4
-    for xi, t in zip(twists, theta):
-        cols.append(adjoint(g) @ xi)
-        g = g @ exp(xi, t)
-    return np.array(cols).T if cols else np.zeros((6, 0))
+    return forward(twists, theta)[1]
 
 
 RANK_RTOL = 1e-8  # singular values below RANK_RTOL × the largest count as zero

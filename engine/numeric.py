@@ -118,9 +118,11 @@ class ClosedChain:
         return lie.product(self.chains[0], self.split(Theta)[0])
 
     def residual(self, Theta: np.ndarray) -> np.ndarray:
-        parts = self.split(Theta)
-        g1 = lie.product(self.chains[0], parts[0])
-        out = [lie.log(g1 @ np.linalg.inv(lie.product(c, t))) for c, t in zip(self.chains[1:], parts[1:])]
+        return self._closure([lie.product(c, t) for c, t in zip(self.chains, self.split(Theta))])
+
+    @staticmethod
+    def _closure(gs: list[np.ndarray]) -> np.ndarray:
+        out = [lie.log(gs[0] @ lie.inverse(g)) for g in gs[1:]]
         return np.concatenate(out) if out else np.zeros(0)
 
     def jacobians(self, Theta: np.ndarray) -> list[np.ndarray]:
@@ -128,7 +130,9 @@ class ClosedChain:
 
     def constraint_matrix(self, Theta: np.ndarray) -> np.ndarray:
         """Linearised closure: J₁ dθ₁ = Jᵢ dθᵢ for every i > 1."""
-        Js = self.jacobians(Theta)
+        return self._matrix(self.jacobians(Theta))
+
+    def _matrix(self, Js: list[np.ndarray]) -> np.ndarray:
         n = sum(self.sizes)
         rows = []
         for i in range(1, len(Js)):
@@ -155,11 +159,11 @@ class ClosedChain:
     def project(self, Theta: np.ndarray, iterations: int = 60) -> np.ndarray | None:
         """Gauss–Newton onto the closure variety; None if it does not converge."""
         for _ in range(iterations):
-            r = self.residual(Theta)
+            gs, Js = zip(*(lie.forward(c, t) for c, t in zip(self.chains, self.split(Theta))))
+            r = self._closure(gs)
             if r.size == 0 or np.linalg.norm(r) < 1e-13:
                 return Theta
-            A = self.constraint_matrix(Theta)
-            Theta = Theta - np.linalg.lstsq(A, r, rcond=None)[0]
+            Theta = Theta - np.linalg.lstsq(self._matrix(Js), r, rcond=None)[0]
         return Theta if np.linalg.norm(self.residual(Theta)) < 1e-10 else None
 
     def sample(self, rng, scale: float = SAMPLE_SCALE) -> np.ndarray | None:
@@ -207,8 +211,8 @@ class Linkage:
             _, C, off = node
             theta = Theta[off : off + C.shape[0]]
             J = np.zeros((6, self.n))
-            J[:, off : off + C.shape[0]] = lie.spatial_jacobian(C, theta)
-            return lie.product(C, theta), J, [], []
+            g, J[:, off : off + C.shape[0]] = lie.forward(C, theta)
+            return g, J, [], []
         evals = [self._eval(c, Theta) for c in node[1]]
         res = [r for e in evals for r in e[2]]
         rows = [r for e in evals for r in e[3]]
@@ -220,7 +224,7 @@ class Linkage:
             return g, J, res, rows
         g1, J1 = evals[0][0], evals[0][1]
         for g, J, _, _ in evals[1:]:  # a closure inside a product is the same wherever the product puts it
-            res.append(lie.log(g1 @ np.linalg.inv(g)))
+            res.append(lie.log(g1 @ lie.inverse(g)))
             rows.append(J1 - J)
         return g1, J1, res, rows
 
@@ -351,11 +355,18 @@ def sample_path(t: Term, w: Witness, rng, steps: int = PATH_STEPS) -> list[np.nd
     return path
 
 
+def follows_path(t: Term, w: Witness) -> bool:
+    """Does `contains(t, path)` follow the path, or read only its end? Only a part with
+    parameters is solved for along the path; a set without them, such as {I}, is decided
+    by the end alone, so its callers need not draw the rest."""
+    return any(has_meet(p) or chain(p, w).shape[0] for p in parts(t))
+
+
 def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
     """Is g (or the end of a path of elements, see `sample_path`) in the term's set
-    near the identity? Least squares over each part's parameters."""
-    from scipy.optimize import least_squares  # only the certificate needs scipy
-
+    near the identity? Least squares over each part's parameters: g is in it when the
+    solve finds parameters whose displacement is g within MEMBER_TOL, a checkable witness
+    of membership whatever the solver (a solve that does not is evidence, not proof)."""
     path = g if isinstance(g, list) else [g]
     target = path[-1]
     for p in parts(t):
@@ -370,12 +381,13 @@ def contains(t: Term, g, w: Witness, rng, starts: int = 4) -> bool:
             continue
 
         def solve(h, x0):
-            r = lambda theta: lie.log(np.linalg.inv(lie.product(C, theta)) @ h)
-            # Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution), as in
-            # _in_linkage: finite differences cost one chain product per parameter and step.
-            jac = lambda theta: -lie.adjoint(np.linalg.inv(lie.product(C, theta))) @ lie.spatial_jacobian(C, theta)
-            sol = least_squares(r, x0, jac=jac, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
-            return sol.x, np.linalg.norm(r(sol.x))
+            def f(theta):
+                g, J = lie.forward(C, theta)
+                gi = lie.inverse(g)
+                # The Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution).
+                return lie.log(gi @ h), -lie.adjoint(gi) @ J
+
+            return least_squares(f, x0)
 
         theta = np.zeros(C.shape[0])
         for h in path:
@@ -393,23 +405,15 @@ def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool
     """Membership in a Linkage's set: least squares over all its parameters, for the
     displacement to reach the target while every closure holds (H's parameters and
     the intersection's closed chain at once). Followed along the path, as `contains`."""
-    from scipy.optimize import least_squares
-
-    def fun(Theta, h):
-        g, J, r, C = link.evaluate(Theta)
-        return np.concatenate([lie.log(np.linalg.inv(g) @ h), r]), g, J, C
 
     def solve(h, x0):
-        # The Jacobian to first order in the residual: −Ad(g⁻¹)·J for the displacement
-        # (its body twist), the closure rows as they are; exact at a solution.
-        res = lambda x: fun(x, h)[0]
+        def f(Theta):
+            g, J, r, C = link.evaluate(Theta)
+            gi = lie.inverse(g)
+            # The body twist's Jacobian to first order, −Ad(g⁻¹)·J, and the closure rows as they are.
+            return np.concatenate([lie.log(gi @ h), r]), np.vstack([-lie.adjoint(gi) @ J, C])
 
-        def jac(x):
-            _, g, J, C = fun(x, h)
-            return np.vstack([-lie.adjoint(np.linalg.inv(g)) @ J, C])
-
-        sol = least_squares(res, x0, jac=jac, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
-        return sol.x, np.linalg.norm(res(sol.x))
+        return least_squares(f, x0)
 
     theta = np.zeros(link.n)
     for h in path:
@@ -420,3 +424,43 @@ def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool
             break
         best = min(best, solve(target, rng.uniform(-1, 1, link.n))[1])
     return best < MEMBER_TOL
+
+
+SOLVE_EVALS = 400  # residual evaluations per solve, at most
+SOLVE_TOL = 1e-14  # a solve stops when its residual is below this, far under MEMBER_TOL
+
+
+def least_squares(f, x: np.ndarray, evals: int = SOLVE_EVALS) -> tuple[np.ndarray, float]:
+    """Levenberg–Marquardt on f(x) = (residual, Jacobian): the parameters found and the
+    residual's norm there. Small dense problems (6 to 30 unknowns), solved thousands of times
+    per analysis: a few lines of numpy, where a general solver's set-up per call cost more
+    than the solve. Damping as Madsen, Nielsen & Tingleff (2004), §3.2: a step that lowers
+    the cost relaxes it, one that does not doubles it (and doubles the doubling)."""
+    r, J = f(x)
+    cost = float(r @ r)
+    if not np.isfinite(cost):
+        return x, np.inf
+    A, grad = J.T @ J, J.T @ r
+    floor = 1e-15 * max(float(np.max(np.diag(A))) if A.size else 0.0, 1e-12)  # A + μI stays invertible
+    mu, nu = 1e9 * floor, 2.0
+    for _ in range(evals - 1):
+        if np.sqrt(cost) < SOLVE_TOL:
+            break
+        if not grad.size or float(np.max(np.abs(grad))) < 1e-30:
+            break  # stationary: no direction lowers the cost
+        step = np.linalg.solve(A + mu * np.eye(A.shape[0]), -grad)
+        if np.linalg.norm(step) < 1e-16 * (np.linalg.norm(x) + 1e-16):
+            break  # the damping has shrunk the step to nothing: no progress is possible
+        rn, Jn = f(x + step)
+        cn = float(rn @ rn)
+        if np.isfinite(cn) and cn < cost:
+            predicted = float(step @ (mu * step - grad))  # the model's decrease (twice its value)
+            rho = (cost - cn) / predicted if predicted > 0 else 1.0
+            x, r, J, cost = x + step, rn, Jn, cn
+            A, grad = J.T @ J, J.T @ r
+            mu = max(mu * max(1 / 3, 1 - (2 * rho - 1) ** 3), floor)
+            nu = 2.0
+        else:
+            mu *= nu
+            nu *= 2
+    return x, float(np.sqrt(cost))
