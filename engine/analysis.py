@@ -8,18 +8,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from .certificate import Certificate, certify, compare
 from .derive import Derivation, Engine
 from .mobility import Mobility, mobility
 from .model import Hand
-from .numeric import generic_dim
 from .ruleset import default_rules
 from .terms import Product, Sub, Term, factors
 from .threads import single_threaded
-from .witness import make_witness
+
+if TYPE_CHECKING:
+    from .certificate import Certificate
+
+# numpy and the certificate are imported where they are used: a derivation whose steps'
+# dimensions all follow from the rules, or a `check`, should not pay for them at start-up.
 
 
 @dataclass(frozen=True)
@@ -165,6 +167,11 @@ def term_dim(t: Term, hand: Hand, engine: Engine) -> tuple[int, str]:
 
 @lru_cache(maxsize=4096)
 def _numeric_dim(t: Term, hand: Hand) -> int:
+    import numpy as np
+
+    from .numeric import generic_dim
+    from .witness import make_witness
+
     return generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))
 
 
@@ -222,6 +229,8 @@ def analyze(
                                        sub.derivation.relation, sub.identification, sub.contradicted_at,
                                        sub.agrees))
     if certificate:
+        from .certificate import certify
+
         progress("certificate")
         a.certificate = certify(hand, locked=locked)
         if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
@@ -239,6 +248,7 @@ def analyze(
 
 def _identify(a: Analysis) -> None:
     """Where no rule proved the set: name it from the certificate, or say why not."""
+    from .certificate import certify
     from .identify import identify
 
     if a.certificate is None:
@@ -257,7 +267,10 @@ def _same_chain(lhs: Term, rhs: Term, hand: Hand, seeds) -> bool:
     """Do both sides have the same generators, factor by factor (each up to its sign), at
     every witness? Then they are the same set exactly; e.g. a `relations` step, which
     writes a direction by a parallel one that the witness gives the same vector."""
+    import numpy as np
+
     from .numeric import chain
+    from .witness import make_witness
 
     try:
         for seed in seeds:
@@ -275,6 +288,7 @@ def step_verdicts(d: Derivation, seeds=(0,), samples: int = 2, progress=None):
     """Each step's lhs against its rhs at the witness, in order: (number, 'holds', 'fails'
     or 'inconclusive'), the last also where the numbers cannot decide (e.g. an
     intersection inside a product whose part is singular at the grasp)."""
+    from .certificate import compare
     from .numeric import NumericLimit
 
     for s in d.steps:

@@ -168,11 +168,12 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
             rule_files: tuple[str, ...], figures: bool, explain_rules: bool, suggest_file: str | None) -> None:
     """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
     from .analysis import analyze as run
-    from .rulecheck import trusted_rules
 
     hand = _load(file)
     rules = None
     if rule_files:
+        from .rulecheck import trusted_rules
+
         _rule_files_exist(rule_files)
         rules = trusted_rules(rule_files)  # a user's rule is property-checked before it is used
     axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None

@@ -23,9 +23,11 @@ from support import CATALOG, HANDS_DIR
 NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
 # `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
+# dexgroup's own modules that only the certificate, the identification and `--rules` need.
+CERTIFICATE = ("certificate", "identify", "learn", "rulecheck")
 
-# Runs each command in this one process, as `dexgroup ARGS` would, then prints the top-level
-# names of every module imported.
+# Runs each command in this one process, as `dexgroup ARGS` would, then prints the names of
+# every module imported.
 CHILD = """
 import json, sys
 from dexgroup.cli import main
@@ -35,26 +37,31 @@ for args in json.loads(sys.argv[1]):
     except SystemExit as exit:
         if exit.code:
             raise
-print("\\nMODULES " + json.dumps(sorted({m.split(".")[0] for m in sys.modules})))
+print("\\nMODULES " + json.dumps(sorted(sys.modules)))
 """
 
 
-def imported_by(commands: list[list[str]]) -> set[str]:
+def imported_by(commands: list[list[str]]) -> tuple[set[str], set[str]]:
+    """The libraries (top-level names) and dexgroup's own modules that the commands import."""
     run = subprocess.run([sys.executable, "-c", CHILD, json.dumps(commands)], capture_output=True, text=True,
                          timeout=120)
     assert run.returncode == 0, run.stderr
-    return set(json.loads(run.stdout.rsplit("\nMODULES ", 1)[1]))
+    names = json.loads(run.stdout.rsplit("\nMODULES ", 1)[1])
+    return {m.split(".")[0] for m in names}, {m.split(".", 1)[1] for m in names if m.startswith("dexgroup.")}
 
 
 def test_check_of_every_catalog_hand_imports_nothing_heavy():
-    modules = imported_by([["check", str(HANDS_DIR / h)] for h in CATALOG]
-                          + [["check", "--format", "json", str(HANDS_DIR / CATALOG[0])]])
+    modules, _ = imported_by([["check", str(HANDS_DIR / h)] for h in CATALOG]
+                             + [["check", "--format", "json", str(HANDS_DIR / CATALOG[0])]])
     assert "dexgroup" in modules and "click" in modules  # the commands did run
     assert not (heavy := modules & set(NOT_FOR_CHECK)), f"check imported {sorted(heavy)}"
 
 
 @pytest.mark.parametrize("fmt", ["text", "json"])
 def test_analyze_without_certificate_imports_nothing_heavy(fmt):
-    modules = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / h)] for h in CATALOG])
+    modules, own = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / h)]
+                                for h in CATALOG])
     assert "numpy" in modules  # the steps' numeric dimensions: the command did compute
     assert not (heavy := modules & set(NEVER)), f"analyze --no-certificate imported {sorted(heavy)}"
+    # Nor the certificate and the identification of sets, nor the property check of user rules.
+    assert not (extra := own & set(CERTIFICATE)), f"analyze --no-certificate imported {sorted(extra)}"
