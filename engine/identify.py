@@ -230,11 +230,28 @@ def _describe_named(s: Sub) -> str:
     return str(s)
 
 
+def principal_screws(B: np.ndarray) -> np.ndarray:
+    """The principal screws of the screw system spanned by B's columns (none a translation):
+    the twists where the pitch h(ξ) = ω·v / ω·ω is stationary, in increasing pitch, as unit
+    twists. Unlike an orthonormal basis from an SVD, which any rotation of equal singular
+    values leaves as good, they belong to the system, not to the basis that describes it
+    (Ball's principal screws; a cylindroid's two for a 2-system)."""
+    if B.shape[1] < 2:
+        return B
+    W, V = B[:3], B[3:]
+    L = np.linalg.cholesky(W.T @ W)  # ω·ω is positive on a system without translations
+    Li = np.linalg.inv(L)
+    _, Y = np.linalg.eigh(Li @ ((W.T @ V + V.T @ W) / 2) @ Li.T)  # h(Bx) = xᵀPx / xᵀMx, stationary
+    S = B @ (Li.T @ Y)
+    return S / np.linalg.norm(S, axis=0)
+
+
 def first_order_picture(T: np.ndarray, hand: Hand, w: Witness) -> list[Screw]:
     """A basis of T as screws: first the named one-parameter subgroups that lie in T (rotations
     about named lines, translations along named directions, screws of named pitch), greedily
     while they add a dimension; then the rest of T, orthogonal to them, in coordinates at the
-    witness (with a named direction or point on the axis where there is one)."""
+    witness (with a named direction or point on the axis where there is one): its translations,
+    then its principal screws in increasing pitch."""
     Q = lie.span(T)
     named = named_geometry(hand, w)
     chosen: list[np.ndarray] = []
@@ -262,7 +279,7 @@ def first_order_picture(T: np.ndarray, hand: Hand, w: Witness) -> list[Screw]:
     pure = lie.intersect(R, np.vstack([np.zeros((3, 3)), np.eye(3)])) if R.shape[1] else R
     if pure.shape[1]:  # translations first, then the rest of T, orthogonal to them
         R = lie.intersect(R, lie.null_space(pure.T)) if R.shape[1] > pure.shape[1] else np.zeros((6, 0))
-        R = np.hstack([pure, R])
+    R = np.hstack([pure, principal_screws(R)])
     translations = [x for x in chosen if np.linalg.norm(x[:3]) < 1e-9] + list(pure.T)
     for xi in R.T:
         h, p, d = _screw(xi)

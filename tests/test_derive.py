@@ -5,6 +5,7 @@ G(u)·S(N) = {g : u·(g(N) − N) = 0}), checked by the certificate here too.
 """
 
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -97,15 +98,47 @@ def test_derivation_is_deterministic():
     assert derive(h).steps == derive(h).steps
 
 
+DECIMAL = re.compile(r"-?\d+\.\d+")
+
+
+def same_up_to_the_last_digit(golden: str, text: str) -> list[str]:
+    """What differs between two printouts, where a printed decimal may move by one unit of its
+    last digit: the rounding of a number the witness gives to 1e-12 can fall either way, and a
+    golden file should not change with it. Everything else (words, names, integers, the number
+    and order of lines and of decimals) must be the same."""
+    if DECIMAL.sub("#", golden) != DECIMAL.sub("#", text):
+        return ["the text differs"]
+    out = []
+    for a, b in zip(DECIMAL.findall(golden), DECIMAL.findall(text)):
+        unit = max(10.0 ** -len(x.split(".")[1]) for x in (a, b))
+        if abs(float(a) - float(b)) > 1.01 * unit:
+            out.append(f"{a} is now {b}")
+    return out
+
+
+def test_golden_comparison_allows_the_last_digit_only():
+    line = "screw of pitch 0.5308 about the axis through (1.043, -0.525, -0.167) at the witness; dim 2"
+    assert same_up_to_the_last_digit(line, line.replace("0.5308", "0.5309").replace("-0.525", "-0.524")) == []
+    assert same_up_to_the_last_digit(line, line.replace("0.5308", "0.5311")) == ["0.5308 is now 0.5311"]
+    assert same_up_to_the_last_digit(line, line.replace("dim 2", "dim 3")) == ["the text differs"]
+    assert same_up_to_the_last_digit(line, line.replace("screw of pitch", "rotation of pitch")) == ["the text differs"]
+
+
 @pytest.mark.parametrize("name", CATALOG)
 def test_golden_text(name):
-    """The text derivation of each catalog hand, reviewed against the certificate.
-    DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff before committing."""
-    text = analyze(catalog_hand(name)).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "")
+    """The text derivation of each catalog hand, reviewed against the certificate; coordinates at
+    the witness may move by one unit of their last printed digit (the picture's screws are checked
+    as properties in test_identify). DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff
+    before committing."""
+    text = analyze(catalog_hand(name)).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "") + "\n"
     path = GOLDEN / (Path(name).stem + ".txt")
     if os.environ.get("DEXGROUP_UPDATE_GOLDEN"):
-        path.write_text(text + "\n", encoding="utf-8")
-    assert path.read_text(encoding="utf-8") == text + "\n"
+        path.write_text(text, encoding="utf-8")
+    golden = path.read_text(encoding="utf-8")
+    differences = same_up_to_the_last_digit(golden, text)
+    if differences == ["the text differs"]:
+        assert golden == text  # pytest shows the lines that differ
+    assert not differences, differences
 
 
 def test_outputs():

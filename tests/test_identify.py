@@ -149,3 +149,53 @@ def test_the_picture_names_the_line_through_two_contacts():
     names = [s.describe() for s in first_order_picture(T, hand, w)]
     assert len(names) == 3 and sum(n.startswith("rotation about the axis through") for n in names) >= 1
     assert lie.rank(np.column_stack([s.twist for s in first_order_picture(T, hand, w)])) == 3
+
+
+def _pitch(xi):
+    return float(xi[:3] @ xi[3:] / (xi[:3] @ xi[:3]))
+
+
+def test_principal_screws_belong_to_the_system_not_to_its_basis():
+    """The same 2- and 3-systems given by other bases have the same principal screws (up to
+    sign): the picture does not depend on how an SVD happened to orient a basis."""
+    from dexgroup.identify import principal_screws
+
+    rng = np.random.default_rng(5)
+    for k in (2, 3):
+        B = lie.span(rng.normal(size=(6, k)))
+        S = principal_screws(B)
+        S2 = principal_screws(B @ np.linalg.qr(rng.normal(size=(k, k)))[0] * 3.0)
+        assert np.allclose(np.abs(np.sum(S * S2, axis=0)), 1.0, atol=1e-9)
+        assert lie.same_space(S, B)
+        pitches = [_pitch(x) for x in S.T]
+        assert pitches == sorted(pitches)
+        # stationary pitch: the pitch form ω·v and the metric ω·ω are both diagonal in them
+        W, V = S[:3], S[3:]
+        off = ~np.eye(k, dtype=bool)
+        assert np.allclose((W.T @ V + V.T @ W)[off], 0, atol=1e-9) and np.allclose((W.T @ W)[off], 0, atol=1e-9)
+
+
+def test_the_pictures_screws_are_a_basis_of_the_tangent_space_and_read_back():
+    """What the golden files print in coordinates, as properties: each screw of the soft hand's
+    picture (at the grasp and moved back) lies in its tangent space, together they span it,
+    and the printed pitch, point and direction give back the twist."""
+    from dexgroup.identify import object_tangent
+
+    a = analyze(catalog_hand("3F-2RRR1RR-soft"))
+    ident = a.identification
+    assert a.status == "unnamed" and ident.moved
+    T = object_tangent(a.hand, make_witness(a.hand, 0), frozenset())
+    for screws, space in ((ident.picture, T), (ident.moved, None)):
+        X = np.column_stack([s.twist for s in screws])
+        assert lie.rank(X) == len(screws) == T.shape[1]
+        if space is not None:
+            assert lie.same_space(X, space)
+        for s in screws:
+            d, xi = np.array(s.direction), np.array(s.twist)
+            assert s.pitch is not None and s.pitch == pytest.approx(_pitch(xi))
+            rebuilt = lie.screw_twist(np.array(s.point), d, s.pitch)
+            assert np.allclose(rebuilt / np.linalg.norm(rebuilt), xi * np.sign(xi @ rebuilt) / np.linalg.norm(xi))
+    # the moved picture is another 2-system: the set's tangent space turns along it
+    assert not lie.same_space(np.column_stack([s.twist for s in ident.moved]), T)
+    angle = float(ident.drift.split("turns by ")[1].split(" rad")[0])
+    assert angle > 1e-3
