@@ -154,9 +154,9 @@ EIG_TOL = 1e-12  # eigenvalues of a sum of projectors below this count as zero (
 
 
 def _key(P: np.ndarray) -> np.ndarray:
-    """Row spaces by their projectors, rounded to integers of 1e-6: equal spaces
+    """Spaces by their projectors (m, 6, 6), rounded to integers of 1e-6: equal spaces
     give equal keys (up to rounding at a boundary, which only costs a duplicate
-    state, never a wrong count)."""
+    state or option, never a wrong count)."""
     return np.round(P.reshape(len(P), 36) * 1e6).astype(np.int64)
 
 
@@ -232,160 +232,237 @@ def _order(hand: Hand) -> list[int]:
     return sorted(range(len(hand.fingers)), key=lambda i: len(_options(hand, i)[1]))
 
 
-CHUNK = 1 << 14  # transitions per batch: the programme's memory is that of its states, not of S × C
-_HASH = np.random.default_rng(1).integers(1, 1 << 62, 36)  # keys to 64-bit hashes (wrapping)
+CHUNK = 1 << 16  # pairs (state, option) per batch: the programme's memory is that of its states, not of S × C
+# Two independent 64-bit hashes of a key (wrapping sums): the first numbers the states, the second
+# checks that no two different keys share the first.
+_HASH = np.random.default_rng(1).integers(1, 1 << 62, (36, 2))
 
 
-class _States:
-    """The states after one finger, as they are found, batch by batch: by the hash of its
-    projector's key, each state's projector and rank, and how many subsets of each size
-    reach it."""
-
-    def __init__(self, L: int):
-        self.index: dict[int, int] = {}  # hash of a key -> state
-        self.n = 0
-        self.P = np.zeros((0, 6, 6))
-        self.rank = np.zeros(0, dtype=np.int64)
-        self.counts = np.zeros((0, L), dtype=np.int64)
-
-    def _grow(self, n: int) -> None:
-        if n <= len(self.counts):
-            return
-        size = max(n, 2 * len(self.counts))
-        for name in ("P", "rank", "counts"):
-            old = getattr(self, name)
-            new = np.zeros((size, *old.shape[1:]), dtype=old.dtype)
-            new[: len(old)] = old
-            setattr(self, name, new)
-
-    def add(self, Pn: np.ndarray, rank: np.ndarray, reach: np.ndarray) -> np.ndarray:
-        if not len(Pn):
-            return np.zeros(0, dtype=np.int64)
-        keys = _key(Pn)
-        uh, first, inv = np.unique(keys @ _HASH, return_index=True, return_inverse=True)
-        ids = np.array([self.index.setdefault(x, len(self.index)) for x in uh.tolist()], dtype=np.int64)
-        fresh = ids >= self.n
-        self._grow(len(self.index))
-        self.P[ids[fresh]], self.rank[ids[fresh]] = Pn[first[fresh]], rank[first[fresh]]
-        self.n = len(self.index)
-        child = ids[inv.reshape(-1)]
-        if not np.array_equal(_key(self.P[child]), keys):  # keys are not kept: they cost as much as P
-            raise AssertionError("projector keys collided in their 64-bit hash")  # 2⁻⁶⁴ a pair: never seen
-        np.add.at(self.counts, child, reach)
-        return child
+def _hashes(N: np.ndarray) -> np.ndarray:
+    """(m, 2): the hashes of the spaces that orthonormal bases N (m, 6, d) span, by their projectors."""
+    return _key(N @ N.transpose(0, 2, 1)) @ _HASH
 
 
-def _normals(P: np.ndarray, rank: np.ndarray) -> np.ndarray:
-    """For each state of rank 5, the unit direction it does not exclude (zero for the others):
-    I − P is n nᵀ, so n is its largest column, normalised."""
-    Q = np.eye(6) - P
-    j = np.argmax(np.einsum("sii->si", Q), axis=1)
-    n = Q[np.arange(len(Q)), :, j]
-    norm = np.sqrt(np.maximum(Q[np.arange(len(Q)), j, j], 1e-300))
-    return np.where((rank == 5)[:, None], n / norm[:, None], 0.0)
+@dataclass
+class _Front:
+    """The states after some fingers. A state is the sum of the fingers' excluded twists; it is
+    kept by its complement, the twists not yet excluded, of dimension d = 6 − rank (small where
+    the states are many). States start[d] to start[d + 1] − 1 have orthonormal bases N[d] of shape
+    (·, 6, d); `hashes` number them; counts[s, k]: how many locked subsets of k axes reach s.
+    Without `keep_rigid` a rigid state (d = 0) is never kept; with it, all rigid ones are one."""
+
+    start: np.ndarray
+    N: list[np.ndarray]
+    hashes: np.ndarray
+    counts: np.ndarray
+
+    @classmethod
+    def initial(cls, L: int) -> _Front:
+        counts = np.zeros((1, L), dtype=np.int64)
+        counts[0, 0] = 1  # nothing excluded yet, no axis locked
+        N = [np.zeros((0, 6, d)) for d in range(6)] + [np.eye(6)[None]]
+        return cls(np.array([0] * 7 + [1]), N, _hashes(N[6]), counts)
+
+    @classmethod
+    def merge(cls, hashes, dim, row, pools, reach) -> tuple[_Front, np.ndarray]:
+        """The states reached by transitions (their hashes, dimensions d, rows in pools[d] of
+        bases, counts), equal spaces made one; and each transition's state."""
+        uh, first, inv = np.unique(hashes[:, 0], return_index=True, return_inverse=True)
+        if not np.array_equal(hashes[first[inv], 1], hashes[:, 1]):  # 2⁻⁶⁴ a pair: never seen
+            raise AssertionError("two different spaces share a 64-bit hash")
+        by_dim = np.argsort(dim[first], kind="stable")
+        number = np.empty(len(uh), dtype=np.int64)
+        number[by_dim] = np.arange(len(uh))
+        child = number[inv.reshape(-1)]
+        reps = first[by_dim]
+        start = np.searchsorted(dim[reps], np.arange(8))
+        N = [np.concatenate(pools[d])[row[reps[start[d] : start[d + 1]]]] for d in range(7)]
+        counts = reach[reps]  # most states are reached once: add the others' counts
+        others = np.ones(len(child), dtype=bool)
+        others[reps] = False
+        np.add.at(counts, child[others], reach[others])
+        return cls(start, N, hashes[reps], counts), child
 
 
-def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False):
+def _grams(N: np.ndarray, OP: np.ndarray) -> np.ndarray:
+    """G[s, c] = N[s]ᵀ OP[c] N[s], (m, C, d, d): option c's projector on state s's complement,
+    as one matrix product over all pairs."""
+    m, _, d = N.shape
+    X = np.einsum("mia,mjb->mabij", N, N).reshape(m * d * d, 36)
+    return (X @ OP.reshape(len(OP), 36).T).reshape(m, d, d, len(OP)).transpose(0, 3, 1, 2)
+
+
+def _eigh2(G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """np.linalg.eigh of symmetric 2 × 2 matrices (n, 2, 2) in closed form, five times faster:
+    ascending eigenvalues, the small one as det / the large one (no cancellation, error
+    ~1e-16 ‖G‖ as LAPACK's), and unit eigenvectors, the first from the row of G − λ₁ I of
+    larger norm."""
+    a, b, c = G[:, 0, 0], G[:, 0, 1], G[:, 1, 1]
+    big = (a + c) / 2 + np.hypot((a - c) / 2, b)
+    small = np.where(big > 0, (a * c - b * b) / np.where(big > 0, big, 1), 0.0)
+    r1 = np.stack([b, small - a], axis=1)  # (G − small·I) v = 0 from the first row
+    r2 = np.stack([small - c, b], axis=1)  # or from the second
+    v = np.where((np.einsum("ij,ij->i", r1, r1) >= np.einsum("ij,ij->i", r2, r2))[:, None], r1, r2)
+    norm = np.linalg.norm(v, axis=1)
+    v = np.where(norm[:, None] > 0, v / np.where(norm > 0, norm, 1)[:, None], [1.0, 0.0])
+    V = np.stack([v, np.stack([-v[:, 1], v[:, 0]], axis=1)], axis=2)
+    return np.stack([small, big], axis=1), V
+
+
+GRAY = 3 * EIG_TOL  # where the complement's test and the sum's may differ: see `_meet`
+
+
+def _meet(N: np.ndarray, OP: np.ndarray, OR: np.ndarray, last: bool):
+    """States (orthonormal bases N (m, 6, d) of the twists they do not exclude) meet every
+    option (projectors OP, ranks OR): for each pair, parent-major, the dimension of the
+    complement after; the pairs whose state changes and stays mobile; and for those, bases
+    (·, 6, d) whose first columns span the new complement (not at the last finger).
+
+    What is excluded after is the range of M = P + OP (P = I − N Nᵀ, the state's projector);
+    a twist counts as excluded as its eigenvalue of M is above EIG_TOL, as in the numeric
+    baseline. Cheaper: G = Nᵀ OP N, d × d, has the same count of eigenvalues ≤ EIG_TOL
+    unless one lies in (EIG_TOL, GRAY]. For λ_k(M) ≤ λ_k(G) (Courant–Fischer on the span of
+    N), and M ⪰ (1 − t)(P + N G Nᵀ) with t² + t = 1 (write x = N y + z, z ⊥ N:
+    xᵀ OP x ≥ (1 − t) yᵀ G y − (1/t − 1)|z|², as ‖OP‖ ≤ 1), so λ_k(M) ≥ 0.38 λ_k(G). The few
+    pairs with an eigenvalue of G in that window get M's own eigen-decomposition."""
+    m, _, d = N.shape
+    n = m * len(OP)
+    after = np.full(n, d)
+    basis = np.zeros((0, 6, d))
+    if d == 0:  # rigid already
+        return after, np.zeros(0, dtype=np.int64), basis
+    option = np.tile(np.arange(len(OP)), m)
+    G = _grams(N, OP).reshape(n, d, d)
+    # an option that excludes nothing leaves the state as it is; at the last finger only
+    # whether nothing remains matters, and that needs rank ≥ d
+    todo = np.flatnonzero(OR[option] >= (d if last else 1))
+    if d == 1:
+        lam, V = G[todo, 0], np.ones((len(todo), 1, 1))
+    elif d == 2:
+        lam, V = _eigh2(G[todo])
+    elif last:
+        lam, V = np.linalg.eigvalsh(G[todo]), None
+    else:
+        lam, V = np.linalg.eigh(G[todo])
+    after[todo] = (lam <= EIG_TOL).sum(axis=1)
+    doubt = ((lam > EIG_TOL) & (lam <= GRAY)).any(axis=1)
+    gray = todo[doubt]
+    Nd = N[gray // len(OP)]
+    lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[option[gray]])
+    after[gray] = (lam_M <= EIG_TOL).sum(axis=1)
+    if last:
+        return after, np.zeros(0, dtype=np.int64), basis
+    shrink = ~doubt & (after[todo] > 0) & (after[todo] < d)
+    new = np.concatenate([todo[shrink], gray[after[gray] > 0]])
+    basis = np.concatenate([np.einsum("pia,pab->pib", N[todo[shrink] // len(OP)], V[shrink]),
+                            V_M[after[gray] > 0][:, :, :d]])
+    return after, new, basis
+
+
+def _completions(size: int, L: int, cap: int, rem: int) -> np.ndarray:
+    """W[j, k]: the ways to reach `size` locked axes from j locked so far and k on this finger,
+    with any subset of the `rem` axes of the fingers after it."""
+    W = np.zeros((L, cap + 1), dtype=np.int64)
+    for j in range(L):
+        for k in range(min(cap, size - j) + 1):
+            W[j, k] = comb(rem, size - j - k)
+    return W
+
+
+def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None):
     """The layers over the fingers in `order`, how many schemes are rigid at first order,
     and (with `keep_rigid`) the final state that stands for all of them, else None.
-    Without `keep_rigid` a state that is rigid is dropped at once, and the rigid schemes are
-    counted as all schemes less those in the states that are not."""
+
+    A state of complement d meets an option of projector P in G = Nᵀ P N (d × d, N the
+    state's complement basis): the complement of the sum is N times G's eigenvectors of
+    eigenvalue ≤ EIG_TOL. So d = 1 (most states) is settled by one quadratic form, d = 2
+    by a 2 × 2 eigen-decomposition; an option that excludes nothing leaves the state as it
+    is; and at the last finger only whether nothing remains matters. Without `keep_rigid`
+    a rigid state is dropped at once, and the rigid schemes are counted as all schemes less
+    those in the states that are not. `settled(n)` is told, batch by batch, how many
+    schemes are known rigid so far (counted with all their completions by later fingers)."""
     options = [_options(hand, i)[1] for i in order]
     caps = [len(_options(hand, i)[0]) for i in order]
     L = size + 1
-    P = np.zeros((1, 6, 6))  # the states: projectors onto the excluded twists so far
-    rank = np.zeros(1, dtype=np.int64)  # and their ranks
-    counts = np.zeros((1, L), dtype=np.int64)
-    counts[0, 0] = 1
+    front = _Front.initial(L)
     layers: list[_Layer] = []
+    n_rigid = 0
     for i, opts in enumerate(options):
         sizes = np.array([o.sizes for o in opts])
         OP, OR = np.array([o.P for o in opts]), np.array([o.rank for o in opts])
+        C = len(opts)
         last = i == len(options) - 1
-        low = max(0, size - sum(caps[i + 1 :]))  # fewer locks than this cannot reach `size`
-        S, C = len(P), len(opts)
-        N5 = _normals(P, rank)
-        nxt = _States(L)
-        kept = [], [], []  # parent, option, child of the transitions kept
-        rigid_rows, last_reach, n_last = [], [], 0  # last layer: which transitions are rigid, their counts
-        step = max(1, CHUNK // C)
-        for a in range(0, S, step):
-            parent = np.repeat(np.arange(a, min(S, a + step)), C)
-            option = np.tile(np.arange(C), len(parent) // C)
-            # Rigidity first. A state of rank 5 excludes all but one direction n: the option makes
-            # it rigid when nᵀP n > 1e-6 (then the least eigenvalue of the sum is above ~1e-7),
-            # and leaves it as it is when nᵀP n < EIG_TOL. Otherwise M, the sum of two projectors
-            # (eigenvalues ≤ 2), decides: a determinant above 1e-6 puts its least eigenvalue
-            # above 3e-8, far above EIG_TOL; too few excluded twists settle many at once.
-            rp = rank[parent]
-            full = np.zeros(len(parent), dtype=bool)
-            same = OR[option] == 0  # a zero-rank option leaves the state as it is
-            five = (rp == 5) & ~same
-            n5 = N5[parent[five]]
-            c = np.einsum("ti,tij,tj->t", n5, OP[option[five]], n5)
-            full[five], same[five] = c > 1e-6, c < EIG_TOL
-            gen = ~full & ~same & (rp + OR[option] >= 6)
-            full[gen] = np.linalg.det(P[parent[gen]] + OP[option[gen]]) > 1e-6
-            if not keep_rigid:  # dropped: the rigid are counted at the end, as the total less the rest
-                parent, option, full, same = parent[~full], option[~full], full[~full], same[~full]
-            if last:  # only the schemes of exactly `size` axes matter now
-                k = np.arange(min(caps[i], size) + 1)
-                reach = np.zeros((len(parent), L), dtype=np.int64)
-                reach[:, size] = (counts[parent][:, size - k] * sizes[option][:, k]).sum(axis=1)
-            else:
-                reach = _convolve(counts[parent], sizes[option])
-                reach[:, :low] = 0
-            used = reach.any(axis=1)
-            parent, option, reach, full, same = parent[used], option[used], reach[used], full[used], same[used]
-            todo = ~full & ~same  # what neither test settled: an eigen-decomposition
-            M = P[parent[todo]] + OP[option[todo]]
-            if last:  # only whether each is rigid
-                doubt = rank[parent[todo]] + OR[option[todo]] >= 6
-                f = np.zeros(len(M), dtype=bool)
-                f[doubt] = np.linalg.eigvalsh(M[doubt])[:, 0] > EIG_TOL
-                full[todo] = f
-                Pn = keys_rank = np.zeros(len(parent))  # no state after the last finger is looked up again
-            else:  # the new states' projectors
-                Pn, keys_rank = P[parent], rank[parent].copy()
-                lam, V = np.linalg.eigh(M)
-                keep = lam > EIG_TOL
-                Vk = V * keep[:, None, :]
-                Pn[todo] = np.einsum("pik,pjk->pij", Vk, Vk)
-                keys_rank[todo] = keep.sum(axis=1)
-                full[todo] = keep.all(axis=1)
-                if keep_rigid:  # a rigid state is the identity projector, one key for all
-                    Pn[full], keys_rank[full] = np.eye(6), 6
-            if not keep_rigid:
-                live = ~full
-                parent, option, reach, Pn, keys_rank, full = (parent[live], option[live], reach[live], Pn[live],
-                                                               keys_rank[live], full[live])
-            if last:  # each transition is its own state; with keep_rigid the rigid ones are one more
-                child = n_last + np.arange(len(parent))
-                n_last += len(parent)
-                rigid_rows.append(child[full])
-                last_reach.append(reach)
-            else:
-                child = nxt.add(Pn, keys_rank, reach)
-            for store, x in zip(kept, (parent, option, child)):
-                store.append(x.astype(np.int32))
-        parent, option, child = (np.concatenate(x) if x else np.zeros(0, dtype=np.int32) for x in kept)
+        rem = sum(caps[i + 1 :])
+        low = max(0, size - rem)  # fewer locks than this cannot reach `size`
+        W = _completions(size, L, caps[i], rem)
+        pools = [[front.N[d]] for d in range(7)]  # bases of the states after: old rows, then new ones
+        n_pool = [len(front.N[d]) for d in range(7)]
+        none = np.zeros(0, dtype=np.int64)
+        kept = ([none], [none], [np.zeros((0, L), dtype=np.int64)],  # parent, option, reach,
+                [np.zeros((0, 2), dtype=np.int64)] if not last else [none.astype(bool)], [none], [none])
+        # then hashes, dim and row of the state after; at the last finger, whether it is rigid
+        for d in range(7):
+            a, b = int(front.start[d]), int(front.start[d + 1])
+            step = max(1, CHUNK // C)
+            for s0 in range(a, b, step):
+                s1 = min(b, s0 + step)
+                m = s1 - s0
+                parent = np.repeat(np.arange(s0, s1), C)
+                option = np.tile(np.arange(C), m)
+                Nc = front.N[d][s0 - a : s1 - a]
+                after, new, basis = _meet(Nc, OP, OR, last)
+                at = np.full(m * C, -1)  # where the state changes and stays mobile: its row in `basis`
+                at[new] = np.arange(len(new))
+                rigid = (after == 0) & (d > 0)  # becomes rigid here (d = 0: was rigid already)
+                if rigid.any():
+                    w = (front.counts[s0:s1] @ W @ sizes.T).reshape(m * C)
+                    n_rigid += int(w[rigid].sum())
+                if settled:
+                    settled(n_rigid)
+                live = after > 0 if not keep_rigid else np.ones(m * C, dtype=bool)
+                parent, option, after, at = parent[live], option[live], after[live], at[live]
+                if last:  # only the schemes of exactly `size` axes matter now
+                    k = np.arange(min(caps[i], size) + 1)
+                    reach = np.zeros((len(parent), L), dtype=np.int64)
+                    reach[:, size] = (front.counts[parent][:, size - k] * sizes[option][:, k]).sum(axis=1)
+                else:
+                    reach = _convolve(front.counts[parent], sizes[option])
+                    reach[:, :low] = 0
+                used = reach.any(axis=1)
+                parent, option, after, at, reach = parent[used], option[used], after[used], at[used], reach[used]
+                if last:
+                    for store, x in zip(kept, (parent, option, reach, after == 0)):
+                        store.append(x)
+                    continue
+                hashes = front.hashes[parent]  # by default the state stays as it is
+                row = parent - a
+                for e in range(d + 1):  # the new states, by the dimension e of their complement
+                    new = np.flatnonzero((after == e) & ((at >= 0) | (e == 0)))
+                    if not len(new):
+                        continue
+                    Nn = basis[at[new], :, :e] if e else np.zeros((len(new), 6, 0))
+                    hashes[new] = _hashes(Nn)
+                    row[new] = n_pool[e] + np.arange(len(new))
+                    pools[e].append(Nn)
+                    n_pool[e] += len(new)
+                for store, x in zip(kept, (parent, option, reach, hashes, after, row)):
+                    store.append(x)
         if last:
-            reach = np.concatenate(last_reach) if last_reach else np.zeros((0, L), dtype=np.int64)
+            parent, option, reach, is_rigid = (np.concatenate(x) for x in kept[:4])
             if keep_rigid:  # every rigid transition goes to one state, numbered after the others
-                is_rigid = np.zeros(len(child), dtype=bool)
-                is_rigid[np.concatenate(rigid_rows)] = True
                 live_ids = np.cumsum(~is_rigid) - 1
                 final_rigid = int((~is_rigid).sum())
-                new_child = np.where(is_rigid, final_rigid, live_ids)
+                child = np.where(is_rigid, final_rigid, live_ids)
                 cts = np.zeros((final_rigid + 1, L), dtype=np.int64)
-                np.add.at(cts, new_child, reach)
-                layers.append(_Layer(parent, option, new_child.astype(np.int32), cts))
+                np.add.at(cts, child, reach)
+                layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child.astype(np.int32), cts))
                 return layers, options, int(cts[final_rigid, size]), final_rigid
-            layers.append(_Layer(parent, option, child, reach))
+            child = np.arange(len(parent), dtype=np.int32)
+            layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child, reach))
             return layers, options, comb(sum(caps), size) - int(reach[:, size].sum()), None
-        counts = nxt.counts[: nxt.n]
-        layers.append(_Layer(parent, option, child, counts))
-        P, rank = nxt.P[: nxt.n], nxt.rank[: nxt.n]
+        parent, option, reach, hashes, dim, row = (np.concatenate(x) for x in kept)
+        front, child = _Front.merge(hashes, dim, row, pools, reach)
+        layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child.astype(np.int32), front.counts))
     raise ValueError("a hand has at least one finger")
 
 
@@ -411,7 +488,8 @@ def _paths(layers: list[_Layer], options, state: int, need: int, i: int):
 @single_threaded()
 def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes: bool = False) -> Survey:
     """Classify every choice of `size` actuated axes. `progress(done, total)` is
-    called as schemes are accounted for; KeyboardInterrupt returns what is done.
+    called as schemes are accounted for: while counting, batch by batch, as they are
+    known rigid; then class by class. KeyboardInterrupt returns what is done.
     With `controlling_classes`, the schemes rigid at first order are also read
     back, as classes (`Survey.rigid_classes`): what `--minimal` lists."""
     engine = Engine(hand, rules)
@@ -455,8 +533,13 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
         return [m for m in options[layer][c].masks if m.bit_count() == k]
 
     try:
+        def settled(n: int) -> None:  # an interrupted count keeps the schemes known rigid so far
+            result.rigid = n
+            if progress:
+                progress(n, result.total)
+
         order = _order(hand)
-        layers, options, result.rigid, rigid_state = _programme(hand, size, order, keep_rigid=controlling_classes)
+        layers, options, result.rigid, rigid_state = _programme(hand, size, order, controlling_classes, settled)
         if progress:
             progress(result.rigid, result.total)
         last = layers[-1]

@@ -257,14 +257,14 @@ def test_progress_reaches_the_total():
 def test_interrupt_returns_a_partial_survey():
     calls = []
 
-    def stop(done, total):
+    def stop(done, total):  # at the first class derived after the count (which finds 54 rigid)
         calls.append(done)
-        if len(calls) == 2:
+        if done > 54:
             raise KeyboardInterrupt
 
     s = survey(catalog_hand("3F-2UR1RR"), 5, progress=stop)
     assert not s.complete
-    assert s.rigid == 54 and s.rigid + s.derived < s.total
+    assert s.rigid == 54 and s.derived == 1 and s.rigid + s.derived < s.total
 
 
 def _run_cli(args, monkeypatch, tty: bool):

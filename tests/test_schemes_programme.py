@@ -1,0 +1,166 @@
+"""The counting programme's linear algebra (`dexgroup.schemes._meet`): a state kept by its
+complement meets an option exactly as the sum of their projectors would, also where an
+eigenvalue sits next to the tolerance."""
+
+from __future__ import annotations
+
+import _thread
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dexgroup.schemes import EIG_TOL, GRAY, _eigh2, _meet, survey
+
+
+def _pairs(seed: int, d: int, C: int = 12, m: int = 40):
+    """m random states of complement dimension d and C random options of rank 1 to 3 whose
+    excluded twists lean on each state's complement by a tiny amount (their quadratic forms
+    spread over 1e-14 … 1e-10, across EIG_TOL and the window up to GRAY), or not at all."""
+    rng = np.random.default_rng(seed)
+    N = np.array([np.linalg.qr(rng.normal(size=(6, 6)))[0][:, :d] for _ in range(m)])
+    base = N[0]
+    OP, OR = [], []
+    for c in range(C):
+        r = int(rng.integers(1, 4))
+        U = rng.normal(size=(6, r))
+        lean = 10 ** rng.uniform(-7, -5) if c % 3 else 0.0  # ~ the square root of the forms
+        U = U - (1 - lean) * base @ (base.T @ U) if c % 4 else U  # some options are generic
+        Q = np.linalg.qr(U)[0]
+        OP.append(Q @ Q.T)
+        OR.append(r)
+    N[1:] = base + 1e-9 * rng.normal(size=(m - 1, 6, d))  # states close to the first one
+    N = np.array([np.linalg.qr(x)[0] for x in N])
+    return N, np.array(OP), np.array(OR)
+
+
+def _by_the_sum(N, OP):
+    """For every pair: the eigen-decomposition of P + OP, P = I − N Nᵀ."""
+    P = np.eye(6) - N @ N.transpose(0, 2, 1)
+    M = P[:, None] + OP[None]
+    return np.linalg.eigh(M.reshape(-1, 6, 6))
+
+
+@pytest.mark.parametrize("d", [1, 2, 3, 4])
+@pytest.mark.parametrize("seed", range(6))
+def test_meet_counts_what_the_sum_of_projectors_leaves(d, seed):
+    N, OP, OR = _pairs(seed, d)
+    lam_M, _ = _by_the_sum(N, OP)
+    expect = (lam_M <= EIG_TOL).sum(axis=1)
+    after, new, basis = _meet(N, OP, OR, last=False)
+    assert np.array_equal(after, expect)
+    last, _, _ = _meet(N, OP, OR, last=True)
+    assert np.array_equal(last == 0, expect == 0)  # at the last finger: rigid or not
+    # a new state's complement: as many orthonormal twists as the sum has eigenvalues
+    # ≤ EIG_TOL, on which the sum's form stays ≤ EIG_TOL
+    P = np.eye(6) - N @ N.transpose(0, 2, 1)
+    for j, p in enumerate(new):
+        e = after[p]
+        B = basis[j][:, :e]
+        M = P[p // len(OP)] + OP[p % len(OP)]
+        assert np.allclose(B.T @ B, np.eye(e), atol=1e-12)
+        assert np.linalg.eigvalsh(B.T @ M @ B).max() <= EIG_TOL + 1e-15
+    # and every pair not listed keeps its state or becomes rigid
+    rest = np.setdiff1d(np.arange(len(after)), new)
+    assert np.all((after[rest] == d) | (after[rest] == 0))
+
+
+def test_the_pairs_exercise_the_window_next_to_the_tolerance():
+    """The cases above are not all far from EIG_TOL: some forms fall in (EIG_TOL, GRAY],
+    where the complement's test alone could differ from the sum's."""
+    hits = 0
+    for seed in range(6):
+        N, OP, _ = _pairs(seed, 1)
+        G = np.einsum("mi,cij,mj->mc", N[:, :, 0], OP, N[:, :, 0])
+        hits += int(((G > EIG_TOL) & (G <= GRAY)).sum())
+    assert hits > 0
+
+
+def test_eigh2_is_numpys_eigh():
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(500, 2, 2))
+    u = rng.normal(size=(500, 2))
+    cases = np.concatenate([A @ A.transpose(0, 2, 1), u[:, :, None] * u[:, None, :],  # full rank, rank 1
+                            np.zeros((1, 2, 2)), np.eye(2)[None], np.diag([1e-13, 1.0])[None]])
+    lam, V = _eigh2(cases)
+    lam_np, _ = np.linalg.eigh(cases)
+    assert np.allclose(lam, lam_np, atol=1e-14, rtol=1e-12)
+    assert np.allclose(cases @ V, V * lam[:, None, :], atol=1e-13)
+    assert np.allclose(V.transpose(0, 2, 1) @ V, np.eye(2), atol=1e-14)
+
+
+# -- progress and Ctrl-C while counting ------------------------------------------------
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from hands import scheme_hand  # noqa: E402  (the hands of the scale benchmark)
+
+
+def _hand(n: int):
+    import dexgroup
+
+    h = dexgroup.loads(scheme_hand(n))
+    return h, dexgroup.mobility(h).M
+
+
+def test_counting_moves_the_progress_and_counts_the_rigid_schemes_as_it_goes():
+    """The bar moves while counting, batch by batch, by the schemes known rigid so far
+    (each with all its completions by the later fingers); the last such figure is the
+    rigid count got the other way, all schemes less those still mobile at the end."""
+    h, k = _hand(6)
+    seen = []
+    s = survey(h, k, progress=lambda done, total: seen.append((done, total)))
+    counting = [d for d, _ in seen if d <= s.rigid]
+    assert len({d for d in counting if 0 < d < s.rigid}) > 5  # it moves before the end of the count
+    assert counting[-1] == s.rigid
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen) and seen[-1] == (s.total, s.total)
+
+
+def test_an_interrupt_while_counting_keeps_the_schemes_known_rigid():
+    h, k = _hand(6)
+    full = survey(h, k)
+    calls = []
+
+    def stop(done, total):  # Ctrl-C at the second batch that finds rigid schemes
+        calls.append(done)
+        if len(set(calls) - {0}) == 2:
+            raise KeyboardInterrupt
+
+    s = survey(h, k, progress=stop)
+    assert not s.complete and not s.classes
+    assert s.rigid == calls[-1] and 0 < s.rigid < full.rigid
+
+
+@pytest.mark.parametrize("n", [6, 7, 9])
+def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, tmp_path, monkeypatch, capsys):
+    """A real asynchronous interrupt (as Ctrl-C delivers it) lands somewhere inside the
+    counting programme of hands of 6 to 9 fingers: the CLI prints the partial summary,
+    says so on stderr and exits 130, without a traceback."""
+    from dexgroup import cli, schemes
+
+    path = tmp_path / "hand.hand"
+    path.write_text(scheme_hand(n))
+    real = schemes._programme
+    landed = []
+
+    def programme(*a, **kw):
+        threading.Timer(0.02, _thread.interrupt_main).start()
+        try:
+            out = real(*a, **kw)
+        except KeyboardInterrupt:
+            landed.append(n)
+            raise
+        time.sleep(60)  # the count was faster than the timer: the interrupt lands here, still in the survey
+        return out
+
+    monkeypatch.setattr(schemes, "_programme", programme)
+    try:
+        cli.main(["schemes", str(path)])
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 130 and "INTERRUPTED" in out and "interrupted" in err and "Traceback" not in err + out
+    assert landed == [n]  # inside the count (it takes a tenth of a second and more at these sizes)
