@@ -148,6 +148,21 @@ class Geometry:
                 return f
         return None
 
+    def _perp_index(self) -> tuple[dict, dict]:
+        """The perpendicularity facts touching each class, and the first fact between each
+        two classes (what `_perp_between` finds), in the order of the facts: looked up
+        instead of searched, which made closing cubic in the number of fingers."""
+        touching: dict[tuple, list[_Perp]] = {}
+        first: dict[tuple, _Perp] = {}
+        for f in self._perps:
+            fa, fb = self.find(f.a), self.find(f.b)
+            touching.setdefault(fa, []).append(f)
+            if fb != fa:
+                touching.setdefault(fb, []).append(f)
+            first.setdefault((fa, fb), f)
+            first.setdefault((fb, fa), f)
+        return touching, first
+
     def _why_perp(self, f: _Perp, a: tuple, b: tuple) -> frozenset[Note]:
         """Reasons that a ⊥ b, through the stored fact f between their classes."""
         if self.find(f.a) != self.find(a):
@@ -175,12 +190,14 @@ class Geometry:
                         }
                         changed |= self._union(l1, third, frozenset(why))
             # common perpendiculars of two perpendicular directions are parallel
+            index = self._perp_index()
             for f in list(self._perps):
                 ra, rb = self.find(f.a), self.find(f.b)
                 if ra == rb:
                     continue
+                touching, first = index
                 common = []
-                for g in self._perps:
+                for g in touching.get(ra, ()):
                     ga, gb = self.find(g.a), self.find(g.b)
                     if ga == ra and gb != rb:
                         common.append((gb, g))
@@ -188,7 +205,7 @@ class Geometry:
                         common.append((ga, g))
                 partners = []
                 for c, g in common:
-                    h = self._perp_between(c, rb)
+                    h = first.get((c, rb))
                     if h is not None:
                         partners.append((c, g, h))
                 for (c1, g1, h1), (c2, g2, h2) in combinations(partners, 2):
@@ -200,7 +217,9 @@ class Geometry:
                         why |= self._why_perp(g, f.a, c) | self._why_perp(h, c, f.b)
                     a_name, b_name = self.terms[f.a], self.terms[f.b]
                     why |= {Note(f"both are perpendicular to {a_name} and to {b_name}, hence parallel to {a_name} × {b_name}")}
-                    changed |= self._union(c1, c2, frozenset(why))
+                    if self._union(c1, c2, frozenset(why)):
+                        changed = True
+                        index = self._perp_index()  # the classes changed: so do the facts between them
                     self._check()
 
     def _check(self) -> None:

@@ -456,26 +456,19 @@ def _angle(a, b) -> float:
     return float(np.degrees(np.arccos(min(1.0, c))))
 
 
-# Two ways of computing an angle differ by the arccos of a cosine off by a few ulps: at
-# most about 2e-6° (at 0°, where arccos is steepest), far below this, and any tolerance.
-EPS_DEG = 1e-5
-
-
-def _at_most(approx: float, exact, tol: float) -> bool:
-    """Is a worst angle at most tol? `approx` (computed for all pairs at once) decides
-    wherever it is clearly on one side; `exact()` (the per-pair `_angle`, whose values
-    the file prints) decides near the tolerance, so the answer is the exact one."""
-    if abs(approx - tol) > EPS_DEG:
-        return approx <= tol
-    return exact() <= tol
-
-
-def _angles(geos, names) -> np.ndarray:
-    """`_angle` between every two of the named directions at each geometry, as an array
-    (geometry, name, name): within rounding of the per-pair values."""
-    U = np.array([[g[1][n] for n in names] for g in geos], float).reshape(len(geos), len(names), 3)
-    U /= np.linalg.norm(U, axis=2, keepdims=True)
-    return np.degrees(np.arccos(np.minimum(1.0, np.abs(U @ U.transpose(0, 2, 1)))))
+def _angles(geos, names) -> tuple[np.ndarray, np.ndarray]:
+    """The least and the greatest `_angle` between every two of the named directions over
+    the geometries, as arrays (name, name). The same arithmetic as `_angle`, hence the same
+    numbers: `vecdot` takes the dot product that `a.dot(b)` takes (BLAS's), where `U @ U.T`
+    would sum in another order and change the last bits of the residuals printed."""
+    lo = hi = None
+    for g in geos:
+        U = np.array([g[1][n] for n in names], float)
+        norm = np.sqrt(np.vecdot(U, U))
+        c = np.abs(np.vecdot(U[:, None], U[None])) / (norm[:, None] * norm[None])
+        A = np.degrees(np.arccos(np.minimum(1.0, c)))
+        lo, hi = (A, A) if lo is None else (np.minimum(lo, A), np.maximum(hi, A))
+    return lo, hi
 
 
 def _concurrent(sources: list[JointSpec], j: JointSpec, at, opts: Options) -> bool:
@@ -498,49 +491,43 @@ def _relations(fingers, samples, reference, opts: Options, warnings):
     lines between consecutive points of a finger parallel or perpendicular to its axes,
     each with its worst residual; relations true at the reference pose only, as comments."""
     dirs = list(samples[0][1])  # x, y, z first, then the joint axes in finger order
-    worst_par = lambda a, b, geos: max(_angle(g[1][a], g[1][b]) for g in geos)
-    worst_perp = lambda a, b, geos: max(90.0 - _angle(g[1][a], g[1][b]) for g in geos)
-    # Every pair's worst angles at once (numpy), to decide; the printed residuals, and any
-    # decision near the tolerance, come from the per-pair `_angle`.
     tol = opts.tol_deg
-    A, A_ref = _angles(samples, dirs), _angles([reference], dirs)[0]
-    par, perp = A.max(axis=0), 90.0 - A.min(axis=0)
+    # worst angles over the configurations, of every two directions: parallel, perpendicular
+    least, par = _angles(samples, dirs)
+    perp = 90.0 - least
+    ref_angle = _angles([reference], dirs)[0]
     classes: list[list[int]] = []
     class_of: dict[int, int] = {}
-    for i, d in enumerate(dirs):
-        near = sorted({class_of[j] for j in np.flatnonzero(par[i, :i] <= tol + EPS_DEG)})  # others fail
-        for k in near:
-            if all(_at_most(par[i, j], lambda: worst_par(d, dirs[j], samples), tol) for j in classes[k]):
-                classes[k].append(i)
-                class_of[i] = k
-                break
-        else:
-            class_of[i] = len(classes)
-            classes.append([i])
+    for i in range(len(dirs)):  # the first class all of whose members it is parallel to
+        near = sorted({class_of[j] for j in np.flatnonzero(par[i, :i] <= tol)})
+        k = next((k for k in near if np.all(par[i, classes[k]] <= tol)), None)
+        if k is None:
+            k = len(classes)
+            classes.append([])
+        classes[k].append(i)
+        class_of[i] = k
     kept, comments = [], []
-    named = [[dirs[i] for i in c] for c in classes]
-    for c in named:
+    for c in classes:
         if len(c) > 1:
-            res = max(worst_par(a, b, samples) for i, a in enumerate(c) for b in c[i + 1:])
-            kept.append((f"parallel {' '.join(c)}", res, "angle"))
+            kept.append((f"parallel {' '.join(dirs[i] for i in c)}", float(par[np.ix_(c, c)].max()), "angle"))
     # the worst over the members of two classes, for every two classes
     order = [i for c in classes for i in c]
     starts = np.cumsum([0] + [len(c) for c in classes[:-1]])
-    over = lambda M, ufunc: ufunc.reduceat(ufunc.reduceat(M[np.ix_(order, order)], starts, axis=0), starts, axis=1)
-    perp_c, perp_ref_c, par_ref_c = over(perp, np.maximum), over(90.0 - A_ref, np.maximum), over(A_ref, np.maximum)
-    candidates = np.minimum(np.minimum(perp_c, perp_ref_c), par_ref_c) <= tol + EPS_DEG
-    for ia, ib in zip(*np.nonzero(np.triu(candidates, 1))):  # in the order of the classes, as pairs (a, b)
-        a, b = named[ia], named[ib]
-        if a[0] in PALM_AXES and b[0] in PALM_AXES:
+    worst = lambda M: np.maximum.reduceat(np.maximum.reduceat(M[np.ix_(order, order)], starts, axis=0), starts, axis=1)
+    perp_c, par_c, perp_ref_c, par_ref_c = worst(perp), worst(par), worst(90.0 - ref_angle), worst(ref_angle)
+    first = [dirs[c[0]] for c in classes]
+    candidates = np.minimum(np.minimum(perp_c, perp_ref_c), par_ref_c) <= tol
+    for ia, ib in zip(*np.nonzero(np.triu(candidates, 1))):  # in the order of the classes
+        a, b = first[ia], first[ib]
+        if a in PALM_AXES and b in PALM_AXES:
             continue
-        res = lambda: max(worst_perp(p, q, samples) for p in a for q in b)
-        if _at_most(perp_c[ia, ib], res, tol):
-            kept.append((f"perpendicular {a[0]} {b[0]}", res(), "angle"))
-        elif _at_most(perp_ref_c[ia, ib], lambda: max(worst_perp(p, q, [reference]) for p in a for q in b), tol):
-            comments.append((f"perpendicular {a[0]} {b[0]}", res(), "angle"))
-        if _at_most(par_ref_c[ia, ib], lambda: max(worst_par(p, q, [reference]) for p in a for q in b), tol):
-            comments.append((f"parallel {a[0]} {b[0]}", max(worst_par(p, q, samples) for p in a for q in b), "angle"))
-    classes = named
+        if perp_c[ia, ib] <= tol:
+            kept.append((f"perpendicular {a} {b}", float(perp_c[ia, ib]), "angle"))
+        elif perp_ref_c[ia, ib] <= tol:
+            comments.append((f"perpendicular {a} {b}", float(perp_c[ia, ib]), "angle"))
+        if par_ref_c[ia, ib] <= tol:
+            comments.append((f"parallel {a} {b}", float(par_c[ia, ib]), "angle"))
+    classes = [[dirs[i] for i in c] for c in classes]
     rep = {d: c[0] for c in classes for d in c}
     # Points: a revolute or prismatic joint's point is only a point of its axis (the
     # model's joint origin; any other would do), so relations between such points say

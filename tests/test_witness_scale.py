@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dexgroup.errors import DexgroupError
-from dexgroup.importer import EPS_DEG, _angle, _angles, _at_most
+from dexgroup.importer import _angle, _angles
 from dexgroup.parser import parse_text
 from dexgroup.witness import _blocks, _min_norm_step, admits_witness, make_witness
 from support import catalog_hand
@@ -76,14 +76,15 @@ def test_the_importers_check_answers_as_make_witness():
     assert admits_witness(good, 0) and make_witness(good, 0) is not None
 
 
-def test_all_pairs_angles_agree_with_the_per_pair_angle_and_decide_only_far_from_the_tolerance():
+def test_all_pairs_angles_are_the_per_pair_angles():
+    """The importer decides and prints relations from all pairs' angles at once; they must
+    be `_angle`'s numbers to the last bit, or the residuals a file prints would change."""
     rng = np.random.default_rng(3)
     names = [f"d{i}" for i in range(12)]
     geos = [({}, {n: rng.normal(size=3) for n in names}) for _ in range(4)]
     geos[0][1]["d5"] = 2.5 * geos[0][1]["d2"]  # parallel, with another length
-    A = _angles(geos, names)
+    geos[1][1]["d7"] = -geos[1][1]["d3"]
+    least, most = _angles(geos, names)
     exact = np.array([[[_angle(g[1][a], g[1][b]) for b in names] for a in names] for g in geos])
-    assert np.max(np.abs(A - exact)) < EPS_DEG / 4  # even at 0° (d2, d5), where arccos is steepest
-    never = lambda: pytest.fail("the exact angle is not needed far from the tolerance")
-    assert _at_most(0.2, never, 0.5) and not _at_most(0.8, never, 0.5)
-    assert _at_most(0.5 + EPS_DEG / 2, lambda: 0.5, 0.5) and not _at_most(0.5 - EPS_DEG / 2, lambda: 0.5 + 1e-12, 0.5)
+    assert np.array_equal(least, exact.min(axis=0)) and np.array_equal(most, exact.max(axis=0)), \
+        "vecdot no longer takes a.dot(b)'s arithmetic: the printed residuals' last digits may change"
