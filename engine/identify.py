@@ -32,6 +32,7 @@ axis, named where the axis is a named line, in coordinates at the witness otherw
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations, permutations
 
 import numpy as np
@@ -63,6 +64,12 @@ class Named:
 
 
 def named_geometry(hand: Hand, w: Witness) -> Named:
+    if ("named", hand) not in w.derived:
+        w.derived["named", hand] = _named_geometry(hand, w)
+    return w.derived["named", hand]
+
+
+def _named_geometry(hand: Hand, w: Witness) -> Named:
     from .validate import declared_names
 
     g = w.geometry
@@ -134,12 +141,17 @@ def subgroups_in(T: np.ndarray, hand: Hand, w: Witness, kinds: str | None = None
 
     if kinds is not None:
         cands = [c for c in cands if c.kind in kinds]
+    cands = [c for c in cands if c.dim <= T.shape[1]]
+    gens = [generators(c, w) for c in cands]
+    # Every generator against T at once (thousands of them over a four-finger hand's points
+    # and lines): a generator lies in T when its residual off T is below TOL, relatively.
+    X = np.array([x for g in gens for x in g]).reshape(-1, 6)
+    r = X - (X @ Q) @ Q.T
+    inside = np.linalg.norm(r, axis=1) / np.maximum(np.linalg.norm(X, axis=1), 1e-300) < TOL
+    ends = np.cumsum([len(g) for g in gens])
     out, seen = [], set()
-    for c in cands:
-        if c.dim > T.shape[1]:
-            continue
-        gens = generators(c, w)
-        if gens and not _contained(np.array(gens).T, Q):
+    for c, g, end in zip(cands, gens, ends):
+        if not inside[end - len(g) : end].all():
             continue
         a = algebra(c, w)
         key = tuple(np.round(a @ a.T, 6).ravel())  # the orthogonal projector names the space
@@ -404,29 +416,38 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
     return "holds", f"two-way membership at seeds {', '.join(map(str, seeds))}, {samples} samples each way"
 
 
+@lru_cache(maxsize=32)
+def _finite_motions(hand: Hand, locked: frozenset[str], seed: int):
+    """The tangent space at the grasp, and sampled finite motions g of the hand with the tangent
+    space T_g there (where it has the grasp's dimension: a generic point of the set); shared by
+    `drift` and `moved_picture`, which look at the same motions."""
+    from .certificate import closed_chain
+
+    w = make_witness(hand, seed)
+    cc = closed_chain(hand, w, locked)
+    Te = cc.object_tangent(np.zeros(sum(cc.sizes)))
+    rng = np.random.default_rng(seed + 3000)
+    motions = []
+    for _ in range(6):
+        Theta = cc.sample(rng, DRIFT_SCALE)
+        if Theta is None:
+            continue
+        Tg = cc.object_tangent(Theta)
+        if Tg.shape[1] == Te.shape[1]:  # else not a generic point of the set: no comparison
+            motions.append((cc.displacement(Theta), Tg))
+    return Te, motions
+
+
 def drift(hand: Hand, locked: frozenset[str], seeds=SEEDS) -> str | None:
     """Certify, where the numbers allow, that the set is not a subgroup: at sampled finite
     motions g of the hand, the tangent space moved back to the identity, g⁻¹·T_g, is not T_e.
     Returns the statement with its numbers, or None when it does not turn at some seed."""
-    from .certificate import closed_chain
-
     worst = []
     for seed in seeds:
-        w = make_witness(hand, seed)
-        cc = closed_chain(hand, w, locked)
-        zero = np.zeros(sum(cc.sizes))
-        Te = cc.object_tangent(zero)
-        rng = np.random.default_rng(seed + 3000)
+        Te, motions = _finite_motions(hand, locked, seed)
         best = None
-        for _ in range(6):
-            Theta = cc.sample(rng, DRIFT_SCALE)
-            if Theta is None:
-                continue
-            Tg = cc.object_tangent(Theta)
-            if Tg.shape[1] != Te.shape[1]:
-                continue  # not a generic point of the set: no comparison
-            g = cc.displacement(Theta)
-            body = lie.span(lie.adjoint(np.linalg.inv(g)) @ Tg)
+        for g, Tg in motions:
+            body = lie.span(lie.adjoint(lie.inverse(g)) @ Tg)
             angle = _largest_angle(Te, body)
             size = float(np.linalg.norm(lie.log(g)))
             if best is None or angle > best[0]:
@@ -443,21 +464,11 @@ def drift(hand: Hand, locked: frozenset[str], seeds=SEEDS) -> str | None:
 def moved_picture(hand: Hand, locked: frozenset[str], seed: int = 0) -> list[Screw] | None:
     """The first-order picture after a finite motion, moved back to the identity: where the set
     is not a subgroup this shows what drifts (the rotation axis of eq. (20))."""
-    from .certificate import closed_chain
-
-    w = make_witness(hand, seed)
-    cc = closed_chain(hand, w, locked)
-    Te = cc.object_tangent(np.zeros(sum(cc.sizes)))
-    rng = np.random.default_rng(seed + 3000)
-    for _ in range(6):
-        Theta = cc.sample(rng, DRIFT_SCALE)
-        if Theta is None:
-            continue
-        Tg = cc.object_tangent(Theta)
-        if Tg.shape[1] == Te.shape[1]:
-            g = cc.displacement(Theta)
-            return first_order_picture(lie.span(lie.adjoint(np.linalg.inv(g)) @ Tg), hand, w)
-    return None
+    _, motions = _finite_motions(hand, locked, seed)
+    if not motions:
+        return None
+    g, Tg = motions[0]
+    return first_order_picture(lie.span(lie.adjoint(lie.inverse(g)) @ Tg), hand, make_witness(hand, seed))
 
 
 def _largest_angle(A: np.ndarray, B: np.ndarray) -> float:

@@ -39,6 +39,9 @@ class Witness:
     tangents: dict[str, tuple[np.ndarray, np.ndarray]]  # contact point -> two tangent axes
     pitches: dict[str, float]  # symbolic helical pitches -> a generic value
     geometry: Geometry = field(repr=False)
+    # What is derived from the witness and asked for again and again (the identification's
+    # named geometry), computed once: a witness is not modified once it is made.
+    derived: dict = field(default_factory=dict, repr=False, compare=False)
 
     def point(self, p: Pt | str) -> np.ndarray:
         return self.points[p.name if isinstance(p, Pt) else p]
