@@ -20,9 +20,9 @@ import sys
 from importlib import resources
 
 import lark
-from lark import Lark
+from lark import Lark, Token
 from lark.grammar import Rule
-from lark.lexer import TerminalDef
+from lark.lexer import ContextualLexer, TerminalDef
 from lark.load_grammar import FromPackageLoader
 
 # Each grammar's options that shape its tables (all LALR; options that only matter when
@@ -102,3 +102,51 @@ def write(folder: str | None = None) -> list[str]:
 
 if __name__ == "__main__":
     print("\n".join(write(*sys.argv[1:2])))
+
+
+class QuickLexer(ContextualLexer):
+    """Lark's contextual lexer, the same tokens by a tighter loop (Lark's `_plugins` hook).
+
+    Per token, Lark's loop goes through four method calls and a line counter object; this one
+    matches the state's regular expression and counts lines inline. Whatever it cannot do the
+    same way (the end of the text, a character no terminal matches, a state with several
+    regular expressions) it hands to Lark's own loop at that point, so the end and every
+    error come out exactly as Lark makes them."""
+
+    def lex(self, lexer_state, parser_state):
+        text, end = lexer_state.text.text, lexer_state.text.end
+        counter = lexer_state.line_ctr
+        pos, line, line_start = counter.char_pos, counter.line, counter.line_start_pos
+        lexers, plans = self.lexers, {}
+        while pos < end:
+            lexer = lexers[parser_state.position]
+            plan = plans.get(lexer)
+            if plan is None:
+                mres = lexer.scanner._mres
+                if len(mres) != 1:
+                    break
+                plan = plans[lexer] = (mres[0].match, lexer.callback, lexer.ignore_types, lexer.newline_types)
+            match, callback, ignore, newline = plan
+            m = match(text, pos, end)
+            if m is None:
+                break
+            value, kind = m.group(0), m.lastgroup
+            start, start_line, column = pos, line, pos - line_start + 1
+            pos = m.end()
+            if kind in newline:
+                n = value.count("\n")
+                if n:
+                    line += n
+                    line_start = start + value.rindex("\n") + 1
+            ignored = kind in ignore
+            if ignored and kind not in callback:
+                continue
+            t = Token(kind, value, start, start_line, column, line, pos - line_start + 1, pos)
+            if kind in callback:
+                t = callback[kind](t)
+            if not ignored:
+                lexer_state.last_token = t
+                yield t
+        counter.char_pos, counter.line, counter.line_start_pos = pos, line, line_start
+        counter.column = pos - line_start + 1
+        yield from super().lex(lexer_state, parser_state)

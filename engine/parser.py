@@ -52,9 +52,9 @@ class _WholeWords(PostLex):
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
-    from .grammars import parser
+    from .grammars import QuickLexer, parser
 
-    return parser("hand", postlex=_WholeWords(), transformer=_ToModel())
+    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins={"ContextualLexer": QuickLexer})
 
 
 def _span(first, last=None) -> Span:

@@ -10,7 +10,6 @@ not run.
 
 from __future__ import annotations
 
-from contextlib import contextmanager
 from functools import lru_cache
 
 from .catalog import contact_names, load_contacts
@@ -24,19 +23,15 @@ class _Checker:
     def __init__(self, text: str, path: str):
         self.text, self.path = text, path
         self.errors: list[DexgroupError] = []
+        self._unit = _Unit(self)
 
     def fail(self, label: str, message: str, span: Span, notes=()) -> DexgroupError:
         return DexgroupError(message, path=self.path, span=span, text=self.text, label=label, notes=list(notes))
 
-    @contextmanager
-    def unit(self):
+    def unit(self) -> "_Unit":
         """One independent check: the error that ends it is kept, and checking goes on."""
-        try:
-            yield
-        except DexgroupError as err:
-            self.errors.append(err)
-            if len(self.errors) >= ERROR_LIMIT:
-                raise DexgroupError.several(self.errors, stopped=True) from None
+        return self._unit
+
 
     def once(self, seen: dict, key: str, item, label: str, message: str, span: Span, note: str, first_span) -> None:
         """Record `item` under `key`, or fail where `key` is taken already (a name given twice),
@@ -49,6 +44,29 @@ class _Checker:
         """Raise the errors kept so far, as one."""
         if self.errors:
             raise DexgroupError.several(self.errors)
+
+
+class _Unit:
+    """`with check.unit():` as a plain context manager (a long file runs tens of thousands of
+    units; contextlib's generator-based ones cost more than the checks). Nesting is fine: it
+    holds nothing but the checker."""
+
+    __slots__ = ("check",)
+
+    def __init__(self, check: _Checker):
+        self.check = check
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind, err, traceback) -> bool:
+        if not isinstance(err, DexgroupError):
+            return False
+        errors = self.check.errors
+        errors.append(err)
+        if len(errors) >= ERROR_LIMIT:
+            raise DexgroupError.several(errors, stopped=True) from None
+        return True
 
 
 def validate(raw, text: str, path: str) -> Hand:

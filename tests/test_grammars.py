@@ -64,3 +64,35 @@ def test_stale_tables_are_compiled_from_the_grammar_and_parse_the_same(name, mon
     assert samples
     for text in samples:
         assert compiled.parse(text) == fresh.parse(text)
+
+
+def _outcome(p, text):
+    """What a parser makes of text: its result, or its error with everything a message uses."""
+    try:
+        return "parsed", p.parse(text)
+    except lark.exceptions.UnexpectedInput as e:
+        expected = getattr(e, "expected", None) or getattr(e, "allowed", None)
+        token = getattr(e, "token", None)
+        return type(e).__name__, e.line, e.column, getattr(e, "pos_in_stream", None), sorted(expected or ()), \
+            (token, getattr(token, "type", None))
+
+
+def test_quick_lexer_reads_every_text_as_lark_s_own_lexer():
+    """The `.hand` parser's QuickLexer: the same tokens, the same end and the same errors as Lark's
+    contextual lexer, on the catalog hands and on texts broken in every way a mutation can."""
+    import random
+
+    from dexgroup.grammars import QuickLexer
+
+    quick = grammars.parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins={"ContextualLexer": QuickLexer})
+    plain = grammars.parser("hand", postlex=_WholeWords(), transformer=_ToModel())
+    assert type(quick.parser.lexer.lexer) is QuickLexer and type(plain.parser.lexer.lexer) is not QuickLexer
+    rng = random.Random(12)
+    pieces = ["revolute", "along", "alongu1", "{", "}", "(", ",", ":", "1", "-0.5", '"', "@", "# c\n", "\n\n", "é1", "A1:u"]
+    for text in _samples()["hand"]:
+        texts = [text, text + "\n  # trailing\n   ", text.rstrip("}\n ")]
+        for _ in range(30):
+            i = rng.randrange(len(text))
+            texts += [text[:i], text[:i] + rng.choice(pieces) + text[i:], text[:i] + text[i + rng.randrange(1, 8):]]
+        for t in texts:
+            assert _outcome(quick, t) == _outcome(plain, t), t
