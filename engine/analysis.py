@@ -37,11 +37,19 @@ class Actuation:
     identification: object | None = None  # dexgroup.identify's findings, where no rule proved it
     contradicted_at: int | None = None  # the first step of its derivation its own certificate refutes
     agrees: bool | None = None  # the certificate's dimension with those axes locked is the derived one; None without
+    analysis: "Analysis | None" = field(default=None, repr=False, compare=False)  # the analysis with those axes locked
 
     @property
     def ok(self) -> bool:
         """Nothing contradicts this outcome (as `Analysis.ok`)."""
         return self.status != "contradicted" and self.agrees is not False
+
+    def suggestion(self):
+        """The rule that would prove an identified outcome (dexgroup.learn, property-checked),
+        or None; made on demand (`analyze --suggest-rules`), since nothing else prints it."""
+        from .learn import suggest
+
+        return suggest(self.analysis) if self.analysis is not None else None
 
 
 @dataclass
@@ -183,6 +191,7 @@ def analyze(
     certify_steps: bool = False,
     rules=None,
     progress=None,
+    suggest: bool = True,
 ) -> Analysis:
     """Derive the object's displacement set (or, with `actuate`, what escapes those
     actuators), with each step's dimension and, optionally, the numeric certificate.
@@ -190,7 +199,9 @@ def analyze(
     Where the certificate disagrees with the derived dimension, the steps are checked in
     order at the witness and the first that fails is `contradicted_at` (the guard: a
     derivation that a certificate refutes is never reported as proved). `progress(stage)`,
-    if given, is called as the analysis moves from one stage to the next."""
+    if given, is called as the analysis moves from one stage to the next. With `suggest`, an
+    identified set gets the rule that would prove it (dexgroup.learn: a property check); the
+    `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
     progress = progress or (lambda stage: None)
     from .validate import resolve_axis
     from .model import AxisRef
@@ -224,17 +235,18 @@ def analyze(
             # With the certificate, each line has its own, and the same guard as the analysis
             # (with `certify_steps`, a step of its derivation that fails contradicts it too).
             sub = analyze(hand, actuate=axes, certificate=certificate, certify_steps=certify_steps, rules=rules,
-                          progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"))
+                          progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"),
+                          suggest=False)
             a.actuation.append(Actuation(act.name, tuple(sorted(axes)), sub.result, sub.dim, sub.status,
                                        sub.derivation.relation, sub.identification, sub.contradicted_at,
-                                       sub.agrees))
+                                       sub.agrees, sub))
     if certificate:
         from .certificate import certify
 
         progress("certificate")
         a.certificate = certify(hand, locked=locked)
         if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
-            _identify(a)
+            _identify(a, suggest)
     if certify_steps:
         a.step_certificates = certify_derivation(d, progress=progress)
         a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"), None)
@@ -246,18 +258,19 @@ def analyze(
     return a
 
 
-def _identify(a: Analysis) -> None:
-    """Where no rule proved the set: name it from the certificate, or say why not."""
+def _identify(a: Analysis, suggest: bool = True) -> None:
+    """Where no rule proved the set: name it from the certificate, or say why not; with
+    `suggest`, propose the rule that would prove an identified set."""
     from .certificate import certify
     from .identify import identify
 
     if a.certificate is None:
         a.certificate = certify(a.hand, locked=frozenset(a.actuated))
     a.identification = identify(a.hand, a.certificate, frozenset(a.actuated))
-    if a.identification.status == "identified":
-        from .learn import suggest
+    if suggest and a.identification.status == "identified":
+        from .learn import suggest as propose
 
-        a.identification.suggestion = suggest(a)  # the rule that would prove it, property-checked
+        a.identification.suggestion = propose(a)  # the rule that would prove it, property-checked
 
 
 RETRIES = 2  # further witnesses for a step whose membership solve was inconclusive

@@ -203,8 +203,8 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     if suggest_file:
         from .learn import write_suggestions
 
-        found = [x.identification.suggestion for x in [a, *a.actuation]
-                 if getattr(x, "identification", None) is not None and x.identification.suggestion is not None]
+        found = [s for s in [a.identification and a.identification.suggestion,
+                             *(x.suggestion() for x in a.actuation)] if s is not None]
         written = write_suggestions(suggest_file, found)
         click.echo(f"{suggest_file}: " + (f"appended {', '.join(written)} (checked, not proved)" if written else
                                           "no new rule that holds to append"), err=True)

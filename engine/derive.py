@@ -6,7 +6,8 @@ with the product rules (absorption, insertion, generation); parallel reduction
 intersects finger constraints two at a time with the intersection rules, and
 where none applies to two constraints that begin with the same subgroup H, with
 the common-factor rule (H·A) ∩ (H·B) = H·((H·A) ∩ B) and then the rules on the
-inner intersection. Where no rule reduces an intersection, the intersection
+inner intersection; where no pair reduces, with a rule of k ≥ 3 parts on k of the
+constraints. Where no rule reduces an intersection, the intersection
 stays (inside a product, or as the result), marked unresolved, with its
 dimension from the numeric certificate: never a guess.
 """
@@ -425,6 +426,8 @@ class Engine:
         heads = {None} | {_head_kind(t) for t in (a, b)}
         candidates = sorted({nr for h in heads for nr in index.get(h, [])}, key=lambda nr: nr[0])
         for _, r in candidates:  # in table order: the first rule that applies is taken
+            if len(r.lhs.parts) != 2:
+                continue  # a rule of three parts or more: `intersect_group`
             pa, pb = r.lhs.parts
             count = self._count(r)
             for x, y in ((a, b), (b, a)):
@@ -438,6 +441,43 @@ class Engine:
                 if applied is not None:
                     return r, *applied
         return None
+
+    def intersect_group(self, ts: tuple[Term, ...]):
+        """The reduction of t1 ∩ t2 ∩ … ∩ tk (k ≥ 3) by a rule of k parts, each part matching
+        one of the terms in some order, as (rule, result, assumptions); or None. The first
+        rule in table order that applies is taken, in the schedule's intersection families."""
+        from itertools import permutations
+
+        key = ("∩k", ts)
+        if key in self.memo:
+            return self.memo[key]
+        hit = None
+        families = tuple(f for fs in self.schedule.intersect for f in fs)
+        index = self.rules.index("meet", families)
+        heads = {None} | {_head_kind(t) for t in ts}
+        candidates = sorted({nr for h in heads for nr in index.get(h, [])}, key=lambda nr: nr[0])
+        for _, r in candidates:
+            if len(r.lhs.parts) != len(ts):
+                continue
+            count = self._count(r)
+            for order in permutations(ts):
+                count.tried += 1
+                b: dict | None = {}
+                for pat, t in zip(r.lhs.parts, order):
+                    b = match_whole(pat, t, b, self.ctx)
+                    if b is None:
+                        break
+                if b is None:
+                    continue
+                count.matched += 1
+                applied = self.apply(r, b)
+                if applied is not None:
+                    hit = (r, *applied)
+                    break
+            if hit is not None:
+                break
+        self.memo[key] = hit
+        return hit
 
     def serial_reduce(self, d: Derivation, f, locked: frozenset[str]) -> tuple[str, Term, int]:
         """Serial reduction of one finger, palm to fingertip: (label, constraint, last step)."""
@@ -481,7 +521,19 @@ class Engine:
                 if found:
                     break
             if found is None:
-                break
+                # No pair reduces: a rule of three parts or more may reduce k of the constraints.
+                group = self._reduce_group(reduced)
+                if group is None:
+                    break
+                members, (rule, result, assumptions) = group
+                count += 1
+                label = f"P{count}"
+                s = d.add(label=label, lhs=Meet(tuple(r[1] for r in members)), rhs=result, relation="=",
+                          rule=rule.id, premises=tuple(r[2] for r in members), assumptions=assumptions,
+                          note=" ∩ ".join(r[0] for r in members))
+                t, last = self.simplify(d, label, result, s.number)
+                reduced = [r for r in reduced if r not in members] + [(label, t, last)]
+                continue
             i, x, j, y, steps = found
             count += 1
             label = f"P{count}"
@@ -504,6 +556,16 @@ class Engine:
                   premises=tuple(r[2] for r in reduced),
                   note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
         return s.number
+
+    def _reduce_group(self, reduced: list):
+        """The first k constraints (k ≥ 3, fewest first, in the canonical order) that a rule of
+        k parts reduces: (the members, (rule, result, assumptions)), or None."""
+        for k in range(3, len(reduced) + 1):
+            for members in combinations(reduced, k):
+                hit = self.intersect_group(tuple(r[1] for r in members))
+                if hit is not None:
+                    return list(members), hit
+        return None
 
     def derive(self, locked: frozenset[str] = frozenset()) -> Derivation:
         hand = self.hand

@@ -1,8 +1,8 @@
 """From an identified set to the rule that would prove it (ENGINE.md §7, "from an instance to a rule").
 
-Where the last step of a derivation is an intersection `X ∩ Y` of two finger constraints that no
-rule reduces, and the certificate's search identified the set as Z, the instance `X ∩ Y = Z`
-is generalised: every point and direction name becomes a variable, and the conditions are what
+Where the last step of a derivation is an intersection `X ∩ Y` (or `X ∩ Y ∩ W` …) of finger
+constraints that no rule reduces, and the certificate's search identified the set as Z, the
+instance `X ∩ Y = Z` is generalised: every point and direction name becomes a variable, and the conditions are what
 the hand's relations say about the names the rule uses (`perpendicular(u, v)` where the relations
 imply it) and, as generic conditions, what the witness satisfied that the relations do not imply
 (distinct points, directions neither parallel nor perpendicular, points off the rotation axes).
@@ -89,10 +89,10 @@ def _axes(t: Term) -> list[tuple[str, object]]:
 
 def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     """The rule text generalising `lhs = name`, or None when it cannot be written (an
-    intersection of more than two parts, or one inside a product)."""
+    intersection inside a part or inside the name)."""
     from .derive import hand_context as context
 
-    if not isinstance(lhs, Meet) or len(lhs.parts) != 2 or any(has_meet(p) for p in lhs.parts) or has_meet(name):
+    if not isinstance(lhs, Meet) or any(has_meet(p) for p in lhs.parts) or has_meet(name):
         return None
     points, dirs = [], []
     for t in (*lhs.parts, name):
@@ -113,13 +113,13 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
             for q in points:
                 if q != p and isinstance(d, Dir):
                     when.append(f"off-axis({pv[q]}, {pv[p]}, {dv[d.name]})")
-    left, right = (_rename(p, pv, dv) for p in lhs.parts)
+    match = " ∩ ".join(_rename(p, pv, dv) for p in lhs.parts)
     result = _rename(name, pv, dv)
-    digest = hashlib.sha1(f"{left} ∩ {right} = {result}; {when}".encode()).hexdigest()[:6]
+    digest = hashlib.sha1(f"{match} = {result}; {when}".encode()).hexdigest()[:6]
     rule_id = f"learned-{digest}"
     lines = [f'rule {rule_id} "learned from {source}: checked at random geometry, not proved" {{',
              "    family intersection",
-             f"    match  {left} ∩ {right}",
+             f"    match  {match}",
              f"    gives  {result}"]
     if when:
         lines.append(f"    when   {', '.join(dict.fromkeys(when))}")
@@ -142,7 +142,7 @@ def _last_pair(d) -> Term | None:
 
 def suggest(analysis) -> Suggestion | None:
     """Propose and property-check the rule for an identified set whose last step is an
-    unreduced intersection of two parts; None where there is nothing to propose."""
+    unreduced intersection (of two parts or more); None where there is nothing to propose."""
     from .rulecheck import check_rule
     from .ruleset import parse_rules
 
