@@ -184,6 +184,17 @@ def _numeric_dim(t: Term, hand: Hand) -> int:
 
 
 @single_threaded()
+def derived_dim(hand: Hand, rules=None) -> int:
+    """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
+    without the other steps' dimensions and the analyses of the file's `actuate` lines."""
+    from .coupling import fixed_axes
+
+    engine = Engine(hand, rules if rules is not None else default_rules())
+    d = engine.derive(fixed_axes(hand, frozenset()))
+    return term_dim(d.steps[-1].rhs, hand, engine)[0]
+
+
+@single_threaded()
 def analyze(
     hand: Hand,
     actuate: list[str] | tuple[str, ...] | None = None,

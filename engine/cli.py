@@ -372,9 +372,9 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
 
     def object_dim() -> int:
         """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""
-        from .analysis import analyze as run
+        from .analysis import derived_dim
 
-        return run(hand, certificate=False).dim if not hand.couplings else api_certify(hand).finite_dim
+        return derived_dim(hand) if not hand.couplings else api_certify(hand).finite_dim
 
     if minimal or size == "all":
         with _progress("schemes", fmt) as progress:

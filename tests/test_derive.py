@@ -184,3 +184,13 @@ def test_the_engine_modules_import_in_layers():
     assert "model" not in imports("errors") | imports("catalog") | imports("terms")
     assert "parser" not in imports("validate")
     assert "witness" not in {m for m in re.findall(r"^from \.(\w+) import", (src / "numeric.py").read_text(), re.M)}
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_derived_dim_is_the_analysis_dim(name):
+    """`schemes` prints the object's dimension by `derived_dim`, which skips the other steps'
+    dimensions and the `actuate` lines: it must be the analysis's own figure."""
+    from dexgroup.analysis import derived_dim
+
+    hand = catalog_hand(name)
+    assert derived_dim(hand) == analyze(hand, certificate=False).dim
