@@ -180,11 +180,19 @@ def load_contacts(path: Path | None = None) -> dict[str, ContactType]:
     return _load(path or data_file("catalogs", "contacts.toml"), ContactType)
 
 
+_NAMES: dict[int, tuple] = {}  # id of a catalog -> (the catalog, its names): load_contacts returns one dict per file
+
+
 def contact_names(catalog: dict[str, ContactType]) -> dict[str, ContactType]:
-    """Every name a contact type answers to, its aliases included."""
+    """Every name a contact type answers to, its aliases included (built once per catalog, and
+    shared: read it, do not change it; a long file asks for it once per finger)."""
+    known = _NAMES.get(id(catalog))
+    if known is not None and known[0] is catalog:
+        return known[1]
     names = {}
     for entry in catalog.values():
         names[entry.name] = entry
         for alias in entry.aliases:
             names[alias] = entry
+    _NAMES[id(catalog)] = (catalog, names)  # the catalog kept alive, so that its id stays its own
     return names

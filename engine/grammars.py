@@ -22,7 +22,7 @@ from importlib import resources
 import lark
 from lark import Lark, Token
 from lark.grammar import Rule
-from lark.lexer import ContextualLexer, TerminalDef
+from lark.lexer import ContextualLexer, PatternStr, TerminalDef, UnlessCallback
 from lark.load_grammar import FromPackageLoader
 
 # Each grammar's options that shape its tables (all LALR; options that only matter when
@@ -107,26 +107,27 @@ if __name__ == "__main__":
 class QuickLexer(ContextualLexer):
     """Lark's contextual lexer, the same tokens by a tighter loop (Lark's `_plugins` hook).
 
-    Per token, Lark's loop goes through four method calls and a line counter object; this one
-    matches the state's regular expression and counts lines inline. Whatever it cannot do the
+    Per token, Lark's loop goes through several method calls, a line counter object and, for a
+    name, a second regular expression to tell a keyword; this one matches the state's regular
+    expression, counts lines inline and looks keywords up in a dict. Whatever it cannot do the
     same way (the end of the text, a character no terminal matches, a state with several
-    regular expressions) it hands to Lark's own loop at that point, so the end and every
-    error come out exactly as Lark makes them."""
+    regular expressions) it hands to Lark's own loop at that point, so the end and every error
+    come out exactly as Lark makes them."""
 
     def lex(self, lexer_state, parser_state):
         text, end = lexer_state.text.text, lexer_state.text.end
         counter = lexer_state.line_ctr
         pos, line, line_start = counter.char_pos, counter.line, counter.line_start_pos
         lexers, plans = self.lexers, {}
+        new_token = str.__new__
         while pos < end:
             lexer = lexers[parser_state.position]
             plan = plans.get(lexer)
             if plan is None:
-                mres = lexer.scanner._mres
-                if len(mres) != 1:
+                plan = plans[lexer] = _plan(lexer)
+                if plan is None:
                     break
-                plan = plans[lexer] = (mres[0].match, lexer.callback, lexer.ignore_types, lexer.newline_types)
-            match, callback, ignore, newline = plan
+            match, keywords, callback, ignore, newline = plan
             m = match(text, pos, end)
             if m is None:
                 break
@@ -138,10 +139,14 @@ class QuickLexer(ContextualLexer):
                 if n:
                     line += n
                     line_start = start + value.rindex("\n") + 1
+            if kind in keywords:
+                kind = keywords[kind].get(value, kind)
             ignored = kind in ignore
             if ignored and kind not in callback:
                 continue
-            t = Token(kind, value, start, start_line, column, line, pos - line_start + 1, pos)
+            t = new_token(Token, value)  # Token(kind, value, start, …) without its two Python calls
+            t.type, t.value, t.start_pos, t.line, t.column = kind, value, start, start_line, column
+            t.end_line, t.end_column, t.end_pos = line, pos - line_start + 1, pos
             if kind in callback:
                 t = callback[kind](t)
             if not ignored:
@@ -150,3 +155,21 @@ class QuickLexer(ContextualLexer):
         counter.char_pos, counter.line, counter.line_start_pos = pos, line, line_start
         counter.column = pos - line_start + 1
         yield from super().lex(lexer_state, parser_state)
+
+
+def _plan(lexer):
+    """What QuickLexer needs of one state's lexer, or None where it would not lex the same."""
+    mres = lexer.scanner._mres
+    if len(mres) != 1:
+        return None
+    keywords, callback = {}, {}
+    for kind, f in lexer.callback.items():
+        # A keyword is lexed as the terminal it is a word of, then renamed by Lark's
+        # UnlessCallback (a second expression of literal strings): here, the same by a dict.
+        literal = type(f) is UnlessCallback and not lexer.g_regex_flags and all(
+            type(t.pattern) is PatternStr and not t.pattern.flags for t in f.scanner.terminals)
+        if literal:
+            keywords[kind] = {t.pattern.value: t.name for t in f.scanner.terminals}
+        else:
+            callback[kind] = f
+    return mres[0].match, keywords, callback, lexer.ignore_types, lexer.newline_types

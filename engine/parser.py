@@ -57,11 +57,10 @@ def hand_parser() -> Lark:
     return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins={"ContextualLexer": QuickLexer})
 
 
-def _span(first, last=None) -> Span:
-    """From the start of `first` to the end of `last` (default `first`): tokens, or models with a span."""
-    a = first.span if hasattr(first, "span") else first
-    b = a if last is None else last.span if hasattr(last, "span") else last
-    return Span(line=a.line, column=a.column, end_line=b.end_line, end_column=b.end_column)
+def _span(first: Token, last=None) -> Span:
+    """From the start of token `first` to the end of `last` (default `first`): a token, or a model."""
+    b = first if last is None else last if type(last) is Token else last.span
+    return Span(line=first.line, column=first.column, end_line=b.end_line, end_column=b.end_column)
 
 
 class _ToModel:

@@ -14,6 +14,18 @@ from dexgroup import api, grammars
 from dexgroup.parser import _ToModel, _WholeWords
 
 FOLDER = resources.files("dexgroup.grammar")
+# Every form of the .hand language that the catalog hands leave out.
+EVERY_FORM = """hand "every form" {  # a comment
+    finger 1 { helical A along u pitch 0.5  prismatic along x  universal B along v, w  cylindrical C along y
+               spherical S  helical H along h pitch p  contact C1 line-contact along u normal z }
+    finger f2 { revolute D along d  contact C2 soft-finger normal n }
+    parallel u line(A, B) v
+    perpendicular x y
+    actuate m: A B:v
+    actuate C:y
+    couple B:w = 0.5 * A - 0.2 * C:y + 1 * D
+}
+"""
 
 
 def _stored(name: str) -> dict:
@@ -45,7 +57,7 @@ def _samples() -> dict[str, list[str]]:
     clauses = [(c.data, str(c.children[0]).strip()) for text in rule_files
                for c in grammars.parser("rules").parse(text).iter_subtrees()]
     return {
-        "hand": [p.read_text(encoding="utf-8") for p in api.catalog().values()],
+        "hand": [p.read_text(encoding="utf-8") for p in api.catalog().values()] + [EVERY_FORM],
         "rules": rule_files,
         "terms": [e for kind, e in clauses if kind in ("match", "gives", "within")],
         "conditions": [e for kind, e in clauses if kind == "when"],
@@ -69,12 +81,15 @@ def test_stale_tables_are_compiled_from_the_grammar_and_parse_the_same(name, mon
 def _outcome(p, text):
     """What a parser makes of text: its result, or its error with everything a message uses."""
     try:
-        return "parsed", p.parse(text)
+        result = p.parse(text)
     except lark.exceptions.UnexpectedInput as e:
         expected = getattr(e, "expected", None) or getattr(e, "allowed", None)
         token = getattr(e, "token", None)
         return type(e).__name__, e.line, e.column, getattr(e, "pos_in_stream", None), sorted(expected or ()), \
             (token, getattr(token, "type", None))
+    if isinstance(result, lark.Tree):  # every token, with every one of its fields
+        return "parsed", result, [tuple(getattr(t, f) for f in lark.Token.__slots__) for t in result.scan_values(lambda v: True)]
+    return "parsed", result
 
 
 def test_quick_lexer_reads_every_text_as_lark_s_own_lexer():
@@ -84,8 +99,9 @@ def test_quick_lexer_reads_every_text_as_lark_s_own_lexer():
 
     from dexgroup.grammars import QuickLexer
 
-    quick = grammars.parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins={"ContextualLexer": QuickLexer})
-    plain = grammars.parser("hand", postlex=_WholeWords(), transformer=_ToModel())
+    # Without the callbacks: the parse tree holds every token (the grammar keeps them all).
+    quick = grammars.parser("hand", postlex=_WholeWords(), _plugins={"ContextualLexer": QuickLexer})
+    plain = grammars.parser("hand", postlex=_WholeWords())
     assert type(quick.parser.lexer.lexer) is QuickLexer and type(plain.parser.lexer.lexer) is not QuickLexer
     rng = random.Random(12)
     pieces = ["revolute", "along", "alongu1", "{", "}", "(", ",", ":", "1", "-0.5", '"', "@", "# c\n", "\n\n", "é1", "A1:u"]
