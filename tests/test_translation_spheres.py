@@ -27,8 +27,8 @@ FINGER = {
 RULE = {"TSS": "gen-D-TSS", "STS": "gen-D-STS"}
 
 
-def hand(order: str, normal: bool = False) -> dexgroup.Hand:
-    relation = "    perpendicular z line(A1, C1)\n" if normal else ""
+def hand(order: str, relation: str = "") -> dexgroup.Hand:
+    relation = f"    {relation} z line(A1, C1)\n" if relation else ""
     return dexgroup.loads(f'''hand "{order}" {{
     finger 1 {{
         {FINGER[order]}
@@ -42,12 +42,16 @@ def hand(order: str, normal: bool = False) -> dexgroup.Hand:
 ''')
 
 
+@pytest.mark.parametrize("relation", ["", "parallel"])
 @pytest.mark.parametrize("order", ["TSS", "STS"])
-def test_a_translation_and_two_spheres_are_proved_D(order):
-    a = analyze(hand(order))
+def test_a_translation_and_two_spheres_are_proved_D(order, relation):
+    """Generic, or with the translation along line(A1, C1) (the imported MJCF finger's real
+    geometry: the tip straight above the ball, along the slide), which the rule covers."""
+    a = analyze(hand(order, relation))
     used = [s for s in a.derivation.steps if s.rule == RULE[order]]
     assert len(used) == 1 and str(used[0].rhs) == "{D}"
-    assert any("not ⊥ line(A1,C1)" in str(x) for x in used[0].assumptions)  # the genericity, recorded
+    generic = any("not ⊥ line(A1,C1)" in str(x) for x in used[0].assumptions)
+    assert generic == (relation == "")  # the genericity recorded, or known from the relations
     # D ∩ (the hinge finger) is the hinge finger: R(A2, y)·S(C2), of dimension 1 + 3.
     assert (str(a.result), a.dim, a.status) == ("{R(A2, y)}·{S(C2)}", 4, "proved")
     assert a.certificate.finite_dim == 4 and a.agrees and a.ok
@@ -56,7 +60,7 @@ def test_a_translation_and_two_spheres_are_proved_D(order):
 
 @pytest.mark.parametrize("order", ["TSS", "STS"])
 def test_a_translation_normal_to_line_AB_is_not_rewritten(order):
-    a = analyze(hand(order, normal=True))
+    a = analyze(hand(order, "perpendicular"))
     assert not any(s.rule.startswith("gen-D-") for s in a.derivation.steps)
     assert "{D}" not in {str(s.rhs) for s in a.derivation.steps}
     assert a.derivation.status == "unresolved" and a.status != "proved"
