@@ -108,7 +108,9 @@ def test_level_pairs_are_rigid_at_second_order(pair):
         assert (local.verdict, local.order, local.dim, local.tangent_dim) == ("rigid", 2, 0, 1)
         assert local.numbers["obstruction"] > 1e-5
         T = cc.object_tangent(np.zeros(sum(cc.sizes)))
-        r = [continuation(cc, T[:, 0], T, t) for t in (0.01, 0.02)]
+        # t small enough to stay in the quadratic regime at every seed's witness (at t = 0.02 the
+        # projection of one witness leaves it: its residual grows by 25 from 0.01 to 0.02)
+        r = [continuation(cc, T[:, 0], T, t) for t in (0.005, 0.01)]
         assert r[0] > 1e-8 and 3 < r[1] / r[0] < 5
         # the first-order twist is not the paper's R(C1, u2), nor any named one
         assert name_span(T, w) == ([], 1)
