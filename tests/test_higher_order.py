@@ -98,7 +98,9 @@ def test_level_pairs_are_rigid_at_second_order(pair):
     """Locking two axes leaves one first-order motion (3 − 2). It is off both branches of
     eq. (23) (it is a combination of T(z), R(C1, u2) and R(C2, u1) that the locks pick,
     not a branch direction), so the second-order obstruction is nonzero: rigid at order 2.
-    The continuation confirms it: its residual grows like t²."""
+    The continuation confirms it: its residual grows like t², either way along the
+    first-order twist (a basis vector's sign is arbitrary), for t small enough that the
+    third-order terms are negligible (at t = 0.02 one sign of seed 2's leaves that regime)."""
     h = catalog_hand(LEVEL)
     locked = frozenset(a.name for a in h.axes() if a.name.split(":")[0] in pair)
     for seed in SEEDS:
@@ -108,10 +110,9 @@ def test_level_pairs_are_rigid_at_second_order(pair):
         assert (local.verdict, local.order, local.dim, local.tangent_dim) == ("rigid", 2, 0, 1)
         assert local.numbers["obstruction"] > 1e-5
         T = cc.object_tangent(np.zeros(sum(cc.sizes)))
-        # t small enough to stay in the quadratic regime at every seed's witness (at t = 0.02 the
-        # projection of one witness leaves it: its residual grows by 25 from 0.01 to 0.02)
-        r = [continuation(cc, T[:, 0], T, t) for t in (0.005, 0.01)]
-        assert r[0] > 1e-8 and 3 < r[1] / r[0] < 5
+        for xi in (T[:, 0], -T[:, 0]):
+            r = [continuation(cc, xi, T, t) for t in (0.005, 0.01)]
+            assert r[0] > 1e-8 and 3 < r[1] / r[0] < 5
         # the first-order twist is not the paper's R(C1, u2), nor any named one
         assert name_span(T, w) == ([], 1)
 
