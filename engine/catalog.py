@@ -27,6 +27,8 @@ class _Entry:
 
 @dataclass(frozen=True, kw_only=True)
 class AxisSpec(_Entry):
+    """An actuable axis of a joint kind: its name over u and v, its motion, its direction."""
+
     name: str
     motion: Literal["R", "T", "H"]
     direction: Literal["u", "v"]
@@ -34,6 +36,8 @@ class AxisSpec(_Entry):
 
 @dataclass(frozen=True, kw_only=True)
 class JointKind(_Entry):
+    """A joint kind of `catalogs/joints.toml`: freedoms, subgroup over P, u (v), and axes."""
+
     name: str
     dof: int
     subgroup: str
@@ -45,6 +49,8 @@ Shape = Literal["point", "edge", "sphere", "cylinder", "plane", "any"]
 
 @dataclass(frozen=True, kw_only=True)
 class ContactType(_Entry):
+    """A contact type of `catalogs/contacts.toml`: its shapes, friction and equivalent subgroup."""
+
     name: str
     aliases: tuple[str, ...] = ()
     fingertip: Shape

@@ -69,6 +69,8 @@ class Axis(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class Joint(Frozen):
+    """A joint of a finger's chain, palm to fingertip: its kind, point and directions."""
+
     kind: Literal["revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"]
     point: str | None
     directions: tuple[Direction, ...] = ()
@@ -116,6 +118,8 @@ class Contact(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class Finger(Frozen):
+    """A finger: its joints, palm to fingertip, and the contact that ends it."""
+
     name: str
     joints: tuple[Joint, ...]
     contact: Contact
@@ -134,6 +138,8 @@ class Finger(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class Relation(Frozen):
+    """`parallel a b …` or `perpendicular a b`: an architectural relation between directions."""
+
     kind: Literal["parallel", "perpendicular"]
     terms: tuple[Direction, ...]
     span: Span = NOWHERE
@@ -144,6 +150,8 @@ class Relation(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class AxisRef(Frozen):
+    """An axis as an `actuate` or `couple` line names it (`A1:u1`), resolved by validate.py."""
+
     text: str
     span: Span = NOWHERE
 
@@ -173,6 +181,8 @@ class Coupling(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class Hand(Frozen):
+    """A hand as its `.hand` file states it: fingers, relations, actuation schemes, couplings."""
+
     name: str
     fingers: tuple[Finger, ...]
     relations: tuple[Relation, ...] = ()
@@ -222,6 +232,8 @@ class RawFinger:
 
 @dataclass
 class RawHand:
+    """A hand as written: its statements in order, before validate.py checks them."""
+
     name: str
     statements: list
     span: Span

@@ -89,6 +89,9 @@ class Line:
 
 @dataclass(frozen=True)
 class Content:
+    """What every format prints of an analysis, in order: the steps, the result, the mobility,
+    the actuation, the rules used."""
+
     hand: str
     file: str
     lines: tuple[Line, ...]
