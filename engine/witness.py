@@ -288,7 +288,8 @@ def _min_norm_step(J: np.ndarray, r: np.ndarray, blocks, rcond: float = 1e-9) ->
 def _gauss_newton(f, x: np.ndarray, jacobian=None, blocks=None, iterations: int = 50) -> np.ndarray:
     """Minimum-norm Gauss–Newton steps: the relations leave gauge freedoms (a direction
     free to turn about z), where least-norm steps converge and trust regions crawl.
-    `blocks`, when given, are the system's independent parts (`_blocks`)."""
+    `blocks`, when given, are the system's independent parts (`_blocks`), each of which
+    takes its own steps."""
     h = 1e-7
     for _ in range(iterations):
         r = f(x)
@@ -308,7 +309,12 @@ def _gauss_newton(f, x: np.ndarray, jacobian=None, blocks=None, iterations: int 
             step = _min_norm_step(J, r, blocks)
         except np.linalg.LinAlgError:
             break
-        x = x - step / max(1.0, np.linalg.norm(step))  # at most a unit step: stay near the start
+        # At most a unit step in each block: stay near the start. (One cap on the whole
+        # step shrank every block's by the square root of their number: a 128-finger
+        # witness took 32 steps instead of 11.)
+        for cols in [c for _, c in blocks] if blocks else [slice(None)]:
+            step[cols] /= max(1.0, np.linalg.norm(step[cols]))
+        x = x - step
     return x
 
 

@@ -10,7 +10,7 @@ import pytest
 from dexgroup.errors import DexgroupError
 from dexgroup.importer import _angle, _angles
 from dexgroup.parser import parse_text
-from dexgroup.witness import _blocks, _min_norm_step, admits_witness, make_witness
+from dexgroup.witness import _blocks, _gauss_newton, _min_norm_step, admits_witness, make_witness
 from support import catalog_hand
 
 
@@ -38,6 +38,33 @@ def test_block_step_is_the_whole_systems_minimum_norm_step(seed):
     got = _min_norm_step(J, r, blocks)
     assert np.allclose(got, expected, atol=1e-10)
     assert np.allclose(got[blocks[2][1]], 0.0)
+
+
+def test_blocks_take_their_own_steps():
+    """Independent blocks land where each would alone, however many there are; one cap
+    on the whole step would shrink each block's with their number, and change where it
+    lands (here by 0.2) after twice as many steps. Each block: a point on the unit sphere
+    with v0·v1 = 0.3·v2, from a start far away."""
+    rng = np.random.default_rng(1)
+    k = 40
+    x0 = 3 * rng.normal(size=3 * k)
+
+    def f(x):
+        v = x.reshape(-1, 3)
+        return np.column_stack([(v**2).sum(1) - 1, v[:, 0] * v[:, 1] - 0.3 * v[:, 2]]).ravel()
+
+    def jac(x):
+        v, J = x.reshape(-1, 3), np.zeros((2 * len(x) // 3, len(x)))
+        for b in range(len(v)):
+            J[2 * b, 3 * b:3 * b + 3], J[2 * b + 1, 3 * b:3 * b + 3] = 2 * v[b], [v[b, 1], v[b, 0], -0.3]
+        return J
+
+    blocks = [(np.array([2 * b, 2 * b + 1]), np.arange(3 * b, 3 * b + 3)) for b in range(k)]
+    whole = _gauss_newton(f, x0, jac, blocks)
+    assert np.max(np.abs(f(whole))) < 1e-10
+    for b in range(k):
+        alone = _gauss_newton(f, x0[3 * b:3 * b + 3], jac, [(np.arange(2), np.arange(3))])
+        assert np.allclose(whole[3 * b:3 * b + 3], alone, atol=1e-9)
 
 
 def test_blocks_of_a_hand_are_its_fingers():
