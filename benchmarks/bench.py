@@ -124,11 +124,12 @@ def bench_fingers(sizes=(4, 6, 8, 10, 12, 16, 20)) -> None:
 
 def bench_files(sizes=(500, 1000, 2500, 5000)) -> None:
     """`dexgroup check` of long files (goal: linear in the size, 1 MB under 2 s)."""
-    print("dexgroup check of long files (whole CLI, cold)")
+    print("dexgroup check of long files (whole CLI, cold; median of 3)")
     for n, path in _finger_files(sizes):
         wall, cpu = _cli("check", path)
         kb = os.path.getsize(path) / 1024
-        print(f"  {n:>5} fingers {kb:>7.0f} kB {wall:>7.2f}s wall {cpu:>7.2f}s CPU  {cpu / kb * 1e3:6.2f} ms/kB")
+        goal = ("ok" if cpu < 2 else "MISSED") if kb > 900 else ""  # the goal: about 1 MB in under 2 s
+        print(f"  {n:>5} fingers {kb:>7.0f} kB {wall:>7.2f}s wall {cpu:>7.2f}s CPU  {cpu / kb * 1e3:6.2f} ms/kB  {goal}")
 
 
 PARTS = {"analyze": bench_analyze, "cold": bench_cold_start, "verify": bench_verify, "certified": bench_certified,

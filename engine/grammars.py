@@ -9,6 +9,11 @@ package. Each records the hash of its grammar's text and options and the Lark ve
 made it; when either differs from what is installed (a grammar edited, another Lark), the
 grammar is compiled from its text instead, so stale tables cost time, never correctness.
 `tests/test_grammars.py` checks that the shipped tables are fresh.
+
+A long `.hand` file is mostly Lark's loops: one turn of the lexer and one of the parser per
+token. `QuickLexer` and `QuickParser` are those loops made tighter, plugged in by Lark's own
+hook (`_plugins`); they hand the end of the text and every error to Lark's code, so the
+tokens, the results and the errors are Lark's (the tests compare them on broken texts).
 """
 
 from __future__ import annotations
@@ -24,6 +29,10 @@ from lark import Lark, Token
 from lark.grammar import Rule
 from lark.lexer import ContextualLexer, PatternStr, TerminalDef, UnlessCallback
 from lark.load_grammar import FromPackageLoader
+from lark.exceptions import UnexpectedInput
+from lark.parsers.lalr_analysis import Shift
+from lark.parsers.lalr_interactive_parser import InteractiveParser
+from lark.parsers.lalr_parser import LALR_Parser, _Parser
 
 # Each grammar's options that shape its tables (all LALR; options that only matter when
 # parsing, such as a transformer, a postlexer or positions, are given by the caller).
@@ -173,3 +182,58 @@ def _plan(lexer):
         else:
             callback[kind] = f
     return mres[0].match, keywords, callback, lexer.ignore_types, lexer.newline_types
+
+
+class _QuickLoop(_Parser):
+    """Lark's LALR loop with its shifts and reductions inline (Lark's `feed_token` is a method
+    call per token, and a Python `__hash__` and `__eq__` of the rule per reduction). A token the
+    tables have no action for, and the end of the text, go to Lark's own `feed_token`, which
+    raises or finishes exactly as it does in Lark's loop."""
+
+    def parse_from_state(self, state, last_token=None):
+        conf = state.parse_conf
+        states, callbacks = conf.states, conf.callbacks
+        if not callbacks:  # Lark's loop then keeps the children as they are
+            return super().parse_from_state(state, last_token)
+        state_stack, value_stack = state.state_stack, state.value_stack
+        rules = {}  # id of a rule -> (its length, its callback, the name it reduces to)
+        token = last_token
+        try:
+            for token in state.lexer.lex(state):
+                kind = token.type
+                while True:
+                    action = states[state_stack[-1]].get(kind)
+                    if action is None:
+                        state.feed_token(token)  # raises UnexpectedToken as Lark's loop would
+                    what, arg = action
+                    if what is Shift:
+                        state_stack.append(arg)
+                        value_stack.append(token if kind not in callbacks else callbacks[kind](token))
+                        break
+                    rule = rules.get(id(arg))
+                    if rule is None:
+                        rule = rules[id(arg)] = (len(arg.expansion), callbacks[arg], arg.origin.name)
+                    size, callback, origin = rule
+                    if size:
+                        children = value_stack[-size:]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                    else:
+                        children = []
+                    state_stack.append(states[state_stack[-1]][origin][1])
+                    value_stack.append(callback(children))
+            end = Token.new_borrow_pos("$END", "", token) if token else Token("$END", "", 0, 1, 1)
+            return state.feed_token(end, True)
+        except UnexpectedInput as e:
+            e.interactive_parser = InteractiveParser(self, state, state.lexer)
+            raise e
+
+
+class QuickParser(LALR_Parser):
+    """Lark's LALR parser with `_QuickLoop` (through Lark's `_plugins` hook, as QuickLexer)."""
+
+    @classmethod
+    def deserialize(cls, data, memo, callbacks, debug=False):
+        inst = super().deserialize(data, memo, callbacks, debug)
+        inst.parser = _QuickLoop(inst._parse_table, callbacks, debug)
+        return inst

@@ -52,9 +52,10 @@ class _WholeWords(PostLex):
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
-    from .grammars import QuickLexer, parser
+    from .grammars import QuickLexer, QuickParser, parser
 
-    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins={"ContextualLexer": QuickLexer})
+    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(),
+                  _plugins={"ContextualLexer": QuickLexer, "LALR_Parser": QuickParser})
 
 
 def _span(first: Token, last=None) -> Span:

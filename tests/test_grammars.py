@@ -92,17 +92,22 @@ def _outcome(p, text):
     return "parsed", result
 
 
-def test_quick_lexer_reads_every_text_as_lark_s_own_lexer():
-    """The `.hand` parser's QuickLexer: the same tokens, the same end and the same errors as Lark's
-    contextual lexer, on the catalog hands and on texts broken in every way a mutation can."""
+@pytest.mark.parametrize("callbacks", [False, True])
+def test_quick_lexer_and_loop_read_every_text_as_lark_s_own(callbacks):
+    """The `.hand` parser's QuickLexer and QuickParser: the same tokens, tree, models, end and
+    errors as Lark's contextual lexer and LALR loop, on the catalog hands and on texts broken in
+    every way a mutation can."""
     import random
 
-    from dexgroup.grammars import QuickLexer
+    from dexgroup.grammars import QuickLexer, QuickParser, _QuickLoop
 
-    # Without the callbacks: the parse tree holds every token (the grammar keeps them all).
-    quick = grammars.parser("hand", postlex=_WholeWords(), _plugins={"ContextualLexer": QuickLexer})
-    plain = grammars.parser("hand", postlex=_WholeWords())
-    assert type(quick.parser.lexer.lexer) is QuickLexer and type(plain.parser.lexer.lexer) is not QuickLexer
+    # Without the callbacks, the parse tree holds every token (the grammar keeps them all);
+    # with them, the models.
+    options = {"postlex": _WholeWords(), **({"transformer": _ToModel()} if callbacks else {})}
+    quick = grammars.parser("hand", **options, _plugins={"ContextualLexer": QuickLexer, "LALR_Parser": QuickParser})
+    plain = grammars.parser("hand", **options)
+    assert type(quick.parser.lexer.lexer) is QuickLexer and type(quick.parser.parser.parser) is _QuickLoop
+    assert type(plain.parser.lexer.lexer) is not QuickLexer and type(plain.parser.parser.parser) is not _QuickLoop
     rng = random.Random(12)
     pieces = ["revolute", "along", "alongu1", "{", "}", "(", ",", ":", "1", "-0.5", '"', "@", "# c\n", "\n\n", "é1", "A1:u"]
     for text in _samples()["hand"]:
