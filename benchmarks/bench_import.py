@@ -1,6 +1,10 @@
 """How `dexgroup import` scales: synthetic URDF hands of n fingers (4 revolute joints each,
 fingers round the palm at distinct angles), median wall and CPU time of the import (parse,
-kinematics at 8 configurations, relations, .hand text, parse back, witness check) per n."""
+kinematics at 8 configurations, relations, .hand text, parse back, witness check) per n,
+and how the CPU time grew from the size before. Then the real hands of ../shared/hands-real,
+when it is beside the repository.
+
+    python benchmarks/bench_import.py [N ...]      (default 2 4 8 16 32 64)"""
 
 from __future__ import annotations
 
@@ -11,6 +15,10 @@ import time
 from pathlib import Path
 
 from dexgroup.importer import import_model
+
+REPO = Path(__file__).resolve().parents[1]
+REAL = next((p for p in (REPO.parent / "shared" / "hands-real", REPO.parent.parent / "shared" / "hands-real")
+             if p.is_dir()), None)
 
 
 def synthetic(n: int) -> str:
@@ -30,20 +38,37 @@ def synthetic(n: int) -> str:
     return "\n".join(out + ["</robot>"])
 
 
-def main(sizes=(2, 4, 8, 16, 32), repeats=3) -> None:
+def timed(path: Path, repeats: int) -> tuple[float, float]:
+    """Median wall and CPU seconds of importing `path`."""
+    walls, cpus = [], []
+    for _ in range(repeats):
+        w, c = time.perf_counter(), time.process_time()
+        import_model(path)
+        walls.append(time.perf_counter() - w)
+        cpus.append(time.process_time() - c)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def main(sizes=(2, 4, 8, 16, 32, 64), repeats=3) -> None:
     with tempfile.TemporaryDirectory() as d:
+        before = None
         for n in sizes:
             walls, cpus = [], []
             for r in range(repeats):
                 p = Path(d) / f"h{n}-{r}.urdf"  # a new path each time: no cache (witness, geometry) is reused
                 p.write_text(synthetic(n))
-                w, c = time.perf_counter(), time.process_time()
-                import_model(p)
-                walls.append(time.perf_counter() - w)
-                cpus.append(time.process_time() - c)
-            print(f"{n:3d} fingers ({4 * n:3d} joints): wall {statistics.median(walls):6.3f} s, "
-                  f"CPU {statistics.median(cpus):6.3f} s")
+                w, c = timed(p, 1)
+                walls.append(w)
+                cpus.append(c)
+            wall, cpu = statistics.median(walls), statistics.median(cpus)
+            growth = f", CPU ×{cpu / before[1]:.2f} for ×{n / before[0]:g} fingers" if before else ""
+            print(f"{n:3d} fingers ({4 * n:3d} joints): wall {wall:6.3f} s, CPU {cpu:6.3f} s{growth}")
+            before = (n, cpu)
+    if REAL is not None:
+        for p in sorted(REAL.glob("*.urdf")):
+            wall, cpu = timed(p, repeats)
+            print(f"{p.name:28s} wall {wall:6.3f} s, CPU {cpu:6.3f} s")
 
 
 if __name__ == "__main__":
-    main(tuple(int(a) for a in sys.argv[1:]) or (2, 4, 8, 16, 32))
+    main(tuple(int(a) for a in sys.argv[1:]) or (2, 4, 8, 16, 32, 64))
