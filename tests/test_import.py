@@ -393,3 +393,28 @@ def test_mjcf_joint_equality(tmp_path, polycoef, expect):
             import_model(p)
         assert exc.value.label == expect and "not linear" in exc.value.message
         assert "<joint joint1" in text.splitlines()[exc.value.span.line - 1]
+
+
+def test_many_fingers_relations_by_reasoning(tmp_path):
+    """The benchmark's synthetic hand of 8 fingers (benchmarks/bench_import.py). Finger f
+    turns about the palm's z, then flexes about three axes along its own u_f, which the first
+    joint turns: the first axes are all z; each finger's flexion axes are parallel and
+    perpendicular to z; the knuckle, where z meets the first flexion axis, and the contact
+    stay in the finger's plane, perpendicular to u_f. The fingers stand at 0.3·f rad round
+    z, so no two u_f are parallel or perpendicular (at least 4° from both), and only finger
+    0's u_0 lies along the palm's y at the reference pose: a comment."""
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    from bench_import import synthetic
+
+    n = 8
+    p = tmp_path / "s.urdf"
+    p.write_text(synthetic(n))
+    imp = import_model(p)
+    expected = {"parallel z " + " ".join(f"u_f{f}_j0" for f in range(n))}
+    for f in range(n):
+        expected |= {f"parallel u_f{f}_j1 u_f{f}_j2 u_f{f}_j3", f"perpendicular z u_f{f}_j1",
+                     f"perpendicular line(f{f}_j0, C_f{f}_tip) u_f{f}_j1"}
+    assert {r["text"] for r in imp.report["relations"]} == expected
+    assert {r["text"] for r in imp.report["reference_only"]} == {"perpendicular x u_f0_j1", "parallel y u_f0_j1"}
+    assert "relations between points are comments" not in imp.text  # a generic witness admits them
+    assert import_model(p).text == imp.text
