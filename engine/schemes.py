@@ -217,12 +217,15 @@ class _Layer:
         return self._by_child[self._starts[state] : self._starts[state + 1]]
 
 
-def _convolve(counts: np.ndarray, sizes: np.ndarray) -> np.ndarray:
-    """Row by row: subsets of the fingers so far, by size, times one finger's subsets."""
+def _convolve(counts: np.ndarray, sizes: np.ndarray, low: int = 0) -> np.ndarray:
+    """Row by row: subsets of the fingers so far, by size, times one finger's subsets;
+    only sizes from `low` on (the others are left 0)."""
     out = np.zeros_like(counts)
     L = counts.shape[1]
     for k in range(min(sizes.shape[1], L)):
-        out[:, k:] += counts[:, : L - k] * sizes[:, k : k + 1]
+        j = max(low, k)
+        if j < L:
+            out[:, j:] += counts[:, j - k : L - k] * sizes[:, k : k + 1]
     return out
 
 
@@ -288,7 +291,8 @@ def _grams(N: np.ndarray, OP: np.ndarray) -> np.ndarray:
     """G[s, c] = N[s]ᵀ OP[c] N[s], (m, C, d, d): option c's projector on state s's complement,
     as one matrix product over all pairs."""
     m, _, d = N.shape
-    X = np.einsum("mia,mjb->mabij", N, N).reshape(m * d * d, 36)
+    X = (N[:, :, None] * N[:, None, :]).reshape(m, 36) if d == 1 else \
+        np.einsum("mia,mjb->mabij", N, N).reshape(m * d * d, 36)
     return (X @ OP.reshape(len(OP), 36).T).reshape(m, d, d, len(OP)).transpose(0, 3, 1, 2)
 
 
@@ -314,9 +318,10 @@ GRAY = 3 * EIG_TOL  # where the complement's test and the sum's may differ: see 
 
 def _meet(N: np.ndarray, OP: np.ndarray, OR: np.ndarray, last: bool):
     """States (orthonormal bases N (m, 6, d) of the twists they do not exclude) meet every
-    option (projectors OP, ranks OR): for each pair, parent-major, the dimension of the
-    complement after; the pairs whose state changes and stays mobile; and for those, bases
-    (·, 6, d) whose first columns span the new complement (not at the last finger).
+    option (projectors OP, ranks OR): for each pair, the dimension of the complement after,
+    (m, C); the pairs (flat indices s·C + c, increasing) whose state changes and stays mobile;
+    and for those, bases (·, 6, d) whose first columns span the new complement (none at the
+    last finger, where only whether the complement vanishes matters).
 
     What is excluded after is the range of M = P + OP (P = I − N Nᵀ, the state's projector);
     a twist counts as excluded as its eigenvalue of M is above EIG_TOL, as in the numeric
@@ -326,47 +331,42 @@ def _meet(N: np.ndarray, OP: np.ndarray, OR: np.ndarray, last: bool):
     xᵀ OP x ≥ (1 − t) yᵀ G y − (1/t − 1)|z|², as ‖OP‖ ≤ 1), so λ_k(M) ≥ 0.38 λ_k(G). The few
     pairs with an eigenvalue of G in that window get M's own eigen-decomposition."""
     m, _, d = N.shape
-    n = m * len(OP)
-    after = np.full(n, d)
-    basis = np.zeros((0, 6, d))
+    C = len(OP)
+    after = np.full(m * C, d)
+    none = np.zeros(0, dtype=np.int64)
     if d == 0:  # rigid already
-        return after, np.zeros(0, dtype=np.int64), basis
-    option = np.tile(np.arange(len(OP)), m)
-    G = _grams(N, OP).reshape(n, d, d)
-    # an option that excludes nothing leaves the state as it is; at the last finger only
-    # whether nothing remains matters, and that needs rank ≥ d
-    todo = np.flatnonzero(OR[option] >= (d if last else 1))
-    if d == 1:
-        lam, V = G[todo, 0], np.ones((len(todo), 1, 1))
-    elif d == 2:
-        lam, V = _eigh2(G[todo])
-    elif last:
-        lam, V = np.linalg.eigvalsh(G[todo]), None
+        return after.reshape(m, C), none, np.zeros((0, 6, 0))
+    G = _grams(N, OP).reshape(m * C, d, d)
+    if d == 1:  # one quadratic form; an option that excludes nothing gives exactly 0
+        todo, lam, V = None, G.reshape(m * C, 1), None
     else:
-        lam, V = np.linalg.eigh(G[todo])
-    after[todo] = (lam <= EIG_TOL).sum(axis=1)
+        # an option that excludes nothing leaves the state as it is; at the last finger only
+        # whether nothing remains matters, and that needs rank ≥ d
+        todo = np.flatnonzero(np.tile(OR >= (d if last else 1), m))
+        lam, V = _eigh2(G[todo]) if d == 2 else (np.linalg.eigvalsh(G[todo]), None) if last \
+            else np.linalg.eigh(G[todo])
+    at = todo if todo is not None else slice(None)
+    after[at] = (lam <= EIG_TOL).sum(axis=1)
     doubt = ((lam > EIG_TOL) & (lam <= GRAY)).any(axis=1)
-    gray = todo[doubt]
-    Nd = N[gray // len(OP)]
-    lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[option[gray]])
+    gray = np.flatnonzero(doubt) if todo is None else todo[doubt]
+    Nd = N[gray // C]
+    lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[gray % C])
     after[gray] = (lam_M <= EIG_TOL).sum(axis=1)
-    if last:
-        return after, np.zeros(0, dtype=np.int64), basis
-    shrink = ~doubt & (after[todo] > 0) & (after[todo] < d)
-    new = np.concatenate([todo[shrink], gray[after[gray] > 0]])
-    basis = np.concatenate([np.einsum("pia,pab->pib", N[todo[shrink] // len(OP)], V[shrink]),
-                            V_M[after[gray] > 0][:, :, :d]])
-    return after, new, basis
+    if last or d == 1 and not len(gray):
+        return after.reshape(m, C), none, np.zeros((0, 6, d))
+    new, basis = [gray[after[gray] > 0]], [V_M[after[gray] > 0][:, :, :d]]
+    if d > 1:
+        shrink = ~doubt & (after[todo] > 0) & (after[todo] < d)
+        new.append(todo[shrink])
+        basis.append(N[todo[shrink] // C] @ V[shrink])
+    new, basis = np.concatenate(new), np.concatenate(basis)
+    order = np.argsort(new)
+    return after.reshape(m, C), new[order], basis[order]
 
 
-def _completions(size: int, L: int, cap: int, rem: int) -> np.ndarray:
-    """W[j, k]: the ways to reach `size` locked axes from j locked so far and k on this finger,
-    with any subset of the `rem` axes of the fingers after it."""
-    W = np.zeros((L, cap + 1), dtype=np.int64)
-    for j in range(L):
-        for k in range(min(cap, size - j) + 1):
-            W[j, k] = comb(rem, size - j - k)
-    return W
+def _weights(size: int, L: int, rem: int) -> np.ndarray:
+    """w[j]: the ways to complete j locked axes to `size` with the `rem` axes still to come."""
+    return np.array([comb(rem, size - j) for j in range(L)], dtype=np.int64)
 
 
 def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None):
@@ -374,13 +374,14 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
     and (with `keep_rigid`) the final state that stands for all of them, else None.
 
     A state of complement d meets an option of projector P in G = Nᵀ P N (d × d, N the
-    state's complement basis): the complement of the sum is N times G's eigenvectors of
-    eigenvalue ≤ EIG_TOL. So d = 1 (most states) is settled by one quadratic form, d = 2
-    by a 2 × 2 eigen-decomposition; an option that excludes nothing leaves the state as it
-    is; and at the last finger only whether nothing remains matters. Without `keep_rigid`
-    a rigid state is dropped at once, and the rigid schemes are counted as all schemes less
-    those in the states that are not. `settled(n)` is told, batch by batch, how many
-    schemes are known rigid so far (counted with all their completions by later fingers)."""
+    state's complement basis, `_meet`): the complement of the sum is N times G's
+    eigenvectors of eigenvalue ≤ EIG_TOL. So d = 1 (most states) is settled by one quadratic
+    form, d = 2 by a 2 × 2 eigen-decomposition; an option that excludes nothing leaves the
+    state as it is. Without `keep_rigid` a rigid state is dropped at once, and the rigid
+    schemes are counted as all schemes less those in the states that are not. `settled(n)`
+    is told, batch by batch, how many schemes are known rigid so far: all of them, less
+    those that still pass through a mobile state (each with all its completions by the
+    fingers to come)."""
     options = [_options(hand, i)[1] for i in order]
     caps = [len(_options(hand, i)[0]) for i in order]
     L = size + 1
@@ -394,7 +395,7 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
         last = i == len(options) - 1
         rem = sum(caps[i + 1 :])
         low = max(0, size - rem)  # fewer locks than this cannot reach `size`
-        W = _completions(size, L, caps[i], rem)
+        before, after_w = _weights(size, L, rem + caps[i]), _weights(size, L, rem)  # completions
         pools = [[front.N[d]] for d in range(7)]  # bases of the states after: old rows, then new ones
         n_pool = [len(front.N[d]) for d in range(7)]
         none = np.zeros(0, dtype=np.int64)
@@ -406,45 +407,39 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
             step = max(1, CHUNK // C)
             for s0 in range(a, b, step):
                 s1 = min(b, s0 + step)
-                m = s1 - s0
-                parent = np.repeat(np.arange(s0, s1), C)
-                option = np.tile(np.arange(C), m)
                 Nc = front.N[d][s0 - a : s1 - a]
                 after, new, basis = _meet(Nc, OP, OR, last)
-                at = np.full(m * C, -1)  # where the state changes and stays mobile: its row in `basis`
-                at[new] = np.arange(len(new))
-                rigid = (after == 0) & (d > 0)  # becomes rigid here (d = 0: was rigid already)
-                if rigid.any():
-                    w = (front.counts[s0:s1] @ W @ sizes.T).reshape(m * C)
-                    n_rigid += int(w[rigid].sum())
-                if settled:
-                    settled(n_rigid)
-                live = after > 0 if not keep_rigid else np.ones(m * C, dtype=bool)
-                parent, option, after, at = parent[live], option[live], after[live], at[live]
+                p, option = np.nonzero(after > 0 if not keep_rigid else np.ones(after.shape, dtype=bool))
+                parent, after, flat = p + s0, after[p, option], p * C + option
                 if last:  # only the schemes of exactly `size` axes matter now
                     k = np.arange(min(caps[i], size) + 1)
                     reach = np.zeros((len(parent), L), dtype=np.int64)
                     reach[:, size] = (front.counts[parent][:, size - k] * sizes[option][:, k]).sum(axis=1)
                 else:
-                    reach = _convolve(front.counts[parent], sizes[option])
-                    reach[:, :low] = 0
+                    reach = _convolve(front.counts[parent], sizes[option], low)
                 used = reach.any(axis=1)
-                parent, option, after, at, reach = parent[used], option[used], after[used], at[used], reach[used]
+                parent, option, after, flat, reach = parent[used], option[used], after[used], flat[used], reach[used]
+                if d:  # what these states carried, less what goes on mobile, is rigid now
+                    n_rigid += int((front.counts[s0:s1] @ before).sum() - (reach[after > 0] @ after_w).sum())
+                if settled:
+                    settled(n_rigid)
                 if last:
                     for store, x in zip(kept, (parent, option, reach, after == 0)):
                         store.append(x)
                     continue
                 hashes = front.hashes[parent]  # by default the state stays as it is
                 row = parent - a
+                at = np.searchsorted(new, flat)  # the pairs with a new state: their rows in `basis`
+                changed = np.zeros(len(flat), dtype=bool) if not len(new) else new[np.minimum(at, len(new) - 1)] == flat
                 for e in range(d + 1):  # the new states, by the dimension e of their complement
-                    new = np.flatnonzero((after == e) & ((at >= 0) | (e == 0)))
-                    if not len(new):
+                    sel = np.flatnonzero((after == e) & (changed | (e == 0) & (d > 0)))
+                    if not len(sel):
                         continue
-                    Nn = basis[at[new], :, :e] if e else np.zeros((len(new), 6, 0))
-                    hashes[new] = _hashes(Nn)
-                    row[new] = n_pool[e] + np.arange(len(new))
+                    Nn = basis[at[sel], :, :e] if e else np.zeros((len(sel), 6, 0))
+                    hashes[sel] = _hashes(Nn)
+                    row[sel] = n_pool[e] + np.arange(len(sel))
                     pools[e].append(Nn)
-                    n_pool[e] += len(new)
+                    n_pool[e] += len(sel)
                 for store, x in zip(kept, (parent, option, reach, hashes, after, row)):
                     store.append(x)
         if last:
@@ -461,7 +456,9 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
             layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child, reach))
             return layers, options, comb(sum(caps), size) - int(reach[:, size].sum()), None
         parent, option, reach, hashes, dim, row = (np.concatenate(x) for x in kept)
+        del kept, front  # their memory is the next layer's
         front, child = _Front.merge(hashes, dim, row, pools, reach)
+        del pools, reach
         layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child.astype(np.int32), front.counts))
     raise ValueError("a hand has at least one finger")
 

@@ -51,9 +51,12 @@ def test_meet_counts_what_the_sum_of_projectors_leaves(d, seed):
     lam_M, _ = _by_the_sum(N, OP)
     expect = (lam_M <= EIG_TOL).sum(axis=1)
     after, new, basis = _meet(N, OP, OR, last=False)
+    assert after.shape == (len(N), len(OP))  # state by option
+    after = after.reshape(-1)
     assert np.array_equal(after, expect)
     last, _, _ = _meet(N, OP, OR, last=True)
-    assert np.array_equal(last == 0, expect == 0)  # at the last finger: rigid or not
+    assert np.array_equal(last.reshape(-1) == 0, expect == 0)  # at the last finger: rigid or not
+    assert np.array_equal(new, np.sort(new))
     # a new state's complement: as many orthonormal twists as the sum has eigenvalues
     # ≤ EIG_TOL, on which the sum's form stays ≤ EIG_TOL
     P = np.eye(6) - N @ N.transpose(0, 2, 1)
@@ -164,3 +167,21 @@ def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, t
     out, err = capsys.readouterr()
     assert code == 130 and "INTERRUPTED" in out and "interrupted" in err and "Traceback" not in err + out
     assert landed == [n]  # inside the count (it takes a tenth of a second and more at these sizes)
+
+
+def test_the_rigid_schemes_are_the_same_whether_or_not_they_are_read_back():
+    """With `controlling_classes` (what --minimal lists) the rigid schemes are kept as one
+    state instead of dropped: the programme must find the same ones, for every K. (It once
+    lost those that reached the rigid state before the thumb and met its option that
+    excludes nothing, and derived them instead: at K = 7 on 5F-21axes, --minimal showed its
+    4 controlling schemes as unreduced intersections, not rigid at first order.)"""
+    from support import catalog_hand
+
+    from dexgroup.schemes import _order, _programme, actuable_axes
+
+    h = catalog_hand("5F-21axes")
+    order = _order(h)
+    for k in range(len(actuable_axes(h)) + 1):
+        dropped = _programme(h, k, order)[2]
+        layers, _, kept, state = _programme(h, k, order, keep_rigid=True)
+        assert kept == dropped and layers[-1].counts[state, k] == kept
