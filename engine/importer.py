@@ -660,10 +660,11 @@ def real_witness(hand, geo, seed: int = 0):
 
     pts, dirs = geo
     g = geometry(hand)
-    vectors = {}
+    classes: dict[tuple, list[tuple]] = {}
     for k in g.order:
-        r = g.find(k)
-        members = [m for m in g.order if g.find(m) == r]
+        classes.setdefault(g.find(k), []).append(k)
+    vectors = {}
+    for r, members in classes.items():
         pick = next((m for m in members if m[0] == "name" and m[1] in PALM_AXES), None) \
             or next((m for m in members if m[0] == "name"), None) or members[0]
         if pick[0] == "name":
