@@ -1,5 +1,6 @@
 """Benchmarks: analysis per catalog hand (warm), the CLI's cold start, verify per hand,
-analyze with its certificate per hand, analysis of many fingers, and check of long files.
+analyze with its certificate per hand (and where its time goes), analysis of many fingers,
+and check of long files.
 
     python benchmarks/bench.py            # all
     python benchmarks/bench.py analyze    # one part: analyze cold verify certified fingers files
@@ -99,6 +100,46 @@ def bench_certified() -> None:
     for p in HANDS:
         wall, cpu = _cli("analyze", str(p))
         print(f"  {p.stem:<22} {wall:>7.2f}s {cpu:>7.2f}s {'ok' if cpu < 1 else 'MISSED':>8}")
+    print("where its CPU time goes, in a fresh process per hand: start-up (imports, rule tables), then analyze:")
+    print(f"  {'hand':<22} {'start-up':>9} {'analyze':>8} {'certify':>8} {'identify':>9} {'member':>8} {'rest':>6}")
+    for p in HANDS:
+        out = subprocess.run([sys.executable, __file__, "_split", str(p)], capture_output=True, text=True, check=True)
+        print(out.stdout, end="")
+
+
+def _split(path: str) -> None:
+    """One hand's analyze with its certificate, split: the identification's two-way membership
+    (identify._membership) inside the identification, the certificate, and the rest (derivation,
+    step dimensions, actuation lines)."""
+    from dexgroup import certificate, cli, higher_order, identify, learn, numeric  # noqa: F401  (lazy in analyze)
+    from dexgroup.ruleset import default_rules
+
+    default_rules()
+    start = time.process_time()  # the process's CPU time so far: interpreter, imports, rule tables
+    spent = {"certify": 0.0, "identify": 0.0, "membership": 0.0}
+
+    def timed(module, name, key):
+        real = getattr(module, name)
+
+        def run(*a, **kw):
+            t = time.process_time()
+            try:
+                return real(*a, **kw)
+            finally:
+                spent[key] += time.process_time() - t
+
+        setattr(module, name, run)
+
+    timed(certificate, "certify", "certify")
+    timed(identify, "identify", "identify")
+    timed(identify, "_membership", "membership")
+    h = dexgroup.load(path)
+    t = time.process_time()
+    analyze(h)
+    total = time.process_time() - t
+    rest = total - spent["certify"] - spent["identify"]
+    print(f"  {Path(path).stem:<22} {start:>8.2f}s {total:>7.2f}s {spent['certify']:>7.2f}s {spent['identify']:>8.2f}s"
+          f" {spent['membership']:>7.2f}s {rest:>5.2f}s")
 
 
 def _finger_files(sizes):
@@ -136,5 +177,8 @@ PARTS = {"analyze": bench_analyze, "cold": bench_cold_start, "verify": bench_ver
          "fingers": bench_fingers, "files": bench_files}
 
 if __name__ == "__main__":
-    for name in sys.argv[1:] or list(PARTS):
-        PARTS[name]()
+    if sys.argv[1:2] == ["_split"]:
+        _split(sys.argv[2])
+    else:
+        for name in sys.argv[1:] or list(PARTS):
+            PARTS[name]()
