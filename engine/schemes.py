@@ -238,12 +238,14 @@ def _order(hand: Hand) -> list[int]:
 CHUNK = 1 << 16  # pairs (state, option) per batch: the programme's memory is that of its states, not of S × C
 # Two independent 64-bit hashes of a key (wrapping sums): the first numbers the states, the second
 # checks that no two different keys share the first.
-_HASH = np.random.default_rng(1).integers(1, 1 << 62, (36, 2))
+_HASH = np.random.default_rng(1).integers(1, 1 << 62, (21, 2))
+_UPPER = np.flatnonzero(np.triu(np.ones((6, 6), dtype=bool)))  # a projector is symmetric: 21 entries say it
 
 
 def _hashes(N: np.ndarray) -> np.ndarray:
     """(m, 2): the hashes of the spaces that orthonormal bases N (m, 6, d) span, by their projectors."""
-    return _key(N @ N.transpose(0, 2, 1)) @ _HASH
+    P = (N @ N.transpose(0, 2, 1)).reshape(len(N), 36)[:, _UPPER]
+    return np.round(P * 1e6).astype(np.int64) @ _HASH
 
 
 @dataclass
@@ -273,7 +275,7 @@ class _Front:
         uh, first, inv = np.unique(hashes[:, 0], return_index=True, return_inverse=True)
         if not np.array_equal(hashes[first[inv], 1], hashes[:, 1]):  # 2⁻⁶⁴ a pair: never seen
             raise AssertionError("two different spaces share a 64-bit hash")
-        by_dim = np.argsort(dim[first], kind="stable")
+        by_dim = np.lexsort((first, dim[first]))  # by dimension, then in the order found: gathers in order
         number = np.empty(len(uh), dtype=np.int64)
         number[by_dim] = np.arange(len(uh))
         child = number[inv.reshape(-1)]
@@ -291,9 +293,15 @@ def _grams(N: np.ndarray, OP: np.ndarray) -> np.ndarray:
     """G[s, c] = N[s]ᵀ OP[c] N[s], (m, C, d, d): option c's projector on state s's complement,
     as one matrix product over all pairs."""
     m, _, d = N.shape
-    X = (N[:, :, None] * N[:, None, :]).reshape(m, 36) if d == 1 else \
-        np.einsum("mia,mjb->mabij", N, N).reshape(m * d * d, 36)
+    if d == 1:  # nᵀ P n over the 21 entries of a symmetric P: the others twice
+        n = N[:, :, 0]
+        X = (n[:, :, None] * n[:, None, :]).reshape(m, 36)[:, _UPPER]
+        return (X @ (OP.reshape(len(OP), 36)[:, _UPPER] * _TWICE).T).reshape(m, len(OP), 1, 1)
+    X = np.einsum("mia,mjb->mabij", N, N).reshape(m * d * d, 36)
     return (X @ OP.reshape(len(OP), 36).T).reshape(m, d, d, len(OP)).transpose(0, 3, 1, 2)
+
+
+_TWICE = np.where(np.eye(6, dtype=bool).reshape(36)[_UPPER], 1.0, 2.0)  # off the diagonal, P[i, j] + P[j, i]
 
 
 def _eigh2(G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
