@@ -98,47 +98,48 @@ def test_derivation_is_deterministic():
     assert derive(h).steps == derive(h).steps
 
 
-DECIMAL = re.compile(r"-?\d+\.\d+")
+# What the witness decides, which a change of the witness (or of how it is solved) moves: the
+# coordinates, pitches and directions of a line that says "at the witness", and the drift's
+# finite motion (its size, the seed where it is smallest, the angle). The golden comparison
+# masks them; test_identify checks them as properties (the picture's screws lie in the tangent
+# space, span it and read back their twists; the moved picture is another space; the drift's
+# angle is far above its tolerance).
+AT_THE_WITNESS = (
+    (re.compile(r"-?\d+\.\d+(?=[^\n]*at the witness)"), "#"),
+    (re.compile(r"size \d+\.\d+, seed \d+"), "size #, seed #"),
+    (re.compile(r"turns by \S+ rad"), "turns by # rad"),
+)
 
 
-def same_up_to_the_last_digit(golden: str, text: str) -> list[str]:
-    """What differs between two printouts, where a printed decimal may move by one unit of its
-    last digit: the rounding of a number the witness gives to 1e-12 can fall either way, and a
-    golden file should not change with it. Everything else (words, names, integers, the number
-    and order of lines and of decimals) must be the same."""
-    if DECIMAL.sub("#", golden) != DECIMAL.sub("#", text):
-        return ["the text differs"]
-    out = []
-    for a, b in zip(DECIMAL.findall(golden), DECIMAL.findall(text)):
-        unit = max(10.0 ** -len(x.split(".")[1]) for x in (a, b))
-        if abs(float(a) - float(b)) > 1.01 * unit:
-            out.append(f"{a} is now {b}")
-    return out
+def masked(text: str) -> str:
+    for pattern, placeholder in AT_THE_WITNESS:
+        text = pattern.sub(placeholder, text)
+    return text
 
 
-def test_golden_comparison_allows_the_last_digit_only():
-    line = "screw of pitch 0.5308 about the axis through (1.043, -0.525, -0.167) at the witness; dim 2"
-    assert same_up_to_the_last_digit(line, line.replace("0.5308", "0.5309").replace("-0.525", "-0.524")) == []
-    assert same_up_to_the_last_digit(line, line.replace("0.5308", "0.5311")) == ["0.5308 is now 0.5311"]
-    assert same_up_to_the_last_digit(line, line.replace("dim 2", "dim 3")) == ["the text differs"]
-    assert same_up_to_the_last_digit(line, line.replace("screw of pitch", "rotation of pitch")) == ["the text differs"]
+def test_the_golden_mask_hides_the_witness_numbers_only():
+    line = ("screw of pitch 0.5308 about the axis through (1.043, -0.525, -0.167) along (0.104, 0.482, -0.870) "
+            "at the witness\n{H(A2, z, 0.004)} (dim 2)\nnot a subgroup: at a finite motion of the hand (size 0.03, "
+            "seed 1), its tangent space moved back to the identity turns by 0.066 rad from the tangent space")
+    assert masked(line) == ("screw of pitch # about the axis through (#, #, #) along (#, #, #) at the witness\n"
+                            "{H(A2, z, 0.004)} (dim 2)\nnot a subgroup: at a finite motion of the hand (size #, seed #), "
+                            "its tangent space moved back to the identity turns by # rad from the tangent space")
+    assert masked(line.replace("screw of pitch", "rotation of pitch")) != masked(line)
+    assert masked(line.replace("0.004", "0.005")) != masked(line)
+    assert masked(line.replace("(dim 2)", "(dim 3)")) != masked(line)
 
 
 @pytest.mark.parametrize("name", CATALOG)
 def test_golden_text(name):
-    """The text derivation of each catalog hand, reviewed against the certificate; coordinates at
-    the witness may move by one unit of their last printed digit (the picture's screws are checked
-    as properties in test_identify). DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff
+    """The text derivation of each catalog hand, reviewed against the certificate, but for the
+    numbers the witness decides (`AT_THE_WITNESS`): the files keep them, for the reader, and
+    the comparison masks them. DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff
     before committing."""
     text = analyze(catalog_hand(name)).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "") + "\n"
     path = GOLDEN / (Path(name).stem + ".txt")
     if os.environ.get("DEXGROUP_UPDATE_GOLDEN"):
         path.write_text(text, encoding="utf-8")
-    golden = path.read_text(encoding="utf-8")
-    differences = same_up_to_the_last_digit(golden, text)
-    if differences == ["the text differs"]:
-        assert golden == text  # pytest shows the lines that differ
-    assert not differences, differences
+    assert masked(path.read_text(encoding="utf-8")) == masked(text)
 
 
 def test_outputs():

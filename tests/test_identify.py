@@ -11,6 +11,8 @@ Expected values come from reasoning, which the tests then check against the cert
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -195,6 +197,12 @@ def test_the_pictures_screws_are_a_basis_of_the_tangent_space_and_read_back():
             assert s.pitch is not None and s.pitch == pytest.approx(_pitch(xi))
             rebuilt = lie.screw_twist(np.array(s.point), d, s.pitch)
             assert np.allclose(rebuilt / np.linalg.norm(rebuilt), xi * np.sign(xi @ rebuilt) / np.linalg.norm(xi))
+    # the text prints these numbers (the golden files mask them): pitch, point, direction
+    text = a.text()
+    for s in ident.picture + ident.moved:
+        assert f"  {s.describe()}\n" in text
+        printed = [float(x) for x in re.findall(r"-?\d+\.\d+", s.describe())]
+        assert printed == pytest.approx([s.pitch, *s.point, *s.direction], rel=1e-3, abs=1e-3)
     # the moved picture is another 2-system: the set's tangent space turns along it
     assert not lie.same_space(np.column_stack([s.twist for s in ident.moved]), T)
     angle = float(ident.drift.split("turns by ")[1].split(" rad")[0])
