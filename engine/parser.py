@@ -52,10 +52,13 @@ class _WholeWords(PostLex):
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
-    from .grammars import QuickLexer, QuickParser, parser
+    from .grammars import parser
 
-    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(),
-                  _plugins={"ContextualLexer": QuickLexer, "LALR_Parser": QuickParser})
+    try:
+        from .lark_loops import PLUGINS  # Lark's loops made tighter (long files)
+    except ImportError:  # another Lark's internals: its own loops, slower
+        PLUGINS = {}
+    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins=PLUGINS)
 
 
 def _span(first: Token, last=None) -> Span:

@@ -99,7 +99,7 @@ def test_quick_lexer_and_loop_read_every_text_as_lark_s_own(callbacks):
     every way a mutation can."""
     import random
 
-    from dexgroup.grammars import QuickLexer, QuickParser, _QuickLoop
+    from dexgroup.lark_loops import QuickLexer, QuickParser, _QuickLoop
 
     # Without the callbacks, the parse tree holds every token (the grammar keeps them all);
     # with them, the models.
@@ -117,3 +117,12 @@ def test_quick_lexer_and_loop_read_every_text_as_lark_s_own(callbacks):
             texts += [text[:i], text[:i] + rng.choice(pieces) + text[i:], text[:i] + text[i + rng.randrange(1, 8):]]
         for t in texts:
             assert _outcome(quick, t) == _outcome(plain, t), t
+
+
+def test_the_hand_parser_runs_the_quick_loops():
+    """Not Lark's own loops, which the parser falls back to if another Lark lacks what they use."""
+    from dexgroup.lark_loops import QuickLexer, _QuickLoop
+    from dexgroup.parser import hand_parser
+
+    assert type(hand_parser().parser.lexer.lexer) is QuickLexer
+    assert type(hand_parser().parser.parser.parser) is _QuickLoop
