@@ -18,22 +18,25 @@ property check both know. To add a condition, add one `register(...)` call
 below; nothing else in the engine changes.
 
 Argument kinds: `point`, `direction` (a direction variable, `line(A, B)` or
-`cross(u, v)`), `pitch` (a pitch variable) and `term` (a term variable `_X`).
+`cross(u, v)`), `pitch` (a pitch variable), `term` (a term variable `_X`) and
+`name` (a point or direction variable).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import lru_cache
+from itertools import combinations
 from typing import Callable
 
 from .geometry import Geometry
 from .model import DirectionName, Line
-from .terms import Cross, Dir, LineDir, Phrase, Pitch, Pt, Sub, Var
+from .terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var
 
 MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)
 EXACT = 1e-9  # special positions hold to this
 
-KINDS = ("point", "direction", "pitch", "term")
+KINDS = ("point", "direction", "pitch", "term", "name")  # name: a point or direction variable
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,7 @@ class Context:
 
     geometry: Geometry
     normals: dict  # contact point -> declared normal direction name, if any
+    hand: object = field(default=None, compare=False)  # for a decision at the hand's witness (`general`)
 
     @staticmethod
     def _model(d):
@@ -86,6 +90,7 @@ class ConditionKind:
     help: str
     repeat: bool = False  # any number of arguments ≥ len(kinds) (`distinct(A, B, C)`)
     about_terms: bool = False  # about the term a variable stands for: the check meets it by its choice of term
+    whole: bool = False  # about the whole rule: decide and measure also get it, as `rule=` (its sides, conditions)
 
     def arity(self) -> str:
         n = len(self.kinds)
@@ -273,6 +278,181 @@ def _moments(val, n, *rest, translation=False):
     return _det(rows) > MARGIN
 
 
+# -- general position: the condition of a learned rule -----------------------------------
+# A rule learned from one hand (engine/learn.py) was property-checked at random geometry meeting
+# its conditions, so it is trusted only where the geometry is that generic: `general(names)` holds
+# where no incidence among the named points and directions holds except those the rule's other
+# conditions force (that hold at every geometry meeting them). Decided at the hand's witness, a
+# random solution of its relations: an incidence zero there holds for the hand (declared, implied,
+# or an accident of the draw), and then the condition fails.
+
+GENERAL_TOL = 1e-7  # an incidence below this at a hand's witness holds there (witnesses solve to ~1e-10)
+GENERAL_MARGIN = 1e-5  # in the property check, an incidence the conditions do not force is at least this …
+# … and the coarse ones (two points, two of the named directions) MARGIN, as `distinct`, `nonparallel` …
+FORCED_DRAWS = 2  # an incidence the other conditions force is zero at each of this many random geometries
+FORCED_GAP = 1e-6  # … and a draw with one between EXACT and this is drawn again: it would tell nothing
+
+
+@lru_cache(maxsize=32)
+def _layout(n_dirs: int, n_tangents: int, n_points: int):
+    """Where the incidences of `incidences` stand. The directions Δ, in order: the named ones,
+    the tangent axes, line(P, Q) for every two points, cross(u, v) for every two named ones.
+    Returns the point pairs, the direction pairs, the coplanar triples and which incidences are
+    coarse (between two points, or two named directions)."""
+    np = _np()
+    g = n_dirs + n_tangents  # the axes' directions
+    lines = list(combinations(range(n_points), 2))
+    line = {pq: g + k for k, pq in enumerate(lines)}
+    n = g + len(lines) + n_dirs * (n_dirs - 1) // 2
+    pairs = np.triu_indices(n, 1)
+    triples = list(combinations(range(g), 3))  # three directions in a plane
+    triples += [(a, b, k) for a, b in combinations(range(g), 2) for k in line.values()]  # two axes in a plane
+    for p in range(n_points):
+        at = [line[tuple(sorted((p, q)))] for q in range(n_points) if q != p]
+        triples += [(a, k, m) for a in range(g) for k, m in combinations(at, 2)]  # a plane of three points ∥ u
+        triples += list(combinations(at, 3))  # four points in a plane
+    coarse = np.concatenate([np.ones(len(lines), bool), (pairs[1] < n_dirs), (pairs[1] < n_dirs),
+                             np.zeros(len(triples), bool)])
+    return np.array(lines, dtype=int).reshape(-1, 2), pairs, np.array(triples, dtype=int).reshape(-1, 3), coarse
+
+
+def incidences(points, dirs, tangents=()):
+    """The incidence measures of points and directions, each ≥ 0 and zero where the incidence
+    holds: two points coincide (distance, over the larger of 1 and the points' distance from the
+    origin); among the directions Δ (those given, the `tangents` axes, line(P, Q) for every two
+    points, cross(u, v) for every two given directions) two parallel (sine) or perpendicular
+    (cosine); and, as determinants, three of the given directions and tangents in a plane, two of
+    them and a line(P, Q) in a plane (two axes that meet or are parallel), one of them and the
+    plane of three points, four points in a plane. With the pairs these cover a point on an axis
+    (line(P, Q) ∥ u), three collinear points and the relations of the cross products. A degenerate
+    direction (line(P, P), cross(u, u)) is zero: every incidence with it holds."""
+    np = _np()
+
+    def unit(v):
+        n = float(np.linalg.norm(v))
+        return v / n if n > EXACT else np.zeros(3)
+
+    P = np.array(points, dtype=float).reshape(-1, 3)
+    given = [unit(np.asarray(d, dtype=float)) for d in dirs]
+    lines, (k, m), triples, _ = _layout(len(given), len(tangents), len(P))
+    D = np.array([*given, *(unit(np.asarray(t, dtype=float)) for t in tangents),
+                  *(unit(P[q] - P[p]) for p, q in lines),
+                  *(unit(np.cross(u, v)) for u, v in combinations(given, 2))]).reshape(-1, 3)
+    G = D @ D.T
+    size = np.einsum("ij,ij->i", D, D)  # 1, or 0 for a degenerate direction
+    scale = max(1.0, float(np.max(np.linalg.norm(P, axis=1)))) if len(P) else 1.0
+    return np.concatenate([
+        np.linalg.norm(P[lines[:, 1]] - P[lines[:, 0]], axis=1) / scale,
+        np.sqrt(np.clip(size[k] * size[m] - G[k, m] ** 2, 0.0, None)),
+        np.abs(G[k, m]),
+        np.abs(np.einsum("ij,ij->i", np.cross(D[triples[:, 0]], D[triples[:, 1]]), D[triples[:, 2]])),
+    ])
+
+
+def _s2_points(rule) -> frozenset:
+    """The points of the S2(N) factors of a rule (or instance): their tangent axes are geometry too."""
+    out = set()
+
+    def walk(t):
+        if isinstance(t, (Product, Meet)):
+            for x in (t.factors if isinstance(t, Product) else t.parts):
+                walk(x)
+        elif isinstance(t, Sub) and t.kind == "S2":
+            out.add(t.args[0].name)
+
+    walk(rule.lhs)
+    walk(rule.rhs)
+    return frozenset(out)
+
+
+def _measures(geo, args, stated, s2: frozenset):
+    """The incidences of the arguments at a witness or valuation; `stated` are the condition's
+    own arguments (the rule's variables), which say which points are those of an S2 factor."""
+    tangents = [t for a, v in zip(args, stated) if isinstance(v, Pt) and v.name in s2 for t in geo.tangents[a.name]]
+    return incidences([geo.point(a) for a in args if isinstance(a, Pt)],
+                      [geo.direction(a) for a in args if not isinstance(a, Pt)], tangents)
+
+
+def _others(rule, this) -> tuple:
+    """The rule's other conditions about the geometry: those the property check meets by drawing."""
+    return tuple(c for c in rule.conditions if c != this and c.name in CONDITIONS
+                 and CONDITIONS[c.name].measure is not None
+                 and not CONDITIONS[c.name].about_terms and not CONDITIONS[c.name].whole)
+
+
+@lru_cache(maxsize=64)
+def _forced(this, others: tuple, s2: frozenset) -> tuple:
+    """For each incidence of `this` (a `general` condition over the rule's variables): does it
+    hold at every geometry meeting `others`? Yes where it is zero at FORCED_DRAWS random ones,
+    drawn as the property check draws them (seeded by the conditions: the same answer every run).
+    Raises rulecheck.Uninstantiable where no geometry meets `others`."""
+    import zlib
+
+    from .rulecheck import ATTEMPTS, Instance, Uninstantiable, valuation
+
+    np = _np()
+    kinds = {}
+    for c in (this, *others):
+        for a in c.args:
+            if isinstance(a, Pt):
+                kinds[a.name] = "point"
+            elif isinstance(a, Dir):
+                kinds[a.name] = "direction"
+            elif isinstance(a, LineDir):
+                kinds[a.p] = kinds[a.q] = "point"
+            elif isinstance(a, Cross):
+                kinds[a.u] = kinds[a.v] = "direction"
+            elif isinstance(a, Pitch) and isinstance(a.value, str):
+                kinds[a.value] = "pitch"
+    inst = Instance(None, None, kinds, list(others))
+    rng = np.random.default_rng(zlib.crc32(f"{this}; {', '.join(map(str, others))}".encode()))
+    forced = None
+    for _ in range(FORCED_DRAWS):
+        for _ in range(ATTEMPTS):  # a draw with an incidence near zero but not zero tells nothing
+            x = _measures(valuation(inst, rng), this.args, this.args, s2)
+            if not ((x > EXACT) & (x < FORCED_GAP)).any():
+                break
+        else:
+            raise Uninstantiable(f"no random geometry meeting the other conditions put {this} clear of its "
+                                 f"incidences in {ATTEMPTS} draws", this.name)
+        forced = (x <= EXACT) if forced is None else forced & (x <= EXACT)
+    return tuple(bool(z) for z in forced)
+
+
+def _general(ctx, *args, condition, rule):
+    """Decided at the hand's witness (seed 0): every incidence the rule does not force is clear of
+    zero there. Fails where the knowledge base cannot decide that an incidence fails: the hand has
+    no witness, or an incidence is zero at it."""
+    from .errors import DexgroupError
+    from .rulecheck import Uninstantiable
+    from .witness import make_witness
+
+    np = _np()
+    if ctx is None or ctx.hand is None:
+        return False, None
+    s2 = _s2_points(rule)
+    try:
+        forced = np.array(_forced(condition, _others(rule, condition), s2))
+        x = _measures(make_witness(ctx.hand, 0), args, condition.args, s2)
+    except (DexgroupError, Uninstantiable, KeyError):
+        return False, None
+    if (x[~forced] <= GENERAL_TOL).any():
+        return False, None
+    return True, Phrase(*_listed(args), " in general position (at the witness, no incidence among them "
+                        "that the rule does not state)")
+
+
+def _general_measure(val, *args, condition, rule) -> bool:
+    np = _np()
+    s2 = _s2_points(rule)
+    free = ~np.array(_forced(condition, _others(rule, condition), s2))
+    x = _measures(val, args, condition.args, s2)
+    n_points = sum(isinstance(a, Pt) for a in args)
+    coarse = _layout(len(args) - n_points, 2 * sum(a.name in s2 for a in condition.args if isinstance(a, Pt)),
+                     n_points)[3]
+    return bool((x[free] > np.where(coarse, MARGIN, GENERAL_MARGIN)[free]).all())
+
+
 # -- the registrations ---------------------------------------------------------------------
 
 D, P = "direction", "point"
@@ -317,6 +497,10 @@ register("spanning", (P, P, D, P, D, P, D), _spanning, _moments,
          "about N, so with S(N) their twists span all six directions")
 register("spanning-c", (P, P, D, P, D), _spanning_c, lambda val, *a: _moments(val, *a, translation=True),
          "(N, A, u, B, v): C(A, u), R(B, v) and S(N) span all six (u, (A−N)×u, (B−N)×v independent)")
+register("general", ("name",), _general, _general_measure,
+         "(N1, …, d1, …): the named points and directions are in general position but for what the rule's "
+         "other conditions force (the condition of a learned rule; decided at the hand's witness)",
+         repeat=True, whole=True)
 register("nonzero", ("pitch",), _nonzero, lambda val, p: abs(val.pitches[p.value]) > MARGIN,
          "(p): the pitch p is not zero (a pitch variable never matches 0; this records it for a named pitch)")
 

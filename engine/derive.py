@@ -228,8 +228,10 @@ def conditions_hold(rule: Rule, b: dict, ctx: Context, count: RuleCount | None =
     """The assumptions the rule needs under bindings b, or None if a condition fails."""
     out = []
     for c in rule.conditions:
+        spec = CONDITIONS[c.name]
+        whole = {"condition": c, "rule": rule} if spec.whole else {}
         try:
-            ok, assumption = CONDITIONS[c.name].decide(ctx, *(bind(a, b) for a in c.args))
+            ok, assumption = spec.decide(ctx, *(bind(a, b) for a in c.args), **whole)
         except _NotApplicable:
             ok, assumption = False, None
         if not ok:
@@ -298,7 +300,7 @@ class PairStep:
 
 def hand_context(hand: Hand) -> Context:
     normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
-    return Context(geometry=geometry(hand), normals=normals)
+    return Context(geometry=geometry(hand), normals=normals, hand=hand)
 
 
 class Engine:

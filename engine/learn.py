@@ -2,10 +2,14 @@
 
 Where the last step of a derivation is an intersection `X ∩ Y` (or `X ∩ Y ∩ W` …) of finger
 constraints that no rule reduces, and the certificate's search identified the set as Z, the
-instance `X ∩ Y = Z` is generalised: every point and direction name becomes a variable, and the conditions are what
-the hand's relations say about the names the rule uses (`perpendicular(u, v)` where the relations
-imply it) and, as generic conditions, what the witness satisfied that the relations do not imply
-(distinct points, directions neither parallel nor perpendicular, points off the rotation axes).
+instance `X ∩ Y = Z` is generalised: every point and direction name becomes a variable, and the
+conditions pin the rule to configurations like the hand's: its special relations among the names
+the rule uses, stated (`perpendicular(d1, d2)`, `parallel(line(N1, N2), d1)` where the relations
+imply them), and `general(N1, …, d1, …)`: no other incidence among them (coincident points,
+parallel or perpendicular directions, lines and cross products, coplanar triples of them).
+A hand whose relations give the names a special position that the rule does not state does not
+match it, the source hand included: where the stated conditions cannot say all the hand has,
+nothing is proposed.
 The proposal is then property-checked by `rulecheck` at fresh random geometry meeting its
 conditions. A rule that holds is printed in the rule language, ready to paste into a `.rules`
 file, with a note that it is checked, not proved: a conjecture until someone proves it.
@@ -78,18 +82,9 @@ def _rename(t: Term, pv: dict, dv: dict) -> str:
     return t.kind + (f"({', '.join(arg(a) for a in t.args)})" if t.args else "")
 
 
-def _axes(t: Term) -> list[tuple[str, object]]:
-    """The rotation axes (point, direction) of the subgroups in t."""
-    out = []
-    for f in (t.factors if isinstance(t, Product) else (t,)):
-        if isinstance(f, Sub) and f.kind in ("R", "C", "H"):
-            out.append((f.args[0].name, f.args[1]))
-    return out
-
-
 def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     """The rule text generalising `lhs = name`, or None when it cannot be written (an
-    intersection inside a part or inside the name)."""
+    intersection inside a part or inside the name) or its conditions do not hold at the hand."""
     from .derive import hand_context as context
 
     if not isinstance(lhs, Meet) or any(has_meet(p) for p in lhs.parts) or has_meet(name):
@@ -100,19 +95,8 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     pv = {p: f"N{k + 1}" for k, p in enumerate(points)}
     dv = {d: f"d{k + 1}" for k, d in enumerate(dirs)}
     ctx = context(hand)
-    when = []
-    for a, b in combinations(dirs, 2):
-        if ctx.perpendicular(Dir(a), Dir(b)):
-            when.append(f"perpendicular({dv[a]}, {dv[b]})")
-        else:
-            when += [f"nonparallel({dv[a]}, {dv[b]})", f"nonperpendicular({dv[a]}, {dv[b]})"]
-    for a, b in combinations(points, 2):
-        when.append(f"distinct({pv[a]}, {pv[b]})")
-    for part in lhs.parts:
-        for p, d in _axes(part):
-            for q in points:
-                if q != p and isinstance(d, Dir):
-                    when.append(f"off-axis({pv[q]}, {pv[p]}, {dv[d.name]})")
+    when = _stated(points, dirs, pv, dv, ctx)
+    when.append(f"general({', '.join([*(pv[p] for p in points), *(dv[d] for d in dirs)])})")
     match = " ∩ ".join(_rename(p, pv, dv) for p in lhs.parts)
     result = _rename(name, pv, dv)
     digest = hashlib.sha1(f"{match} = {result}; {when}".encode()).hexdigest()[:6]
@@ -125,7 +109,61 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
         lines.append(f"    when   {', '.join(dict.fromkeys(when))}")
     lines += [f'    cite   "proposed by dexgroup from the identified set of {source}; property-checked, not proved"',
               "}"]
-    return "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n"
+    return text if _applies_to_source(text, pv, dv, ctx) else None
+
+
+def _stated(points, dirs, pv, dv, ctx) -> list[str]:
+    """The hand's special relations among the rule's names, as the conditions that state them:
+    `parallel` and `perpendicular` between two directions, or between line(P, Q) and a direction,
+    where the relations imply them (the forms the property check can draw), each only where the
+    ones before do not already force it. What they do not state, `general` excludes."""
+    from .ruleset import Condition
+    from .rulecheck import Uninstantiable
+
+    out: list = []
+    pairs = [((Dir(a), Dir(dv[a])), (Dir(b), Dir(dv[b]))) for a, b in combinations(dirs, 2)]
+    pairs += [((LineDir(p, q), LineDir(pv[p], pv[q])), (Dir(d), Dir(dv[d])))
+              for p, q in combinations(points, 2) for d in dirs]
+    for (a, va), (b, vb) in pairs:
+        for relation in ("parallel", "perpendicular"):
+            if getattr(ctx, relation)(a, b):
+                c = Condition(relation, (va, vb))
+                try:
+                    if not _forced_by(out, c):
+                        out.append(c)
+                except Uninstantiable:
+                    pass  # not drawn with the others: left out, so `general` will not hold at the hand
+    return [str(c) for c in out]
+
+
+def _forced_by(stated: list, c) -> bool:
+    """Does the condition c hold at every random geometry meeting `stated` (two, seeded)?"""
+    import numpy as np
+
+    from .rulecheck import Instance, holds, valuation
+
+    kinds = {}
+    for x in (*stated, c):
+        for a in x.args:
+            if isinstance(a, Dir):
+                kinds[a.name] = "direction"
+            else:
+                kinds[a.p] = kinds[a.q] = "point"
+    inst = Instance(None, None, kinds, list(stated))
+    rng = np.random.default_rng(0)
+    return all(holds(c, valuation(inst, rng)) for _ in range(2))
+
+
+def _applies_to_source(text: str, pv: dict, dv: dict, ctx) -> bool:
+    """Do the rule's conditions hold at the hand it was learned from? Where they do not, the hand
+    has a special relation among the names that they do not state, and the rule is not proposed."""
+    from .derive import conditions_hold
+    from .ruleset import parse_rules
+
+    (rule,) = parse_rules(text, "<learned>")
+    binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()}
+    return conditions_hold(rule, binding, ctx) is not None
 
 
 def _last_pair(d) -> Term | None:

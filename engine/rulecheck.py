@@ -60,12 +60,17 @@ def _sine(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(np.cross(a, b)))
 
 
-def holds(condition: Condition, val: Valuation) -> bool:
+def holds(condition: Condition, val: Valuation, rule=None) -> bool:
     """Does the condition hold at the valuation (generic ones with MARGIN to spare)? Its
-    measure is the one registered with it (engine/conditions.py)."""
+    measure is the one registered with it (engine/conditions.py); one about the whole rule
+    (`general`) also reads `rule`, the instance whose condition it is."""
     spec = CONDITIONS.get(condition.name)
     if spec is None or spec.measure is None:
         raise Uninstantiable(f"the property test does not know the condition '{condition.name}'", condition.name)
+    if spec.whole:
+        if rule is None:
+            raise Uninstantiable(f"the condition {condition} is measured against its rule", condition.name)
+        return bool(spec.measure(val, *condition.args, condition=condition, rule=rule))
     return bool(spec.measure(val, *condition.args))
 
 
@@ -198,9 +203,9 @@ def _draw(inst: Instance, rng) -> Valuation:
     return RuleValuation(points=pts, directions=directions, tangents=tangents, pitches=pitches)
 
 
-def _holds(c: Condition, val: Valuation) -> bool:
+def _holds(c: Condition, val: Valuation, inst: Instance) -> bool:
     try:
-        return holds(c, val)
+        return holds(c, val, inst)
     except KeyError as exc:  # a name the valuation has no value for
         raise Uninstantiable(f"condition {c} names {exc}, which the instance does not bind", c.name) from None
 
@@ -211,7 +216,7 @@ def valuation(inst: Instance, rng, transform=None) -> Valuation:
         val = _draw(inst, rng)
         if transform is not None:
             transform(val)
-        if all(_holds(c, val) for c in inst.conditions):
+        if all(_holds(c, val, inst) for c in inst.conditions):
             return val
     wanted = ", ".join(map(str, inst.conditions))
     raise Uninstantiable(f"no random geometry met {wanted} in {ATTEMPTS} draws", "")

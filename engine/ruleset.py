@@ -209,7 +209,8 @@ class _ToRules(Transformer):
         for t in names:
             if a.data != "number_arg" and str(t) not in known:
                 fail(f"rule {rid}: condition names '{t}', which `match` does not bind", t.column, len(t))
-        what = {"point": "a point", "direction": "a direction", "pitch": "a pitch", "term": "a term variable"}
+        what = {"point": "a point", "direction": "a direction", "pitch": "a pitch", "term": "a term variable",
+                "name": "a point or direction variable"}
         first = names[0]
 
         def wrong(got: str):
@@ -218,7 +219,7 @@ class _ToRules(Transformer):
 
         if a.data == "name_arg":
             kind = known[str(first)]
-            if kind != want:
+            if kind != want and not (want == "name" and kind in ("point", "direction")):
                 wrong(f"the {kind} '{first}'" if kind != "term" else f"the term variable '{first}'")
             return {"point": Pt, "direction": Dir, "pitch": Pitch, "term": Var}[kind](str(first))
         if a.data == "number_arg":
