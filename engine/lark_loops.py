@@ -5,7 +5,8 @@ parser per token. `QuickLexer` and `QuickParser` are the same loops with less Py
 turn, plugged in by Lark's own hook (`_plugins`). They hand the end of the text and every
 error to Lark's code, so the tokens, the results and the errors are Lark's
 (`tests/test_grammars.py` compares them on broken texts). They use some of Lark's internals;
-the parser falls back to Lark's own loops if these cannot be imported.
+the parser falls back to Lark's own loops under a Lark series they were not tested with, or if
+these cannot be imported.
 """
 
 from __future__ import annotations
@@ -144,5 +145,16 @@ class QuickParser(LALR_Parser):
         return inst
 
 
+# The Lark series whose internals these loops were written against and compared with
+# (tests/test_grammars.py); another series gets Lark's own loops, slower but surely Lark's.
+TESTED_LARK = ("1.3.",)
+
 # The `_plugins` option that puts both loops in a parser.
 PLUGINS = {"ContextualLexer": QuickLexer, "LALR_Parser": QuickParser}
+
+
+def plugins() -> dict:
+    """PLUGINS under a tested Lark, else none."""
+    import lark
+
+    return PLUGINS if lark.__version__.startswith(TESTED_LARK) else {}

@@ -55,7 +55,8 @@ def hand_parser() -> Lark:
     from .grammars import parser
 
     try:
-        from .lark_loops import PLUGINS  # Lark's loops made tighter (long files)
+        from .lark_loops import plugins  # Lark's loops made tighter (long files)
+        PLUGINS = plugins()
     except ImportError:  # another Lark's internals: its own loops, slower
         PLUGINS = {}
     return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins=PLUGINS)

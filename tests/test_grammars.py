@@ -99,6 +99,11 @@ def test_quick_lexer_and_loop_read_every_text_as_lark_s_own(callbacks):
     every way a mutation can."""
     import random
 
+    from dexgroup.lark_loops import TESTED_LARK
+
+    if not lark.__version__.startswith(TESTED_LARK):
+        pytest.skip(f"Lark {lark.__version__}: the parser uses Lark's own loops (the quick ones are for {TESTED_LARK})")
+
     from dexgroup.lark_loops import QuickLexer, QuickParser, _QuickLoop
 
     # Without the callbacks, the parse tree holds every token (the grammar keeps them all);
@@ -120,9 +125,16 @@ def test_quick_lexer_and_loop_read_every_text_as_lark_s_own(callbacks):
 
 
 def test_the_hand_parser_runs_the_quick_loops():
-    """Not Lark's own loops, which the parser falls back to if another Lark lacks what they use."""
-    from dexgroup.lark_loops import QuickLexer, _QuickLoop
+    """Not Lark's own loops, which the parser falls back to under a Lark series the quick loops
+    were not compared with."""
+    import lark
+
+    from dexgroup.lark_loops import TESTED_LARK, QuickLexer, _QuickLoop
     from dexgroup.parser import hand_parser
+
+    if not lark.__version__.startswith(TESTED_LARK):
+        assert type(hand_parser().parser.lexer.lexer) is not QuickLexer
+        pytest.skip(f"Lark {lark.__version__}: its own loops (the quick ones are tested with {TESTED_LARK})")
 
     assert type(hand_parser().parser.lexer.lexer) is QuickLexer
     assert type(hand_parser().parser.parser.parser) is _QuickLoop
