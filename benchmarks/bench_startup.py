@@ -3,7 +3,8 @@ catalog hands, and the whole `dexgroup schemes 5F-21axes.hand`, each a fresh pro
 user types them.
 
 Prints, per command, the median wall time and the median CPU time (user + system of the
-child) over REPEAT runs, the rows taken in turn within each round so that a change in the
+child) over REPEAT runs, and the least CPU time (the run the machine's other work disturbed
+least), the rows taken in turn within each round so that a change in the
 machine's load touches them all alike. Each command runs
 
 - with Python's bytecode of every module at hand (`bytecode`), as an installed package
@@ -87,11 +88,11 @@ def main() -> None:
         for _ in range(repeat):
             for i, (_, _, args, env) in enumerate(rows):
                 runs[i].append(_once(args, env))
-        print(f"{'command':40} {'modules':28} {'wall (s)':>9} {'CPU (s)':>8}")
+        print(f"{'command':40} {'modules':28} {'wall (s)':>9} {'CPU (s)':>8} {'best CPU':>9}")
         for i, (label, mode, _, _) in enumerate(rows):
             wall = statistics.median(w for w, _ in runs[i])
-            cpu = statistics.median(c for _, c in runs[i])
-            print(f"{label:40} {mode:28} {wall:9.3f} {cpu:8.3f}")
+            cpu = [c for _, c in runs[i]]
+            print(f"{label:40} {mode:28} {wall:9.3f} {statistics.median(cpu):8.3f} {min(cpu):9.3f}")
         print(f"(medians of {repeat} runs; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end)")
     finally:
         shutil.rmtree(folder, ignore_errors=True)

@@ -201,6 +201,10 @@ class Hand(Frozen):
                                                self.couplings, self.path, self.span))
         return h
 
+    def __getstate__(self) -> dict:
+        # Not the kept hash: a string's hash differs from one process to the next.
+        return {k: v for k, v in self.__dict__.items() if k != "_hash"}
+
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for f in self.fingers for a in f.axes())
 

@@ -114,3 +114,21 @@ def test_the_cli_gives_the_garbage_collector_back_as_it_was(capsys):
     main(["check", "2F-2RR"])
     assert capsys.readouterr().out.startswith('hand "2F-2RR"')
     assert gc.get_freeze_count() == 0
+
+
+def test_a_hand_pickled_into_another_process_hashes_as_there():
+    """A hand keeps its hash once computed; pickled, it must not carry it into a process
+    whose string hashes differ (it would then miss every cache keyed by the equal hand)."""
+    import os
+    import pickle
+    import subprocess
+    import sys
+
+    hand = dexgroup.load("2F-2RR")
+    hash(hand)  # kept from here on
+    child = ("import pickle, sys, dexgroup\n"
+             "h = pickle.loads(sys.stdin.buffer.read())\n"
+             "print(h == dexgroup.load('2F-2RR'), hash(h) == hash(dexgroup.load('2F-2RR')))")
+    run = subprocess.run([sys.executable, "-c", child], input=pickle.dumps(hand), capture_output=True,
+                         env={**os.environ, "PYTHONHASHSEED": "1"}, timeout=60)
+    assert run.stdout.decode().split() == ["True", "True"], run.stderr.decode()
