@@ -357,16 +357,20 @@ def _meet(N: np.ndarray, OP: np.ndarray, OR: np.ndarray, last: bool):
     after[at] = (lam <= EIG_TOL).sum(axis=1)
     doubt = ((lam > EIG_TOL) & (lam <= GRAY)).any(axis=1)
     gray = np.flatnonzero(doubt) if todo is None else todo[doubt]
-    Nd = N[gray // C]
-    lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[gray % C])
-    after[gray] = (lam_M <= EIG_TOL).sum(axis=1)
+    new, basis = [], []
+    if len(gray):
+        Nd = N[gray // C]
+        lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[gray % C])
+        after[gray] = (lam_M <= EIG_TOL).sum(axis=1)
+        new, basis = [gray[after[gray] > 0]], [V_M[after[gray] > 0][:, :, :d]]
     if last or d == 1 and not len(gray):
         return after.reshape(m, C), none, np.zeros((0, 6, d))
-    new, basis = [gray[after[gray] > 0]], [V_M[after[gray] > 0][:, :, :d]]
     if d > 1:
         shrink = ~doubt & (after[todo] > 0) & (after[todo] < d)
         new.append(todo[shrink])
         basis.append(N[todo[shrink] // C] @ V[shrink])
+    if not new:
+        return after.reshape(m, C), none, np.zeros((0, 6, d))
     new, basis = np.concatenate(new), np.concatenate(basis)
     order = np.argsort(new)
     return after.reshape(m, C), new[order], basis[order]
