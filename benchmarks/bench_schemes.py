@@ -17,7 +17,9 @@ Scale (issue 12): hands of n − 1 index-like fingers and a five-axis thumb
 each surveyed at K = M in a fresh process: CPU time and peak memory (max RSS)
 per size, the number of classes, and the numeric baseline's where it fits.
 Goals: the 37-axis hand under 2 s of CPU and 300 MB; the whole CLI on
-5F-21axes under 0.5 s wall; the survey at least 5× the baseline.
+5F-21axes under 0.5 s wall; the survey at least 5× the baseline. Peak memory is
+the child's own high-water mark (VmHWM): its ru_maxrss would keep the
+benchmark's own, inherited across fork and exec.
 """
 
 from __future__ import annotations
@@ -71,7 +73,14 @@ from dexgroup.schemes import survey
 from dexgroup.ruleset import default_rules
 from dexgroup.witness import make_witness
 default_rules(), make_witness(h, 0)
-rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def peak_kb():
+    # this process image's own peak (VmHWM): ru_maxrss keeps the parent's from before exec
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(x.split()[1]) for x in f if x.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+rss0 = peak_kb()
 t = time.process_time()
 if {baseline}:
     from baseline import numeric_baseline
@@ -81,8 +90,7 @@ else:
     s = survey(h, k)
     out = (s.controlling, len(s.failing()), len(s.classes))
 cpu = time.process_time() - t
-rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(len(h.axes()), k, cpu, rss0 / 1024, rss / 1024, *out)
+print(len(h.axes()), k, cpu, rss0 / 1024, peak_kb() / 1024, *out)
 """
 
 
