@@ -14,8 +14,9 @@ proposes `R(N1, d1)·S(N2) ∩ S(N3)·T(d2)·S(N4) = R(N1, d1)·S(N2)`. Hand Y a
 `perpendicular z line(A1, C1)`. There S(A1)·T(z)·S(C1) = {g : |g(C1) − A1| ≥ |A1C1|}
 (g = a·t·b fixes |g(C1) − A1| = |C1 + s·z − A1| = (|A1C1|² + s²)^½), so a small rotation about
 (A2, y) that brings C1 nearer to A1 lies in the rule's right side but not in its left side: the
-equality is false at Y, near the grasp, however near. The rule's old conditions let it rewrite Y
-to a false `proved`; `general` does not.
+equality is false at Y, near the grasp, however near (the property check's own comparison, drawn
+with that relation, says so too). The certificate of an analysis cannot see it: both sides have
+dimension 4. The rule's old conditions let it rewrite Y to a false `proved`; `general` does not.
 """
 
 from __future__ import annotations
@@ -27,9 +28,9 @@ import dexgroup
 from dexgroup.analysis import analyze, certify_derivation
 from dexgroup.conditions import Context, incidences
 from dexgroup.derive import conditions_hold, hand_context
-from dexgroup.rulecheck import check_rule
-from dexgroup.ruleset import default_rules, parse_rules
-from dexgroup.terms import Dir, Pt
+from dexgroup.rulecheck import check_rule, compare_rule, sound
+from dexgroup.ruleset import Condition, default_rules, parse_rules
+from dexgroup.terms import Dir, LineDir, Pt
 from dexgroup.witness import make_witness
 
 
@@ -127,6 +128,16 @@ def test_the_equality_is_false_at_Y():
     for _ in range(100):
         g_c1 = _rotate(rng.normal(size=3), A1, C1 + rng.normal() * z)
         assert np.linalg.norm(g_c1 - A1) >= np.linalg.norm(C1 - A1) - 1e-12
+
+
+def test_the_property_check_refutes_the_rule_at_geometry_like_Y(learned):
+    """The same by the property check's own comparison: drawn with d2 ⊥ line(N3, N4) as well,
+    a sampled element of the right side is not in the left side (and the left side's tangent
+    space at the identity is not the right side's), at every geometry."""
+    (rule,) = parse_rules(learned.text, "learned.rules")
+    like_y = [rule.conditions[0], Condition("perpendicular", (LineDir("N3", "N4"), Dir("d2")))]
+    for _, cmp in compare_rule(rule, like_y):
+        assert not cmp.rhs_in_lhs and not sound(rule, cmp)
 
 
 def _unit(v):
