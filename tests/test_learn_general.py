@@ -206,6 +206,30 @@ def test_general_fails_at_any_incidence_the_rule_does_not_state(relations, state
     assert (got is not None) == holds
 
 
+SOFT = '''rule s "general position with a soft contact" {
+    family intersection
+    match  R(A, u) · S2(B) ∩ R(C, v) · S(E)
+    gives  I
+    when   general(A, B, C, E, u, v)
+    cite   "test"
+}
+'''
+
+
+@pytest.mark.parametrize("contact, relation, holds", [
+    ("soft-finger normal n1", "", True),
+    ("soft-finger normal n1", "parallel n1 u1", False),  # the first axis normal to the contact …
+    ("soft-finger along t1", "parallel t1 u2", False),  # … or a tangent axis along the other
+])
+def test_general_sees_the_tangent_axes_of_a_soft_contact(contact, relation, holds):
+    """S2(N) is two rotations about tangent axes at N: they are geometry the rule names too."""
+    ctx = hand_context(dexgroup.loads(TWO.replace("C1 point-with-friction", f"C1 {contact}") % relation))
+    (soft,) = parse_rules(SOFT, "<test>")
+    assert (conditions_hold(soft, BINDING, ctx) is not None) == holds
+    (hard,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")  # S(B): no axes at B to be special
+    assert conditions_hold(hard, BINDING, ctx) is not None
+
+
 def test_general_fails_without_a_hand():
     (rule,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")
     ctx = hand_context(dexgroup.loads(TWO % ""))
