@@ -13,11 +13,22 @@ from importlib import import_module
 # so that importing the module later does not shadow it.
 from .mobility import Mobility, mobility
 
+# `catalog` likewise: the function, not the module of contact and joint tables (imported here once,
+# so that no later import rebinds the name to it).
+from . import catalog as _catalog_tables  # noqa: F401
+
+
+def catalog():
+    """The catalog's hands, by name (a file's name without `.hand`), in name order."""
+    from .api import catalog as hands
+
+    return hands()
+
+
 _EXPORTS = {
     "load": "api",
     "loads": "api",
     "parse_text": "api",
-    "catalog": "api",
     "verify": "api",
     "analyze": "analysis",
     "Analysis": "analysis",

@@ -48,7 +48,15 @@ def load(source: str | Path) -> Hand:
 
         raise DexgroupError(f"no such file: {path}" + (f", and no catalog hand is called that{did_you_mean(name, hands)}"
                             " (`dexgroup catalog` lists them)" if bare else ""), path=str(path), label="no-file")
-    return parser.load(path)
+    try:
+        return parser.load(path)
+    except Exception as err:
+        from .errors import DexgroupError, Note
+
+        if isinstance(err, DexgroupError) and path.suffix.lower() in (".urdf", ".xml", ".mjcf"):  # a robot model
+            err.notes.append(Note(f"{path.name} looks like a URDF or MJCF model: `dexgroup import {path} -o "
+                                  f"{path.stem}.hand` writes it as a .hand file (`draw` takes the model itself)"))
+        raise
 
 
 def loads(text: str, path: str = "<string>") -> Hand:

@@ -50,6 +50,43 @@ def _load(file: str):
     return hand
 
 
+FORCE = click.option("--force", is_flag=True, help="Replace an existing output file that differs from what is written.")
+
+
+def _write_new(path: str, write, force: bool) -> None:
+    """Write the output file `path` by `write(tmp)`, a path beside it with the same suffix, then move it
+    into place. An existing file with other content is kept unless `force` (nothing the user wrote is
+    lost); one with the same content is left as it is. A failure leaves no partial file."""
+    import filecmp
+    import os
+    import tempfile
+    from pathlib import Path
+
+    target = Path(path)
+    if target.is_dir():
+        raise DexgroupError(f"{path} is a directory; give a file name to write", path=path, label="bad-output")
+    if not target.parent.is_dir():
+        raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
+                            label="bad-output")
+    fd, tmp = tempfile.mkstemp(prefix=".dexgroup-", suffix=target.suffix, dir=target.parent)
+    os.close(fd)
+    try:
+        write(tmp)
+        if target.exists():
+            if filecmp.cmp(tmp, target, shallow=False):
+                return
+            if not force:
+                raise DexgroupError(f"{path} exists and differs from what would be written; it is not overwritten "
+                                    "(give --force to replace it, or choose another name)", path=path, label="exists")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # as a file opened for writing would be, not mkstemp's 0600
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="dexgroup")
 def cli() -> None:
@@ -74,7 +111,8 @@ def check(file: str, fmt: str) -> None:
 @click.option("--stages", is_flag=True, help="The graph as written, after serial reduction and after each parallel reduction.")
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation in the text output.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), help="Write to OUT; .svg, .png or .pdf are drawn by Graphviz's dot.")
-def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | None) -> None:
+@FORCE
+def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | None, force: bool) -> None:
     """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4)."""
     from pathlib import Path
 
@@ -93,7 +131,7 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
     if output and fmt is None:  # the file's suffix says what to write
         suffix = Path(output).suffix.lower().lstrip(".")
         if suffix in st.RENDER_FORMATS:
-            st.render(dot, output)
+            _write_new(output, lambda tmp: st.render(dot, tmp), force)
             return
         fmt = {"dot": "dot", "gv": "dot", "json": "json", "txt": "text"}.get(suffix)
         if fmt is None:
@@ -103,7 +141,7 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
     fmt = fmt or ("text" if stages else "dot")
     out = dot if fmt == "dot" else json.dumps(data, indent=2, ensure_ascii=ascii) + "\n" if fmt == "json" else text + "\n"
     if output:
-        Path(output).write_text(out, encoding="utf-8")
+        _write_new(output, lambda tmp: Path(tmp).write_text(out, encoding="utf-8"), force)
     else:
         click.echo(out, nl=False)
 
@@ -120,14 +158,19 @@ MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="OUT.svg, OUT.png or OUT.pdf.")
 @click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True,
               help="What to print besides the file: a summary, or the drawing's data (coordinates of every element).")
-def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: str) -> None:
+@FORCE
+def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: str, force: bool) -> None:
     """A 3-D drawing of FILE's hand at its witness geometry (a URDF or MJCF model: at its real
     geometry, imported with the defaults of `import`): links, joint axes, contacts with their
     normals, and the object's free motions as screw axes."""
-    from .drawing import drawing
-
     from pathlib import Path
 
+    from .drawing import drawing
+    from .render3d import FORMATS as DRAWN
+
+    if Path(output).suffix.lstrip(".").lower() not in DRAWN:  # before any work
+        raise DexgroupError(f"cannot draw as '{Path(output).suffix}': use .svg, .png or .pdf", path=output,
+                            label="bad-output")
     geometry = where = None
     if Path(file).suffix.lower() in MODEL_SUFFIXES:  # a URDF or MJCF model: drawn at its real geometry
         from .importer import Options, import_model
@@ -145,7 +188,7 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
             raise click.BadParameter(f"'{item}' is not AXIS=VALUE with a number VALUE", param_hint="--at") from None
     axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
     d = drawing(hand, actuate=axes, at=values or None, geometry=geometry, where=where)
-    d.save(output)
+    _write_new(output, d.save, force)
     _emit(fmt, "\n".join([f"{output}: {d.title}", *d.notes]), d.to_json())
 
 
@@ -357,8 +400,9 @@ class _Size(click.ParamType):
 @click.option("--plot", type=click.Path(dir_okay=False), help="With --size all: draw the table, e.g. sizes.svg.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+@FORCE
 def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: int | None, plot: str | None,
-            fmt: str, ascii: bool) -> None:
+            fmt: str, ascii: bool, force: bool) -> None:
     """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
     from . import schemes_report as rep
     from .schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey
@@ -369,6 +413,8 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     limit = rep.LIMIT if limit is None else limit
     if plot and size != "all":
         raise click.BadParameter("--plot draws the table of --size all", param_hint="--plot")
+    if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
+        raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
 
     def object_dim() -> int:
         """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""
@@ -387,7 +433,7 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
                 table = sizes(hand, progress=progress)
                 done = table[-1].complete
                 if plot:
-                    rep.sizes_plot(hand, table, plot)
+                    _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp), force)
                 _emit(fmt, rep.sizes_text(hand, table, m), rep.sizes_json(hand, table, m, object_dim()))
         if not done:
             click.echo("interrupted: the answer above covers the sizes surveyed so far", err=True)
@@ -449,9 +495,11 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
 @click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
               help="Analyse this one configuration (radians, metres; repeatable); the relations that hold there are kept.")
 @click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005).")
-@click.option("-o", "out", type=click.Path(dir_okay=False), help="Write the .hand file here (never over a different file).")
+@click.option("-o", "out", type=click.Path(dir_okay=False),
+              help="Write the .hand file here (never over a different file without --force).")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
-def import_(file: str, palm, tips, contact, at, tol, out, fmt) -> None:
+@FORCE
+def import_(file: str, palm, tips, contact, at, tol, out, fmt, force) -> None:
     """A URDF or MJCF model FILE as a .hand file: fingers, architectural relations, couplings."""
     from pathlib import Path
 
@@ -469,11 +517,7 @@ def import_(file: str, palm, tips, contact, at, tol, out, fmt) -> None:
     for w in imp.warnings:
         click.echo(f"warning: {w}", err=True)
     if out:
-        target = Path(out)
-        if target.exists() and target.read_text(encoding="utf-8", errors="replace") != imp.text:
-            raise DexgroupError(f"{out} exists and differs from this import; it is not overwritten (remove it or"
-                                " choose another name)", path=out, label="exists")
-        target.write_text(imp.text, encoding="utf-8")
+        _write_new(out, lambda tmp: Path(tmp).write_text(imp.text, encoding="utf-8"), force)
     if fmt == "json":
         click.echo(json.dumps({**imp.report, "hand": imp.text, **({"written": out} if out else {})}, indent=2,
                               ensure_ascii=False))

@@ -251,5 +251,6 @@ def sizes_plot(hand: Hand, surveys, path: str) -> None:
     ax.set_ylim(0, 1)
     ax.set_title(f"{hand.name}: schemes that control the object")
     fig.tight_layout()
-    fig.savefig(path, metadata={"Date": None} if path.endswith(".svg") else None)
+    with matplotlib.rc_context({"svg.hashsalt": "dexgroup"}):  # stable ids: the same table, the same file
+        fig.savefig(path, metadata={"Date": None} if path.endswith(".svg") else None)
     plt.close(fig)

@@ -1,0 +1,95 @@
+"""What a new user hits first: output files that already exist, folders that do not, a robot
+model given where a .hand file is expected, the Python API's `catalog()`. Each mistake is one
+located message and exit code 2, and nothing the user wrote is lost."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import dexgroup
+from dexgroup.cli import main
+from support import HANDS_DIR
+
+HAND = str(HANDS_DIR / "2F-2RR.hand")
+
+
+def run(capsys, *args) -> tuple[int, str, str]:
+    try:
+        main([str(a) for a in args])
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.mark.parametrize("args", [("graph", HAND, "-o", "{out}.json"),
+                                  ("graph", HAND, "--stages", "-o", "{out}.dot"),
+                                  ("graph", HAND, "-o", "{out}.txt", "--format", "text")])
+def test_an_output_file_the_user_wrote_is_kept_unless_forced(tmp_path, capsys, args):
+    out = tmp_path / "mine"
+    args = [a.format(out=out) for a in args]
+    target = next(a for a in args if a.startswith(str(out)))
+    with open(target, "w", encoding="utf-8") as f:
+        f.write("my notes\n")
+    code, _, err = run(capsys, *args)
+    assert code == 2 and "exists and differs" in err and "--force" in err and "Traceback" not in err
+    assert open(target, encoding="utf-8").read() == "my notes\n"
+    assert run(capsys, *args, "--force")[0] == 0
+    written = open(target, encoding="utf-8").read()
+    assert written != "my notes\n" and "2F-2RR" in written
+    assert run(capsys, *args)[0] == 0  # the same content again: nothing to refuse
+    assert open(target, encoding="utf-8").read() == written
+    assert sorted(p.name for p in tmp_path.iterdir()) == [target.rsplit("/", 1)[1]]  # no temporary left behind
+
+
+def test_a_refused_output_is_an_error_in_json_too(tmp_path, capsys):
+    out = tmp_path / "g.json"
+    out.write_text("{}", encoding="utf-8")
+    code, printed, _ = run(capsys, "graph", HAND, "-o", out, "--format", "json")
+    assert code == 2 and json.loads(printed)["error"] == "exists" and out.read_text(encoding="utf-8") == "{}"
+
+
+@pytest.mark.parametrize("args", [("graph", HAND, "-o", "{d}/nowhere/g.json"),
+                                  ("draw", HAND, "-o", "{d}/nowhere/h.svg"),
+                                  ("schemes", HAND, "--size", "all", "--plot", "{d}/nowhere/p.svg")])
+def test_an_output_in_a_folder_that_does_not_exist_is_one_message(tmp_path, capsys, args):
+    code, _, err = run(capsys, *[a.format(d=tmp_path) for a in args])
+    assert code == 2 and "there is no directory" in err and "nowhere" in err and "Traceback" not in err
+    assert not (tmp_path / "nowhere").exists()
+
+
+@pytest.mark.parametrize("args", [("draw", HAND, "-o", "{d}/h.gif"),
+                                  ("schemes", HAND, "--size", "all", "--plot", "{d}/p.gif")])
+def test_an_output_format_that_cannot_be_drawn_is_refused_before_any_work(tmp_path, capsys, args):
+    code, _, err = run(capsys, *[a.format(d=tmp_path) for a in args])
+    assert code == 2 and "error[bad-output]" in err and ".svg, .png or .pdf" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_drawing_or_plot_over_an_existing_file_needs_force(tmp_path, capsys):
+    for args, name in [(("draw", HAND), "-o"), (("schemes", HAND, "--size", "all"), "--plot")]:
+        out = tmp_path / f"{args[0]}.svg"
+        out.write_text("<svg>mine</svg>", encoding="utf-8")
+        code, _, err = run(capsys, *args, name, out)
+        assert code == 2 and "exists and differs" in err and out.read_text(encoding="utf-8") == "<svg>mine</svg>"
+        assert run(capsys, *args, name, out, "--force")[0] == 0
+        drawn = out.read_bytes()
+        assert drawn.startswith(b"<?xml") and b"2F-2RR" in drawn
+        assert run(capsys, *args, name, out)[0] == 0 and out.read_bytes() == drawn  # the same picture each run
+
+
+def test_a_robot_model_where_a_hand_file_is_expected_says_how_to_import_it(tmp_path, capsys):
+    model = tmp_path / "arm.urdf"
+    model.write_text('<?xml version="1.0"?>\n<robot name="arm"></robot>\n', encoding="utf-8")
+    code, _, err = run(capsys, "analyze", model)
+    assert code == 2 and "arm.urdf:1:1: error[syntax]" in err
+    assert f"`dexgroup import {model} -o arm.hand`" in err and "Traceback" not in err
+
+
+def test_the_api_catalog_is_the_function_even_after_the_tables_are_read():
+    dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup.catalog)
+    hands = dexgroup.catalog()
+    assert hands["2F-2RR"] == HANDS_DIR / "2F-2RR.hand" and set(hands) == {p.stem for p in HANDS_DIR.glob("*.hand")}
