@@ -136,10 +136,10 @@ def test_an_interrupt_while_counting_keeps_the_schemes_known_rigid():
     assert s.rigid == calls[-1] and 0 < s.rigid < full.rigid
 
 
-@pytest.mark.parametrize("n", [6, 7, 9])
+@pytest.mark.parametrize("n", [7, 8, 9])
 def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, tmp_path, monkeypatch, capsys):
     """A real asynchronous interrupt (as Ctrl-C delivers it) lands somewhere inside the
-    counting programme of hands of 6 to 9 fingers: the CLI prints the partial summary,
+    counting programme of hands of 7 to 9 fingers: the CLI prints the partial summary,
     says so on stderr and exits 130, without a traceback."""
     from dexgroup import cli, schemes
 
