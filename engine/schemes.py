@@ -268,6 +268,14 @@ class _Front:
         N = [np.zeros((0, 6, d)) for d in range(6)] + [np.eye(6)[None]]
         return cls(np.array([0] * 7 + [1]), N, _hashes(N[6]), counts)
 
+    def subset(self, alive: np.ndarray) -> tuple[_Front, np.ndarray]:
+        """The states where `alive`, in the same order; and each old state's new number, or −1."""
+        number = np.full(len(alive), -1)
+        number[alive] = np.arange(int(alive.sum()))
+        start = np.array([0] + [int(alive[: e].sum()) for e in self.start[1:]])
+        N = [x[alive[self.start[d] : self.start[d + 1]]] for d, x in enumerate(self.N)]
+        return _Front(start, N, self.hashes[alive], self.counts[alive]), number
+
     @classmethod
     def merge(cls, hashes, dim, row, pools, reach) -> tuple[_Front, np.ndarray]:
         """The states reached by transitions (their hashes, dimensions d, rows in pools[d] of
@@ -471,8 +479,42 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
         del kept, front  # their memory is the next layer's
         front, child = _Front.merge(hashes, dim, row, pools, reach)
         del pools, reach
+        if not keep_rigid:  # the states of rank 5 that no completion leaves mobile: rigid now
+            alive = _hopeful(front, options[i + 1 :], size)
+            if not alive.all():
+                n_rigid += int((front.counts[~alive] @ after_w).sum())
+                front, number = front.subset(alive)
+                child = number[child]
+                parent, option, child = parent[child >= 0], option[child >= 0], child[child >= 0]
+                if settled:
+                    settled(n_rigid)
         layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child.astype(np.int32), front.counts))
     raise ValueError("a hand has at least one finger")
+
+
+def _hopeful(front: _Front, later: list[list[_Option]], size: int) -> np.ndarray:
+    """For each state, False where it is of rank 5 and every completion by the fingers to come
+    makes it rigid: dropped now, it costs nothing at their layers. A rank-5 state keeps its one
+    free direction n exactly through the options with nᵀ P n ≤ EIG_TOL and becomes rigid at the
+    others (`_meet`), unless a form lies in the window of doubt, (EIG_TOL, GRAY], where a new
+    n may come out: a state with a form near that window (widened for rounding) is kept."""
+    alive = np.ones(len(front.counts), dtype=bool)
+    a, b = int(front.start[1]), int(front.start[2])
+    if a == b or not later:
+        return alive
+    OP = np.concatenate([[o.P for o in opts] for opts in later])
+    ends = np.cumsum([len(opts) for opts in later])
+    step = max(1, CHUNK // len(OP))
+    for s0 in range(a, b, step):
+        s1 = min(b, s0 + step)
+        c = _grams(front.N[1][s0 - a : s1 - a], OP).reshape(s1 - s0, len(OP))
+        doubt = ((c > EIG_TOL / 2) & (c <= 2 * GRAY)).any(axis=1)
+        F = front.counts[s0:s1]
+        for opts, lo, hi in zip(later, ends - [len(o) for o in later], ends):
+            keep = (c[:, lo:hi] <= EIG_TOL).astype(np.int64)  # the options that leave it as it is
+            F = _convolve(F, keep @ np.array([o.sizes for o in opts]))
+        alive[s0:s1] = (F[:, size] > 0) | doubt
+    return alive
 
 
 def _paths(layers: list[_Layer], options, state: int, need: int, i: int):

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dexgroup.schemes import EIG_TOL, GRAY, _eigh2, _meet, survey
+from dexgroup.schemes import EIG_TOL, GRAY, _eigh2, _meet, _paths, survey
 
 
 def _pairs(seed: int, d: int, C: int = 12, m: int = 40):
@@ -185,3 +185,25 @@ def test_the_rigid_schemes_are_the_same_whether_or_not_they_are_read_back():
         dropped = _programme(h, k, order)[2]
         layers, _, kept, state = _programme(h, k, order, keep_rigid=True)
         assert kept == dropped and layers[-1].counts[state, k] == kept
+
+
+def _mobile_paths(layers, options, size, skip=None):
+    last = layers[-1]
+    return sorted(p for s in np.flatnonzero(last.counts[:, size] > 0) if s != skip
+                  for p in _paths(layers, options, int(s), size, len(layers) - 1))
+
+
+@pytest.mark.parametrize("n", [6, 7])
+def test_dropping_the_hopeless_states_of_rank_5_changes_no_class(n):
+    """Without `keep_rigid` the programme drops at once each state of rank 5 that every
+    completion makes rigid (`_hopeful`); with it nothing is dropped. Both must read back
+    the same mobile paths, the programme's classes, and count the same rigid schemes."""
+    from dexgroup.schemes import _order, _programme
+
+    h, k = _hand(n)
+    order = _order(h)
+    layers, options, rigid, _ = _programme(h, k, order)
+    full, options_, kept, state = _programme(h, k, order, keep_rigid=True)
+    assert rigid == kept
+    assert sum(len(x.counts) for x in layers) < sum(len(x.counts) for x in full) / 2  # it does drop
+    assert _mobile_paths(layers, options, k) == _mobile_paths(full, options_, k, skip=state)
