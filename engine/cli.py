@@ -17,7 +17,25 @@ import click
 from . import api
 from .errors import DexgroupError
 
-FORMATS = click.Choice(["text", "json"])
+
+
+class Choice(click.Choice):
+    """click's Choice, whatever the case (`JSON`), and with a suggestion for a misspelt value."""
+
+    def __init__(self, choices):
+        super().__init__(choices, case_sensitive=False)
+
+    def convert(self, value, param, ctx):
+        try:
+            return super().convert(value, param, ctx)
+        except click.BadParameter:
+            from .errors import did_you_mean
+
+            self.fail(f"{value!r} is not one of {', '.join(map(repr, self.choices))}"
+                      f"{did_you_mean(str(value).lower(), self.choices)}", param, ctx)
+
+
+FORMATS = Choice(["text", "json"])
 DISAGREES = 1  # the exit code of a claim, rule or derivation that the certificate does not confirm
 API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>")  # where an API error stands, given as an option here
 
@@ -106,7 +124,7 @@ def check(file: str, fmt: str) -> None:
 
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--format", "fmt", type=click.Choice(["dot", "json", "text"]), default=None,
+@click.option("--format", "fmt", type=Choice(["dot", "json", "text"]), default=None,
               help="What to print (default dot; text with --stages); with -o, what to write when OUT is not .svg/.png/.pdf.")
 @click.option("--stages", is_flag=True, help="The graph as written, after serial reduction and after each parallel reduction.")
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation in the text output.")
@@ -156,7 +174,7 @@ MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
               help="Draw the hand with this axis turned (radians) or slid by VALUE from the grasp, the rest of the "
                    "chain following (repeatable).")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="OUT.svg, OUT.png or OUT.pdf.")
-@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True,
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True,
               help="What to print besides the file: a summary, or the drawing's data (coordinates of every element).")
 @FORCE
 def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: str, force: bool) -> None:
@@ -194,7 +212,7 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
 
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--format", "fmt", type=click.Choice(["text", "markdown", "json", "latex"]), default="text", show_default=True)
+@click.option("--format", "fmt", type=Choice(["text", "markdown", "json", "latex"]), default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation (* for ·, & for ∩) for terminals without Unicode.")
 @click.option("--actuate", help="Comma-separated axes to lock, e.g. A1,B1,A2:z; prints what escapes them.")
 @click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
@@ -597,7 +615,8 @@ def main(argv: list[str] | None = None) -> None:
     _WHOLE_PROCESS = argv is None
     args = list(argv if argv is not None else sys.argv[1:])
     # Errors come out as JSON too when the user asked for JSON output.
-    fmt_json = any(a == "--format=json" or (a == "--format" and b == "json") for a, b in zip(args, args[1:] + [""]))
+    fmt_json = any(a.lower() == "--format=json" or (a == "--format" and b.lower() == "json")
+                   for a, b in zip(args, args[1:] + [""]))
     try:
         cli.main(args=argv, prog_name="dexgroup", standalone_mode=False)
     except DexgroupError as err:

@@ -251,6 +251,11 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
         hint = did_you_mean(str(token), [k for k in keywords if k.isalpha()]) if token.type == "NAME" else ""
         message, label = f"unexpected {found}" + _expected(exc) + hint, "syntax"
         end = column + max(len(str(token)), 1)
+        if str(token) in _HAND_LEVEL and "RBRACE" in _expected_terminals(exc):  # inside a finger: its '}' is missing
+            opened = _unclosed_brace(text[:token.start_pos])
+            if opened is not None:
+                message += f"; is a '}}' missing before it, to close the '{{' of line {opened.line}?"
+                notes.append(Note("this '{' is not closed before it", opened))
     return DexgroupError(
         message,
         path=path,
@@ -261,6 +266,9 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
         # would raise errors that are not there), so later errors wait for this one's fix.
         notes=[*notes, Note("reading stops at a syntax error: any errors after it are reported once it is fixed")],
     )
+
+
+_HAND_LEVEL = {"finger", "parallel", "perpendicular", "actuate", "couple"}  # what only a hand's block holds
 
 
 def _unclosed_brace(text: str) -> Span | None:

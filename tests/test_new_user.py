@@ -93,3 +93,34 @@ def test_the_api_catalog_is_the_function_even_after_the_tables_are_read():
     dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup.catalog)
     hands = dexgroup.catalog()
     assert hands["2F-2RR"] == HANDS_DIR / "2F-2RR.hand" and set(hands) == {p.stem for p in HANDS_DIR.glob("*.hand")}
+
+
+@pytest.mark.parametrize("before", ["    finger 2 {", "    parallel u1 v1 u2 v2 y"])
+def test_a_finger_left_open_is_named_where_the_next_statement_begins(before):
+    """A forgotten '}' of a finger: the parser stops at the next hand-level word, and says which
+    '{' is still open."""
+    text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    lines = text.split("\n")
+    at = lines.index(before)
+    opened = max(i for i in range(at) if lines[i].lstrip().startswith("finger"))
+    del lines[at - 1]  # the "    }" that closes the finger before it
+    assert lines[at - 2].strip() != "}"
+    with pytest.raises(dexgroup.DexgroupError) as info:
+        dexgroup.loads("\n".join(lines), "open.hand")
+    err = info.value
+    assert err.label == "syntax" and err.span.line == at  # the line of `before`, one up after the deletion
+    assert f"is a '}}' missing before it, to close the '{{' of line {opened + 1}?" in err.message
+    assert err.notes[0].span.line == opened + 1 and err.notes[0].span.column == lines[opened].index("{") + 1
+
+
+@pytest.mark.parametrize("given, suggested", [("jsn", "json"), ("markdwn", "markdown"), ("latx", "latex")])
+def test_a_misspelt_format_is_refused_with_a_suggestion(capsys, given, suggested):
+    code, out, err = run(capsys, "analyze", HAND, "--no-certificate", "--format", given)
+    assert code == 2 and out == "" and f"did you mean '{suggested}'?" in err and "Traceback" not in err
+
+
+def test_a_format_in_capitals_is_the_format(capsys):
+    code, out, _ = run(capsys, "check", HAND, "--format", "JSON")
+    assert code == 0 and json.loads(out)["hand"] == "2F-2RR"
+    code, out, _ = run(capsys, "check", "no-such.hand", "--format", "JSON")
+    assert code == 2 and json.loads(out)["error"] == "no-file"  # the error comes as JSON too
