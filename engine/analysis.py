@@ -214,7 +214,7 @@ def analyze(
     identified set gets the rule that would prove it (dexgroup.learn: a property check); the
     `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
     progress = progress or (lambda stage: None)
-    from .validate import resolve_axis
+    from .validate import axis_spellings, resolve_axis
     from .model import AxisRef
 
     rules = rules if rules is not None else default_rules()
@@ -226,7 +226,7 @@ def analyze(
             if axis is None:
                 from .errors import DexgroupError, did_you_mean
 
-                known = [x.name for x in hand.axes()]
+                known = axis_spellings(hand)
                 raise DexgroupError(
                     f"no joint axis is called '{a}'" + (did_you_mean(a, known) if not candidates else
                     f"; '{a}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),

@@ -164,6 +164,13 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
         click.echo(out, nl=False)
 
 
+
+def _axes(actuate: str | None) -> list[str] | None:
+    """The axes of `--actuate A1,B1` (or `"A1 B1"`: an axis's name has no space in it)."""
+    import re
+
+    return [a for a in re.split(r"[,\s]+", actuate) if a] if actuate else None
+
 MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 
 
@@ -204,7 +211,7 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
             values[name.strip()] = float(value)
         except ValueError:
             raise click.BadParameter(f"'{item}' is not AXIS=VALUE with a number VALUE", param_hint="--at") from None
-    axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
+    axes = _axes(actuate)
     d = drawing(hand, actuate=axes, at=values or None, geometry=geometry, where=where)
     _write_new(output, d.save, force)
     _emit(fmt, "\n".join([f"{output}: {d.title}", *d.notes]), d.to_json())
@@ -237,7 +244,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
 
         _rule_files_exist(rule_files)
         rules = trusted_rules(rule_files)  # a user's rule is property-checked before it is used
-    axes = [a.strip() for a in actuate.split(",") if a.strip()] if actuate else None
+    axes = _axes(actuate)
     with _stages("analyze") as progress:
         a = run(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps, rules=rules,
                 progress=progress)

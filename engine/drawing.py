@@ -225,7 +225,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     from .certificate import closed_chain
     from .errors import DexgroupError
     from .model import AxisRef
-    from .validate import resolve_axis
+    from .validate import axis_spellings, resolve_axis
 
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)
@@ -235,7 +235,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
         if axis is None:
             from .errors import did_you_mean
 
-            known = [a.name for a in hand.axes()]
+            known = axis_spellings(hand)
             raise DexgroupError(f"no joint axis is called '{name}'" + (did_you_mean(name, known) if not candidates else
                                 f"; '{name}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
                                 path="<at>", label="unknown-axis")

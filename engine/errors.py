@@ -115,7 +115,11 @@ class DexgroupError(Exception):
 
 
 def did_you_mean(word: str, options) -> str:
+    """A suggestion for a misspelt `word`: the one option it begins (`soft` for `soft-finger`), else the
+    closest by difflib, where a short name one character off counts (`B3` for `B2`)."""
     import difflib
 
-    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    options = list(options)
+    begun = [o for o in options if len(word) >= 2 and o.startswith(word) and o != word]
+    close = begun if len(begun) == 1 else difflib.get_close_matches(word, options, n=1, cutoff=0.5 if len(word) <= 3 else 0.6)
     return f"; did you mean '{close[0]}'?" if close else ""

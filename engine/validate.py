@@ -319,6 +319,11 @@ def _check_universal_joints(check: _Checker, hand: Hand, g: Geometry) -> None:
                 )
 
 
+def axis_spellings(hand: Hand) -> list[str]:
+    """What a user may write for the hand's axes, to suggest from: `A1:u1` and its point `A1`."""
+    return list(dict.fromkeys(n for a in hand.axes() for n in (a.name, a.name.partition(":")[0])))
+
+
 def resolve_axis(hand: Hand, ref: AxisRef):
     """The axis an `actuate` line names, or None with the candidates it could mean."""
     axes = hand.axes()
@@ -365,7 +370,7 @@ def _axis(check: _Checker, hand: Hand, ref: AxisRef):
         why = (
             f"spherical joint {ref.text} is passive: its rotations have no axes to actuate"
             if spherical
-            else f"no joint axis is called '{ref.text}'{did_you_mean(ref.text, [a.name for a in hand.axes()])}"
+            else f"no joint axis is called '{ref.text}'{did_you_mean(ref.text, axis_spellings(hand))}"
         )
         raise check.fail("unknown-axis", why, ref.span)
     return axis

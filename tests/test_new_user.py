@@ -124,3 +124,30 @@ def test_a_format_in_capitals_is_the_format(capsys):
     assert code == 0 and json.loads(out)["hand"] == "2F-2RR"
     code, out, _ = run(capsys, "check", "no-such.hand", "--format", "JSON")
     assert code == 2 and json.loads(out)["error"] == "no-file"  # the error comes as JSON too
+
+
+def _error(text: str) -> dexgroup.DexgroupError:
+    with pytest.raises(dexgroup.DexgroupError) as info:
+        dexgroup.loads(text, "t.hand")
+    return info.value
+
+
+def test_a_misspelt_short_name_gets_the_name_one_character_off():
+    text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    err = _error(text.replace("actuate A1 B1 A2 B2", "actuate A1 B1 A2 B3"))
+    assert err.label == "unknown-axis" and err.message.endswith("no joint axis is called 'B3'; did you mean 'B2'?")
+    err = _error(text.replace("parallel u1 v1 u2 v2 y", "parallel u1 v1 u2 v3 y"))
+    assert err.label == "undeclared" and err.message.endswith("did you mean 'v2'?")
+
+
+def test_a_word_that_begins_one_option_suggests_it():
+    from dexgroup.errors import did_you_mean
+
+    assert did_you_mean("soft", ["sf", "soft-finger", "point-with-friction"]) == "; did you mean 'soft-finger'?"
+    assert did_you_mean("2F-2", ["2F-2P-gripper", "2F-2RR", "3F-2UR1RR"]) == "; did you mean '2F-2RR'?"  # not unique
+    assert did_you_mean("zz", ["A1:u1", "B1"]) == ""
+
+
+def test_actuated_axes_may_be_separated_by_spaces_as_well_as_commas(capsys):
+    code, out, _ = run(capsys, "analyze", HAND, "--no-certificate", "--format", "json", "--actuate", "A1 B1, A2")
+    assert code == 0 and json.loads(out)["actuated"] == ["A1:u1", "A2:u2", "B1:v1"]
