@@ -1,0 +1,117 @@
+"""The README's quoted sessions stay true: each fenced block marked `<!-- readme-check -->` on
+the line before it is run, command by command, and its output compared with the quote.
+
+In a quote, a line that begins with `…` stands for any lines (none too), a `…` inside a line for
+any text, and the numbers the witness decides are masked on both sides as the golden files'
+comparison masks them (`test_derive.masked`). Commands are `dexgroup …` (run in-process) and
+`cat FILE`, in a scratch folder; `catalogs/hands/` and `../shared/hands-real/` are the catalog
+and the real hands beside the repository (a block that needs them is skipped without them)."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from dexgroup.cli import main
+from support import HANDS_DIR
+from test_derive import masked
+
+REPO = Path(__file__).resolve().parent.parent
+README = REPO / "README.md"
+MARK = "<!-- readme-check -->"
+REAL = next((p for p in (REPO.parent / "shared" / "hands-real", REPO.parent.parent / "shared" / "hands-real")
+             if p.is_dir()), None)
+
+
+def checked_blocks(text: str) -> list[tuple[int, list[str]]]:
+    """(line number of the fence, the block's lines) for every marked fenced block."""
+    lines, blocks = text.split("\n"), []
+    for i, line in enumerate(lines):
+        if line.strip() == MARK:
+            assert lines[i + 1].startswith("```"), f"README.md:{i + 1}: {MARK} must stand right before a fence"
+            end = next(j for j in range(i + 2, len(lines)) if lines[j].startswith("```"))
+            blocks.append((i + 2, lines[i + 2:end]))
+    return blocks
+
+
+def sessions(block: list[str]) -> list[tuple[str, list[str]]]:
+    """The block's commands (`$ …`), each with the quoted lines of its output."""
+    out = []
+    for line in block:
+        if line.startswith("$ "):
+            out.append((line[2:], []))
+        else:
+            assert out, f"a checked block begins with its command, not {line!r}"
+            out[-1][1].append(line)
+    return out
+
+
+def _pattern(line: str) -> re.Pattern:
+    return re.compile(".*".join(re.escape(part) for part in masked(line).split("…")) + r"\Z")
+
+
+def matches(quoted: list[str], actual: list[str]) -> bool:
+    """Whether the quote is the output, with `…` lines standing for any lines."""
+    from functools import cache
+
+    @cache
+    def at(q: int, a: int) -> bool:
+        if q == len(quoted):
+            return a == len(actual)
+        if quoted[q].lstrip().startswith("…"):
+            return any(at(q + 1, b) for b in range(a, len(actual) + 1))
+        return a < len(actual) and _pattern(quoted[q]).match(masked(actual[a])) is not None and at(q + 1, a + 1)
+
+    return at(0, 0)
+
+
+def _arg(word: str) -> str:
+    if word.startswith("catalogs/hands/"):
+        return str(HANDS_DIR / word.removeprefix("catalogs/hands/"))
+    if word.startswith("../shared/hands-real/"):
+        if REAL is None:
+            pytest.skip("../shared/hands-real (the real hands' URDFs) is not beside the repository")
+        return str(REAL / word.removeprefix("../shared/hands-real/"))
+    return word
+
+
+def run(command: str, capsys) -> list[str]:
+    program, *args = [_arg(w) for w in shlex.split(command)]
+    if program == "cat":
+        return Path(args[0]).read_text(encoding="utf-8").rstrip("\n").split("\n")
+    assert program == "dexgroup", f"the README's sessions run dexgroup or cat, not {program}"
+    try:
+        main(args)
+    except SystemExit:  # a failed claim's exit code 1 is part of what the quote shows
+        pass
+    out = capsys.readouterr()
+    return (out.out + out.err).rstrip("\n").split("\n")
+
+
+BLOCKS = checked_blocks(README.read_text(encoding="utf-8"))
+
+
+def test_the_readme_has_checked_sessions():
+    assert len(BLOCKS) >= 5 and all(sessions(block) for _, block in BLOCKS)
+
+
+@pytest.mark.parametrize("line, block", BLOCKS, ids=[f"README.md:{n}" for n, _ in BLOCKS])
+def test_a_quoted_session_is_what_the_commands_print(line, block, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    for command, quoted in sessions(block):
+        actual = run(command, capsys)
+        assert matches(quoted, actual), (f"README.md:{line}: `{command}` prints\n" + "\n".join(actual))
+
+
+def test_the_matcher_skips_only_where_the_quote_says_so():
+    actual = ["hand x", "  (1) a", "  (2) b", "result 0.123 at the witness", "done"]
+    assert matches(["hand x", "  …", "result 9.999 at the witness", "done"], actual)  # masked numbers
+    assert matches(["hand …", "…", "done"], actual)
+    assert not matches(["hand x", "result 0.123 at the witness", "done"], actual)  # a gap needs its …
+    assert not matches(["hand x", "…", "result 0.123 at the witness"], actual)  # so does the end
+    assert not matches(["hand x", "…", "result 0.123 at the witness", "done", "more"], actual)
+    assert not matches(["hand y", "…"], actual)
+    assert not matches(["hand x", "…", "result 0.123 at the witness (dim 2)", "done"], actual)
