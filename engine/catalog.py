@@ -22,7 +22,9 @@ from .resources import data_file
 
 @dataclass(frozen=True, kw_only=True)
 class _Entry:
-    """A catalog entry: its table's fields, checked against the annotations by `_build`."""
+    """A catalog entry: its table's fields, checked against the annotations by pydantic."""
+
+    __pydantic_config__ = {"extra": "forbid"}  # a misspelt field is an error, not ignored
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -85,12 +87,66 @@ def _field_span(text: str, table_line: int, field: str) -> Span | None:
     return None
 
 
-class _Invalid(Exception):
-    """A value of an entry that its annotation refuses: where (the keys and indices) and why."""
+CACHE_FORMAT = "catalog-1"
 
-    def __init__(self, loc: tuple, msg: str):
-        super().__init__(msg)
-        self.loc, self.msg = loc, msg
+
+def _adapter(model: type[_Entry]):
+    """pydantic's validator of an entry type (imported here: only a catalog not yet in the
+    cache is validated, so the usual start-up never imports pydantic)."""
+    from pydantic import TypeAdapter
+
+    return TypeAdapter(model)
+
+
+def _validate(model: type[_Entry], text: str, data: dict, path: Path) -> dict[str, _Entry]:
+    """Every table of the file as an entry, checked by pydantic against the entry's annotations;
+    the first refusal becomes a located error."""
+    import json
+
+    from pydantic import ValidationError
+
+    adapter = _adapter(model)
+    entries = {}
+    for key, value in data.items():
+        line = _table_line(text, key)
+        span = Span(line=line, column=1, end_line=line, end_column=len(key) + 3)
+        if isinstance(value, dict) and "name" in value:  # the table's key is its name
+            loc, msg = ("name",), "Unexpected keyword argument (the table's key is its name)"
+        else:
+            try:
+                # As JSON, in strict mode: a TOML array is a JSON array (a tuple field takes it),
+                # and a number written as a string, or 3.0 for an integer, is refused.
+                table = {"name": key, **value} if isinstance(value, dict) else {"name": key}
+                entries[key] = adapter.validate_json(json.dumps(table, default=str), strict=True)
+                continue
+            except ValidationError as exc:
+                first = exc.errors()[0]
+                loc, msg = tuple(first["loc"]), first["msg"]
+        where = ".".join(map(str, loc))
+        if loc and line:
+            span = _field_span(text, line, str(loc[0])) or span
+        raise DexgroupError(
+            f"entry '{key}': {where + ': ' if where else ''}{msg}",
+            path=str(path),
+            span=span,
+            text=text,
+            label="bad-catalog",
+        )
+    return entries
+
+
+def _revive(model: type[_Entry], data: dict) -> _Entry:
+    """An entry from its cached fields (validated when cached): lists back to tuples, tables
+    back to entries."""
+    hints = _hints(model)
+    out = {}
+    for name, value in data.items():
+        args = typing.get_args(hints[name])
+        if isinstance(value, list):
+            inner = args[0] if args else None
+            value = tuple(_revive(inner, v) if isinstance(v, dict) else v for v in value)
+        out[name] = value
+    return model(**out)
 
 
 @lru_cache(maxsize=None)
@@ -98,47 +154,20 @@ def _hints(cls: type) -> dict:
     return typing.get_type_hints(cls)
 
 
-def _value(tp, value, loc: tuple):
-    """`value` as the annotation `tp` wants it (a list read from TOML becomes a tuple), or _Invalid.
-    The annotations used are str, int, Literal[...], tuple[X, ...] and entries."""
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin is Literal:
-        if value not in args:
-            *most, last = map(repr, args)
-            raise _Invalid(loc, f"Input should be {' or '.join(filter(None, [', '.join(most), last]))}")
-        return value
-    if origin is tuple:
-        if not isinstance(value, (list, tuple)):
-            raise _Invalid(loc, "Input should be a valid tuple")
-        return tuple(_value(args[0], v, loc + (i,)) for i, v in enumerate(value))
-    if isinstance(tp, type) and issubclass(tp, _Entry):
-        if not isinstance(value, dict):
-            raise _Invalid(loc, "Input should be a table")
-        return _build(tp, value, loc)
-    if tp is int and (isinstance(value, bool) or not isinstance(value, int)):
-        raise _Invalid(loc, "Input should be a valid integer")
-    if tp is str and not isinstance(value, str):
-        raise _Invalid(loc, "Input should be a valid string")
-    return value
-
-
-def _build(cls: type[_Entry], data: dict, loc: tuple = ()) -> _Entry:
-    hints = _hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    for key in data:
-        if key not in fields:
-            raise _Invalid(loc + (key,), "Extra inputs are not permitted")
-    for name, f in fields.items():
-        if name not in data and f.default is dataclasses.MISSING:
-            raise _Invalid(loc + (name,), "Field required")
-    return cls(**{name: _value(hints[name], value, loc + (name,)) for name, value in data.items()})
-
-
 def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
     try:
         text = path.read_text(encoding="utf-8")
     except (UnicodeDecodeError, OSError) as exc:
         raise DexgroupError(f"cannot read catalog {path}: {exc}", path=str(path), label="bad-catalog") from None
+    from .ruleset import read_cache, write_cache
+
+    key = "\0".join((CACHE_FORMAT, model.__name__, repr(sorted(_hints(model).items(), key=str)), text))
+    cached = read_cache("catalog", key)
+    if cached is not None:
+        try:
+            return {k: _revive(model, v) for k, v in cached.items()}
+        except (TypeError, KeyError, IndexError, AttributeError):
+            pass  # a cache that does not fit: validate again
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -154,25 +183,8 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
             text=text,
             label="bad-catalog",
         ) from None
-    entries = {}
-    for key, value in data.items():
-        line = _table_line(text, key)
-        span = Span(line=line, column=1, end_line=line, end_column=len(key) + 3)
-        try:
-            if isinstance(value, dict) and "name" in value:  # the table's key is its name
-                raise _Invalid(("name",), "Extra inputs are not permitted")
-            entries[key] = _build(model, {"name": key, **value} if isinstance(value, dict) else {"name": key})
-        except _Invalid as exc:
-            where = ".".join(map(str, exc.loc))
-            if exc.loc and line:
-                span = _field_span(text, line, str(exc.loc[0])) or span
-            raise DexgroupError(
-                f"entry '{key}': {where + ': ' if where else ''}{exc.msg}",
-                path=str(path),
-                span=span,
-                text=text,
-                label="bad-catalog",
-            ) from None
+    entries = _validate(model, text, data, path)
+    write_cache("catalog", key, {k: dataclasses.asdict(e) for k, e in entries.items()})
     return entries
 
 

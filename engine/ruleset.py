@@ -409,7 +409,7 @@ def _head(t: Term) -> str | None:
 # the file's path and text, the grammars, and the condition registry; any change to one of
 # them is a new key, and a cache that cannot be read or written is simply not used.
 
-CACHE_FORMAT = "dexgroup-rules-2"
+CACHE_FORMAT = "dexgroup-rules-3"
 
 
 def _term_data(t):
@@ -501,30 +501,54 @@ def cache_dir() -> Path | None:
     return path
 
 
-def _cached_parse(text: str, path: str) -> list[Rule]:
-    """parse_rules, through the JSON cache."""
+def read_cache(kind: str, key: str):
+    """The data cached under `key` (any text: it is hashed), or None: none yet, or unreadable."""
+    import json
+
+    where = cache_dir()
+    if where is None:
+        return None
+    digest = hashlib.sha256(key.encode()).hexdigest()
+    try:
+        data = json.loads((where / f"{kind}-{digest[:32]}.json").read_text(encoding="utf-8"))
+        if data.get("format") == CACHE_FORMAT and data.get("key") == digest:
+            return data["data"]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        pass
+    return None
+
+
+def write_cache(kind: str, key: str, data) -> None:
+    """Keep `data` (JSON: data, never code) under `key`, atomically; silently nothing where the
+    cache cannot be written."""
     import json
     import os
 
     where = cache_dir()
     if where is None:
-        return parse_rules(text, path)
-    key = hashlib.sha256("\0".join((_sources_key(), path, text)).encode()).hexdigest()
-    file = where / f"rules-{key[:32]}.json"
-    try:
-        data = json.loads(file.read_text(encoding="utf-8"))
-        if data.get("format") == CACHE_FORMAT and data.get("key") == key:
-            return [_rule_from(x) for x in data["rules"]]
-    except (OSError, ValueError, KeyError, TypeError, IndexError):
-        pass  # no cache yet, or one that cannot be read: parse
-    rules = parse_rules(text, path)
+        return
+    digest = hashlib.sha256(key.encode()).hexdigest()
+    file = where / f"{kind}-{digest[:32]}.json"
     try:
         tmp = file.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps({"format": CACHE_FORMAT, "key": key, "rules": [_rule_data(r) for r in rules]},
-                                  ensure_ascii=False), encoding="utf-8")
+        tmp.write_text(json.dumps({"format": CACHE_FORMAT, "key": digest, "data": data}, ensure_ascii=False),
+                       encoding="utf-8")
         os.replace(tmp, file)  # atomic: a concurrent reader sees the old file or the new one
     except OSError:
         pass
+
+
+def _cached_parse(text: str, path: str) -> list[Rule]:
+    """parse_rules, through the JSON cache."""
+    key = "\0".join((_sources_key(), path, text))
+    cached = read_cache("rules", key)
+    if cached is not None:
+        try:
+            return [_rule_from(x) for x in cached]
+        except (KeyError, TypeError, IndexError, ValueError):
+            pass  # a cache that does not fit: parse
+    rules = parse_rules(text, path)
+    write_cache("rules", key, [_rule_data(r) for r in rules])
     return rules
 
 

@@ -385,3 +385,43 @@ def test_a_deeply_nested_claim_is_an_error_with_a_window():
     assert info.value.label == "bad-expression" and "2002 brackets deep" in info.value.message
     [(shown, column)] = caret_columns(info.value.render())
     assert len(shown) <= 102 and shown[column - 1] == "("
+
+
+def test_catalog_validation_is_cached_as_data_and_rechecked_when_the_file_changes(tmp_path, monkeypatch):
+    """A catalog is validated (pydantic) once per text: read back from the JSON cache it gives
+    equal entries; an edited file is validated again, so a new mistake is still reported."""
+    import json
+
+    import importlib
+
+    catalog = importlib.import_module("dexgroup.catalog")  # the module (dexgroup.catalog is also a function)
+
+    monkeypatch.setenv("DEXGROUP_CACHE_DIR", str(tmp_path / "cache"))
+    shipped = catalog.data_file("catalogs", "contacts.toml").read_text(encoding="utf-8")
+    path = tmp_path / "contacts.toml"
+    path.write_text(shipped, encoding="utf-8")
+    first = catalog._load(path, catalog.ContactType)
+    [cached] = list((tmp_path / "cache").glob("catalog-*.json"))
+    assert isinstance(json.loads(cached.read_text(encoding="utf-8"))["data"], dict)
+    again = catalog._load(path, catalog.ContactType)
+    assert again == first and all(type(e) is catalog.ContactType for e in again.values())
+    assert all(isinstance(e.aliases, tuple) and isinstance(e.needs, tuple) for e in again.values())
+    path.write_text(shipped + '\n[sticky]\nfingertip = "point"\n', encoding="utf-8")
+    with pytest.raises(dexgroup.DexgroupError, match="Field required"):
+        catalog._load(path, catalog.ContactType)
+
+
+@pytest.mark.parametrize("field, value, words", [
+    ("dof", '"3"', "valid integer"),     # a number written as text is refused, not converted
+    ("dof", "3.0", "valid integer"),
+    ("colour", '"red"', "Unexpected keyword argument"),  # a misspelt or unknown field
+])
+def test_catalog_entries_are_checked_strictly(tmp_path, field, value, words):
+    toml = ('[sticky]\nfingertip = "point"\nobject = "any"\nfriction = "sliding"\nequivalent = "S(C)"\n'
+            'source = "x"\n' + ("" if field == "dof" else "dof = 3\n") + f"{field} = {value}\n")
+    path = tmp_path / "contacts.toml"
+    path.write_text(toml, encoding="utf-8")
+    with pytest.raises(dexgroup.DexgroupError) as info:
+        load_contacts(path)
+    assert words in info.value.message and f"entry 'sticky': {field}" in info.value.message
+    assert info.value.span.line == toml.count("\n")  # the field's own line

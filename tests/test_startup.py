@@ -19,7 +19,8 @@ from support import CATALOG, HANDS_DIR
 
 # Imported by neither command: the certificate's least squares (scipy), the drawings
 # (matplotlib), MJCF import (mujoco), the graphs of kinematic constraints (networkx); and
-# pydantic, which the models no longer use (its import and classes cost 0.08 s).
+# pydantic, which validates a catalog only when it is not in the cache yet (its import and
+# validators cost about 0.15 s).
 NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
 # `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
@@ -42,7 +43,9 @@ print("\\nMODULES " + json.dumps(sorted(sys.modules)))
 
 
 def imported_by(commands: list[list[str]]) -> tuple[set[str], set[str]]:
-    """The libraries (top-level names) and dexgroup's own modules that the commands import."""
+    """The libraries (top-level names) and dexgroup's own modules that the commands import, with
+    the caches warm (the usual start-up: a first run, here the one before, fills them)."""
+    subprocess.run([sys.executable, "-c", CHILD, json.dumps(commands[:1])], capture_output=True, timeout=120)
     run = subprocess.run([sys.executable, "-c", CHILD, json.dumps(commands)], capture_output=True, text=True,
                          timeout=120)
     assert run.returncode == 0, run.stderr
