@@ -238,6 +238,8 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     from .analysis import analyze as run
 
     hand = _load(file)
+    if suggest_file:
+        _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
     rules = None
     if rule_files:
         from .rulecheck import trusted_rules
@@ -320,6 +322,26 @@ def _explain_text(rows: list[dict], total: int) -> str:
         out.append(line + f"  ({r['file']}:{r['line']})")
     out.append(f"{total - sum(1 for r in rows if r['tried'])} other rules were never tried")
     return "\n".join(out)
+
+
+def _rule_file_to_append(path: str) -> None:
+    """`--suggest-rules FILE` appends to a rule file: refuse a folder that does not exist, and a file
+    that does not read as rules (a .hand file given by mistake), before anything is written."""
+    from pathlib import Path
+
+    from .errors import Note
+    from .ruleset import load_rules
+
+    target = Path(path)
+    if not target.parent.is_dir():
+        raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
+                            label="bad-output")
+    if target.exists():
+        try:
+            load_rules([target])
+        except DexgroupError as err:
+            err.notes.append(Note(f"--suggest-rules appends only to a rule file; nothing was written to {path}"))
+            raise
 
 
 def _rule_files_exist(files) -> None:

@@ -556,8 +556,10 @@ def load_rules(paths: list[Path] | None = None) -> RuleSet:
     """Every rule of the shipped tables, or of the given files; ids are unique."""
     files = paths if paths is not None else sorted(data_dir("rules").glob("*.rules"))
     rules, seen = [], {}
+    from .parser import decode
+
     for f in files:
-        text = Path(f).read_text(encoding="utf-8")
+        text = decode(Path(f).read_bytes(), str(f))  # not UTF-8: an error at the byte, as for a .hand file
         for r in _cached_parse(text, str(f)):
             if r.id in seen:
                 line = source_lines(text)[r.line - 1]

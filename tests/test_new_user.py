@@ -151,3 +151,22 @@ def test_a_word_that_begins_one_option_suggests_it():
 def test_actuated_axes_may_be_separated_by_spaces_as_well_as_commas(capsys):
     code, out, _ = run(capsys, "analyze", HAND, "--no-certificate", "--format", "json", "--actuate", "A1 B1, A2")
     assert code == 0 and json.loads(out)["actuated"] == ["A1:u1", "A2:u2", "B1:v1"]
+
+
+def test_suggested_rules_are_never_appended_to_a_file_that_is_not_a_rule_file(tmp_path, capsys):
+    mine = tmp_path / "mine.hand"
+    mine.write_text((HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8"), encoding="utf-8")
+    before = mine.read_bytes()
+    code, out, err = run(capsys, "analyze", "3F-3RR-planar", "--suggest-rules", mine)
+    assert code == 2 and out == "" and "error[bad-rule]" in err and f"nothing was written to {mine}" in err
+    assert mine.read_bytes() == before
+    code, out, err = run(capsys, "analyze", "3F-3RR-planar", "--suggest-rules", tmp_path / "nowhere" / "x.rules")
+    assert code == 2 and out == "" and "there is no directory" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", [("check-rules", "{f}"), ("analyze", HAND, "--rules", "{f}")])
+def test_a_rule_file_that_is_not_utf8_is_an_error_at_its_byte(tmp_path, capsys, command):
+    bad = tmp_path / "latin1.rules"
+    bad.write_bytes("# r\u00e8gle\n".encode("latin-1"))
+    code, _, err = run(capsys, *[a.format(f=bad) for a in command])
+    assert code == 2 and f"{bad}:1:4: error[not-utf8]" in err and "byte 0xe8 at offset 3" in err
