@@ -24,7 +24,7 @@ from .hand_terms import finger_term
 from .higher_order import Local, analyze_chains
 from .model import Hand
 from .numeric import SURVEY_SCALE, ClosedChain, chain, contains, generic_dim, sample_path, tangent_at_identity
-from .terms import Term, meet
+from .terms import Meet, Sub, Term, has_meet, meet
 from .threads import single_threaded
 from .witness import Witness, make_witness
 
@@ -303,6 +303,23 @@ class Comparison:
         return "inconclusive"
 
 
+def germ(t: Term, w) -> Term:
+    """The term as a germ at the identity, which is what its sampled elements are compared as.
+
+    A part of an intersection whose tangent space at the identity is all six directions
+    contains a neighbourhood of the identity (inverse function theorem), so near the identity
+    it constrains nothing and leaves the intersection (all of them: D). Deciding this by the
+    rank, not by solving for sampled elements in that part, matters where the part is nearly
+    singular: its neighbourhood can then be smaller than the sampling scale, and a true
+    equality would be refuted at some random geometries and not at others."""
+    if not isinstance(t, Meet):
+        return t
+    keep = [p for p in t.parts if has_meet(p) or lie.rank(chain(p, w).T) < 6]
+    if len(keep) == len(t.parts):
+        return t
+    return meet(*keep) if keep else Sub("D")
+
+
 @single_threaded()
 def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples: int = 4) -> Comparison:
     """Compare two terms at each valuation (a Witness, or a rule's random Valuation)."""
@@ -313,6 +330,7 @@ def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples
         same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
 
         def inside(a, b):
+            a, b = germ(a, w), germ(b, w)
             for _ in range(samples):
                 path = sample_path(a, w, rng)
                 if path is not None and not contains(b, path, w, rng):

@@ -150,3 +150,52 @@ def load_rules_text(text, path="<test>"):
     from dexgroup.ruleset import parse_rules
 
     return parse_rules(text, path)
+
+
+# Learned from hand 244 of benchmarks/random_hands.py (seed 2026). The first finger's
+# C·R·R·S2 has six independent twists at the identity at every geometry meeting the
+# conditions (2000 drawn: least singular value 6e-6 and up), so it contains a neighbourhood
+# of the identity and the intersection is the second finger's set near it: the rule is true.
+# Its twists are often nearly dependent (least singular value under 1e-2 in 13% of the
+# draws), and there sampled elements of the right side at the sampling scale were not found
+# in C·R·R·S2, though smaller ones are, to 1e-15: the check refuted the true rule at some
+# ids (the id seeds it) and not at others. Ids "probe-0", "probe-5", "probe-12" and the
+# rule's own were among the refuted ones.
+LEARNED_244 = """rule {id} "learned from hand random-2026-244" {{
+    family intersection
+    match  C(N1, d1) · R(N2, d2) · R(N3, d2) · S2(N4) ∩ G(d2) · R(N5, line(N5, N6))
+    gives  G(d2) · R(N5, line(N5, N6))
+    when   perpendicular(d1, d2), general(N1, N2, N3, N4, N5, N6, d1, d2)
+    cite   "proposed by dexgroup; property-checked, not proved"
+}}
+"""
+
+
+@pytest.mark.parametrize("rule_id", ["learned-511232", "probe-0", "probe-1", "probe-5", "probe-12"])
+def test_a_true_rule_with_a_nearly_singular_part_holds_at_every_seed(rule_id):
+    from dexgroup.ruleset import parse_rules
+
+    (rule,) = parse_rules(LEARNED_244.format(id=rule_id), "<learned>")
+    check = check_rule(rule)
+    assert check.verdict == "holds", check.evidence
+
+
+def test_a_part_with_every_twist_at_the_identity_leaves_the_germ():
+    """certificate.germ drops C·R·R·S2 (rank 6 at the identity) from the intersection, and
+    keeps what constrains: G(d2) · R(N5, line(N5, N6)) (rank 4), or the whole of an
+    intersection none of whose parts is a neighbourhood."""
+    import numpy as np
+
+    from dexgroup.certificate import germ
+    from dexgroup.rulecheck import instance, valuation
+    from dexgroup.ruleset import parse_rules
+
+    (rule,) = parse_rules(LEARNED_244.format(id="probe-0"), "<learned>")
+    rng = np.random.default_rng(0)
+    inst = instance(rule, rng)
+    val = valuation(inst, rng)
+    assert germ(inst.lhs, val) == inst.rhs
+    assert germ(inst.rhs, val) == inst.rhs
+    (other,) = parse_rules(WRONG_CONDITION, "<x>")
+    inst = instance(other, rng)
+    assert germ(inst.lhs, valuation(inst, rng)) == inst.lhs
