@@ -10,7 +10,9 @@ A finger's constraint depends only on which of its own axes are locked
    directions. These excluded spaces depend finger by finger on the locked
    subset, so a dynamic programme over the fingers carries, for each sum of
    excluded spaces reached so far, how many locked subsets of each size reach
-   it. Schemes are counted, never iterated.
+   it. Schemes are counted, never iterated. A state is kept by the few twists
+   it does not exclude yet (`_Front`, `_meet`), and dropped as soon as it is
+   rigid or no completion can leave it mobile (`_hopeful`).
 2. Deriving. The schemes that keep a common tangent direction are read back
    from the programme, not one by one but as products of per-finger options
    (each finger's locked subsets of one size that exclude the same twists),
