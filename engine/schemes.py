@@ -270,14 +270,6 @@ class _Front:
         N = [np.zeros((0, 6, d)) for d in range(6)] + [np.eye(6)[None]]
         return cls(np.array([0] * 7 + [1]), N, _hashes(N[6]), counts)
 
-    def subset(self, alive: np.ndarray) -> tuple[_Front, np.ndarray]:
-        """The states where `alive`, in the same order; and each old state's new number, or −1."""
-        number = np.full(len(alive), -1)
-        number[alive] = np.arange(int(alive.sum()))
-        start = np.array([0] + [int(alive[: e].sum()) for e in self.start[1:]])
-        N = [x[alive[self.start[d] : self.start[d + 1]]] for d, x in enumerate(self.N)]
-        return _Front(start, N, self.hashes[alive], self.counts[alive]), number
-
     @classmethod
     def merge(cls, hashes, dim, row, pools, reach) -> tuple[_Front, np.ndarray]:
         """The states reached by transitions (their hashes, dimensions d, rows in pools[d] of
@@ -441,6 +433,17 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
                     reach = _convolve(front.counts[parent], sizes[option], low)
                 used = reach.any(axis=1)
                 parent, option, after, flat, reach = parent[used], option[used], after[used], flat[used], reach[used]
+                at = np.searchsorted(new, flat)  # the pairs with a new state: their rows in `basis`
+                changed = np.zeros(len(flat), dtype=bool) if not len(new) else new[np.minimum(at, len(new) - 1)] == flat
+                one = np.flatnonzero(after == 1)
+                if len(one) and not keep_rigid and not last:  # rank 5 after: rigid now if no completion is mobile
+                    n1 = np.empty((len(one), 6, 1))
+                    n1[changed[one]] = basis[at[one[changed[one]]], :, :1]
+                    n1[~changed[one]] = Nc[parent[one[~changed[one]]] - s0][:, :, :1]  # unchanged: d = 1
+                    keep = np.ones(len(parent), dtype=bool)
+                    keep[one[~_hopeful(n1, reach[one], options[i + 1 :], size)]] = False
+                    parent, option, after, reach, at, changed = (x[keep] for x in (parent, option, after, reach, at,
+                                                                                   changed))
                 if d:  # what these states carried, less what goes on mobile, is rigid now
                     n_rigid += int((front.counts[s0:s1] @ before).sum() - (reach[after > 0] @ after_w).sum())
                 if settled:
@@ -451,8 +454,6 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
                     continue
                 hashes = front.hashes[parent]  # by default the state stays as it is
                 row = parent - a
-                at = np.searchsorted(new, flat)  # the pairs with a new state: their rows in `basis`
-                changed = np.zeros(len(flat), dtype=bool) if not len(new) else new[np.minimum(at, len(new) - 1)] == flat
                 for e in range(d + 1):  # the new states, by the dimension e of their complement
                     sel = np.flatnonzero((after == e) & (changed | (e == 0) & (d > 0)))
                     if not len(sel):
@@ -481,37 +482,27 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
         del kept, front  # their memory is the next layer's
         front, child = _Front.merge(hashes, dim, row, pools, reach)
         del pools, reach
-        if not keep_rigid:  # the states of rank 5 that no completion leaves mobile: rigid now
-            alive = _hopeful(front, options[i + 1 :], size)
-            if not alive.all():
-                n_rigid += int((front.counts[~alive] @ after_w).sum())
-                front, number = front.subset(alive)
-                child = number[child]
-                parent, option, child = parent[child >= 0], option[child >= 0], child[child >= 0]
-                if settled:
-                    settled(n_rigid)
         layers.append(_Layer(parent.astype(np.int32), option.astype(np.int32), child.astype(np.int32), front.counts))
     raise ValueError("a hand has at least one finger")
 
 
-def _hopeful(front: _Front, later: list[list[_Option]], size: int) -> np.ndarray:
-    """For each state, False where it is of rank 5 and every completion by the fingers to come
-    makes it rigid: dropped now, it costs nothing at their layers. A rank-5 state keeps its one
-    free direction n exactly through the options with nᵀ P n ≤ EIG_TOL and becomes rigid at the
-    others (`_meet`), unless a form lies in the window of doubt, (EIG_TOL, GRAY], where a new
-    n may come out: a state with a form near that window (widened for rounding) is kept."""
-    alive = np.ones(len(front.counts), dtype=bool)
-    a, b = int(front.start[1]), int(front.start[2])
-    if a == b or not later:
+def _hopeful(N: np.ndarray, counts: np.ndarray, later: list[list[_Option]], size: int) -> np.ndarray:
+    """States of rank 5 (their free directions n, (m, 6, 1), and counts): False where every
+    completion by the fingers to come makes the state rigid. It keeps n exactly through the
+    options with nᵀ P n ≤ EIG_TOL and becomes rigid at the others (`_meet`), unless a form lies
+    in the window of doubt, (EIG_TOL, GRAY], where a new n may come out: a state with a form
+    near that window (widened for rounding) is kept."""
+    alive = np.ones(len(N), dtype=bool)
+    if not later:
         return alive
     OP = np.concatenate([[o.P for o in opts] for opts in later])
     ends = np.cumsum([len(opts) for opts in later])
     step = max(1, CHUNK // len(OP))
-    for s0 in range(a, b, step):
-        s1 = min(b, s0 + step)
-        c = _grams(front.N[1][s0 - a : s1 - a], OP).reshape(s1 - s0, len(OP))
+    for s0 in range(0, len(N), step):
+        s1 = min(len(N), s0 + step)
+        c = _grams(N[s0:s1], OP).reshape(s1 - s0, len(OP))
         doubt = ((c > EIG_TOL / 2) & (c <= 2 * GRAY)).any(axis=1)
-        F = front.counts[s0:s1]
+        F = counts[s0:s1]
         for opts, lo, hi in zip(later, ends - [len(o) for o in later], ends):
             keep = (c[:, lo:hi] <= EIG_TOL).astype(np.int64)  # the options that leave it as it is
             F = _convolve(F, keep @ np.array([o.sizes for o in opts]))
