@@ -93,17 +93,23 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
 
 
 def _check_claim_names(hand: Hand, term, text: str) -> None:
-    """Every point and direction a claim names must be the hand's."""
+    """Every point, direction and named pitch a claim names must be the hand's, and a cross product's
+    directions not parallel."""
     from .errors import DexgroupError, did_you_mean
     from .model import Span
-    from .terms import Dir, LineDir, Pt, args_of
+    from .terms import Cross, Dir, LineDir, Pitch, Pt, args_of
     from .validate import declared_names
 
     points, directions = declared_names(hand)
+    pitches = {j.pitch for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)}  # the named ones
 
     for a in args_of(term):
-        names = [a.name] if isinstance(a, (Pt, Dir)) else [a.p, a.q] if isinstance(a, LineDir) else []
-        known = points if isinstance(a, (Pt, LineDir)) else directions
+        if isinstance(a, (Pt, LineDir)):
+            names, known, kind = [a.name] if isinstance(a, Pt) else [a.p, a.q], points, "point"
+        elif isinstance(a, (Dir, Cross)):
+            names, known, kind = [a.name] if isinstance(a, Dir) else [a.u, a.v], directions, "direction"
+        else:  # a pitch: a number, or one of the hand's named pitches
+            names, known, kind = [a.value] if isinstance(a.value, str) else [], pitches, "named pitch"
         for n in names:
             if n not in known:
                 # The name as a whole word: in `{S(C1)}·{S(C)}`, the C after `S(`, not C1's.
@@ -112,13 +118,27 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
                 m = re.search(rf"(?<![\w]){re.escape(n)}(?![\w]|\s*\()", text)  # not a subgroup S(…)
                 col = (m.start() if m else text.find(n)) + 1
                 raise DexgroupError(
-                    f"the claim names '{n}', which is not a {'point' if known is points else 'direction'}"
+                    f"the claim names '{n}', which is not a {kind}"
                     f" of hand \"{hand.name}\"{did_you_mean(n, known)}",
                     path="<claim>",
                     span=Span(line=1, column=col, end_line=1, end_column=col + len(n)),
                     text=text,
                     label="bad-expression",
                 )
+        if isinstance(a, LineDir) and a.p == a.q:
+            col = text.find("line") + 1
+            raise DexgroupError(f"line({a.p}, {a.q}) has no direction: its two points are the same", path="<claim>",
+                                span=Span(line=1, column=col, end_line=1, end_column=col + 4), text=text,
+                                label="degenerate-line")  # as in a .hand file
+        if isinstance(a, Cross):  # u × v names a direction only where u ∦ v
+            from .model import DirectionName
+            from .validate import geometry
+
+            if geometry(hand).parallel(DirectionName(name=a.u), DirectionName(name=a.v)):
+                col = text.find("cross") + 1
+                raise DexgroupError(f"{a} names no direction: {a.u} and {a.v} are parallel in hand \"{hand.name}\"",
+                                    path="<claim>", span=Span(line=1, column=col, end_line=1, end_column=col + 5),
+                                    text=text, label="bad-expression")
 
 
 def _finger_line(f) -> str:

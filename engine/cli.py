@@ -9,6 +9,7 @@ located message per error on stderr, no traceback), 130 when interrupted.
 from __future__ import annotations
 
 import json
+import math
 import sys
 from contextlib import contextmanager
 
@@ -210,7 +211,9 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
         try:
             values[name.strip()] = float(value)
         except ValueError:
-            raise click.BadParameter(f"'{item}' is not AXIS=VALUE with a number VALUE", param_hint="--at") from None
+            values[name.strip()] = float("nan")
+        if not math.isfinite(values[name.strip()]):
+            raise click.BadParameter(f"'{item}' is not AXIS=VALUE with a finite number VALUE", param_hint="--at")
     axes = _axes(actuate)
     d = drawing(hand, actuate=axes, at=values or None, geometry=geometry, where=where)
     _write_new(output, d.save, force)
@@ -513,7 +516,8 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--claim", help='A displacement set to check, e.g. "{T(z)}·{R(C1, line(C1,C2))}".')
-@click.option("--seed", type=int, default=0, show_default=True, help="First of the three witness seeds.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="First of the three witness seeds.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
     """The numeric certificate of FILE: witness geometry, twist spaces, finite survey.

@@ -243,13 +243,19 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
         values.append(value)
     R, v = np.array(rows), np.array(values)
     Theta = np.zeros(cc.n)
-    for _ in range(100):  # closure and the given values together, least-norm steps from the grasp
-        r = np.concatenate([cc.residual(Theta), R @ Theta - v])
-        if np.linalg.norm(r) < 1e-12:
+    with np.errstate(all="ignore"):  # a value far beyond any motion near the grasp overflows: said below
+        for _ in range(100):  # closure and the given values together, least-norm steps from the grasp
+            r = np.concatenate([cc.residual(Theta), R @ Theta - v])
+            if np.linalg.norm(r) < 1e-12:
+                return Theta
+            if not np.all(np.isfinite(r)):
+                break
+            try:
+                Theta = Theta - np.linalg.lstsq(np.vstack([cc.constraint_matrix(Theta), R]), r, rcond=None)[0]
+            except np.linalg.LinAlgError:
+                break
+        if np.linalg.norm(np.concatenate([cc.residual(Theta), R @ Theta - v])) < 1e-9:
             return Theta
-        Theta = Theta - np.linalg.lstsq(np.vstack([cc.constraint_matrix(Theta), R]), r, rcond=None)[0]
-    if np.linalg.norm(np.concatenate([cc.residual(Theta), R @ Theta - v])) < 1e-9:
-        return Theta
     raise DexgroupError("the hand cannot close its chain with " + ", ".join(f"{k}={v:g}" for k, v in at.items())
                         + " near the grasp: the other joints cannot follow", path="<at>", label="unreachable")
 

@@ -170,3 +170,27 @@ def test_a_rule_file_that_is_not_utf8_is_an_error_at_its_byte(tmp_path, capsys, 
     bad.write_bytes("# r\u00e8gle\n".encode("latin-1"))
     code, _, err = run(capsys, *[a.format(f=bad) for a in command])
     assert code == 2 and f"{bad}:1:4: error[not-utf8]" in err and "byte 0xe8 at offset 3" in err
+
+
+@pytest.mark.parametrize("claim, column, message", [
+    ("{H(C1, y, p)}", 11, "the claim names 'p', which is not a named pitch of hand \"2F-2RR\""),
+    ("{T(cross(u1, q))}", 14, "the claim names 'q', which is not a direction of hand \"2F-2RR\""),
+    ("{T(cross(u1, v2))}", 4, "cross(u1,v2) names no direction: u1 and v2 are parallel in hand \"2F-2RR\""),
+    ("{R(C1, line(C1, C1))}", 8, "line(C1, C1) has no direction: its two points are the same"),
+])
+def test_a_claim_that_names_nothing_of_the_hand_is_refused_before_any_numbers(capsys, claim, column, message):
+    code, out, err = run(capsys, "verify", HAND, "--claim", claim)
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert err.startswith(f"--claim:1:{column}: error[") and message in err
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "1e308"])
+def test_a_drawing_at_a_value_no_chain_can_follow_is_one_message(tmp_path, capsys, value):
+    code, _, err = run(capsys, "draw", HAND, "-o", tmp_path / "h.svg", "--at", f"A1={value}")
+    assert code == 2 and "--at" in err and "Traceback" not in err and "Warning" not in err
+    assert not (tmp_path / "h.svg").exists()
+
+
+def test_a_negative_seed_is_refused(capsys):
+    code, _, err = run(capsys, "verify", HAND, "--seed", "-1")
+    assert code == 2 and "'--seed': -1 is not in the range x>=0" in err
