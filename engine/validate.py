@@ -10,6 +10,7 @@ not run.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 from .catalog import contact_names, load_contacts
@@ -137,6 +138,9 @@ def _finger(check: _Checker, raw) -> Finger:
             after.span,
             [Note("the contact is here", contacts[0].span)],
         )
+    for j in joints:
+        if isinstance(j.pitch, float) and not math.isfinite(j.pitch):  # 1e999 reads as inf
+            raise check.fail("bad-number", f"the pitch of {j.point} is not a finite number", j.span)
     contact = contacts[0]
     with check.unit():  # a finger with a contact type to fix still declares its names
         contact = _contact(check, contact)
@@ -392,6 +396,8 @@ def _check_couplings(check: _Checker, hand: Hand, couplings: tuple[Coupling, ...
             if leader in seen:
                 raise check.fail("duplicate-axis", f"axis {leader} appears twice in one coupling", ref.span,
                                  [Note("first named here", seen[leader].span)])
+            if not math.isfinite(ratio):
+                raise check.fail("bad-number", f"the ratio of {leader} is not a finite number", ref.span)
             if ratio == 0:
                 raise check.fail("zero-coupling", f"the ratio of {leader} is 0: leave the term out", ref.span)
             seen[leader] = ref

@@ -194,3 +194,17 @@ def test_a_drawing_at_a_value_no_chain_can_follow_is_one_message(tmp_path, capsy
 def test_a_negative_seed_is_refused(capsys):
     code, _, err = run(capsys, "verify", HAND, "--seed", "-1")
     assert code == 2 and "'--seed': -1 is not in the range x>=0" in err
+
+
+@pytest.mark.parametrize("line, message", [
+    ("helical A1 along u1 pitch 1e999", "the pitch of A1 is not a finite number"),
+    ("revolute A1 along u1 revolute B1 along v1", None),
+])
+def test_a_number_too_large_to_be_finite_is_an_error_at_its_line(line, message):
+    text = ('hand "x" {\n    finger 1 {\n        ' + line + '\n        contact C1 point-with-friction\n    }\n'
+            '    finger 2 {\n        revolute A2 along u2\n        contact C2 point-with-friction\n    }\n')
+    if message is None:  # the coupling's ratio
+        text, message = text + "    couple A1 = 1e999 * B1\n", "the ratio of B1:v1 is not a finite number"
+    err = _error(text + "}\n")
+    assert err.label == "bad-number" and err.message == message
+    assert err.span.line == (3 if "pitch" in line else 10)
