@@ -248,6 +248,8 @@ def _urdf(robot, lines, text: str, path: str) -> Tree:
 
 def _check_tree(tree: Tree, text: str, path: str) -> None:
     roots = [b for b in tree.bodies.values() if b.parent is None]
+    if not tree.bodies:
+        raise fail("the model has no links or bodies: there is no hand in it", path, text, 1, label="bad-model")
     if len(roots) != 1:
         names = ", ".join(b.name for b in roots[:6])
         line = roots[1].line if len(roots) > 1 else 1

@@ -208,3 +208,10 @@ def test_a_number_too_large_to_be_finite_is_an_error_at_its_line(line, message):
     err = _error(text + "}\n")
     assert err.label == "bad-number" and err.message == message
     assert err.span.line == (3 if "pitch" in line else 10)
+
+
+def test_an_empty_robot_model_says_there_is_no_hand_in_it(tmp_path, capsys):
+    model = tmp_path / "bare.urdf"
+    model.write_text('<robot name="r"/>\n', encoding="utf-8")
+    code, _, err = run(capsys, "import", model)
+    assert code == 2 and err.startswith(f"{model}:1:1: error[bad-model]: the model has no links or bodies")
