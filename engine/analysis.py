@@ -214,7 +214,7 @@ def analyze(
     identified set gets the rule that would prove it (dexgroup.learn: a property check); the
     `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
     progress = progress or (lambda stage: None)
-    from .validate import axis_spellings, resolve_axis
+    from .validate import no_axis, resolve_axis
     from .model import AxisRef
 
     rules = rules if rules is not None else default_rules()
@@ -224,11 +224,10 @@ def analyze(
         for a in actuate:
             axis, candidates = resolve_axis(hand, AxisRef(text=a))
             if axis is None:
-                from .errors import DexgroupError, did_you_mean
+                from .errors import DexgroupError
 
-                known = axis_spellings(hand)
                 raise DexgroupError(
-                    f"no joint axis is called '{a}'" + (did_you_mean(a, known) if not candidates else
+                    (no_axis(hand, a) if not candidates else f"no joint axis is called '{a}'" +
                     f"; '{a}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
                     path="<actuate>", label="unknown-axis")
             names.append(axis.name)

@@ -225,7 +225,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     from .certificate import closed_chain
     from .errors import DexgroupError
     from .model import AxisRef
-    from .validate import axis_spellings, resolve_axis
+    from .validate import no_axis, resolve_axis
 
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)
@@ -233,10 +233,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     for name, value in at.items():
         axis, candidates = resolve_axis(hand, AxisRef(text=name))
         if axis is None:
-            from .errors import did_you_mean
-
-            known = axis_spellings(hand)
-            raise DexgroupError(f"no joint axis is called '{name}'" + (did_you_mean(name, known) if not candidates else
+            raise DexgroupError((no_axis(hand, name) if not candidates else f"no joint axis is called '{name}'" +
                                 f"; '{name}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
                                 path="<at>", label="unknown-axis")
         rows.append(P[index[axis.name]])

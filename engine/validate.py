@@ -370,14 +370,18 @@ def _axis(check: _Checker, hand: Hand, ref: AxisRef):
         )
         raise check.fail("ambiguous-axis", why, ref.span)
     if axis is None:
-        spherical = [j for f in hand.fingers for j in f.joints if j.kind == "spherical" and j.point == ref.text]
-        why = (
-            f"spherical joint {ref.text} is passive: its rotations have no axes to actuate"
-            if spherical
-            else f"no joint axis is called '{ref.text}'{did_you_mean(ref.text, axis_spellings(hand))}"
-        )
-        raise check.fail("unknown-axis", why, ref.span)
+        raise check.fail("unknown-axis", no_axis(hand, ref.text), ref.span)
     return axis
+
+
+def no_axis(hand: Hand, text: str) -> str:
+    """Why `text` names no axis of the hand: a passive joint, a contact, or a misspelling."""
+    if any(j.kind == "spherical" and j.point == text for f in hand.fingers for j in f.joints):
+        return f"spherical joint {text} is passive: its rotations have no axes to actuate"
+    finger = next((f for f in hand.fingers if f.contact.name == text), None)
+    if finger is not None:
+        return f"{text} is the contact of finger {finger.name}, not a joint: it has no axis"
+    return f"no joint axis is called '{text}'{did_you_mean(text, axis_spellings(hand))}"
 
 
 def _check_couplings(check: _Checker, hand: Hand, couplings: tuple[Coupling, ...]) -> tuple[Coupling, ...]:

@@ -215,3 +215,13 @@ def test_an_empty_robot_model_says_there_is_no_hand_in_it(tmp_path, capsys):
     model.write_text('<robot name="r"/>\n', encoding="utf-8")
     code, _, err = run(capsys, "import", model)
     assert code == 2 and err.startswith(f"{model}:1:1: error[bad-model]: the model has no links or bodies")
+
+
+@pytest.mark.parametrize("args", [("analyze", HAND, "--no-certificate", "--actuate", "A1,C1"),
+                                  ("draw", HAND, "-o", "{d}/h.svg", "--at", "C1=0.1")])
+def test_a_contact_named_as_an_axis_is_called_a_contact(tmp_path, capsys, args):
+    code, _, err = run(capsys, *[a.format(d=tmp_path) for a in args])
+    assert code == 2 and "error[unknown-axis]: C1 is the contact of finger 1, not a joint: it has no axis" in err
+    text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8").replace("actuate A1 B1 A2 B2", "actuate A1 C2")
+    err = _error(text)
+    assert err.message == "C2 is the contact of finger 2, not a joint: it has no axis" and err.span.column == 16
