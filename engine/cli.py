@@ -146,7 +146,7 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
         dot, data, text = st.to_dot(hand, staged), st.to_json(hand, staged, ascii), st.text(hand, staged, ascii)
     else:
         g = gr.constraint_graph(hand)
-        dot, data, text = gr.to_dot(g), gr.to_json(g), gr.text(g)
+        dot, data, text = gr.to_dot(g), gr.to_json(g), _plain(gr.text(g), ascii)
     if output and fmt is None:  # the file's suffix says what to write
         suffix = Path(output).suffix.lower().lstrip(".")
         if suffix in st.RENDER_FORMATS:
@@ -171,6 +171,15 @@ def _axes(actuate: str | None) -> list[str] | None:
     import re
 
     return [a for a in re.split(r"[,\s]+", actuate) if a] if actuate else None
+
+def _plain(text: str, ascii: bool) -> str:
+    """`--ascii`: the whole text in plain ASCII, its prose (…, ←, –) as well as its terms."""
+    if not ascii:
+        return text
+    from .printers import ascii_text
+
+    return ascii_text(text)
+
 
 MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 
@@ -478,20 +487,20 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
                 s = fewest(hand, progress=progress)
                 done = s is None or s.complete
                 obj = object_dim()
-                _emit(fmt, rep.minimal_text(hand, s, m, obj, limit), rep.minimal_json(hand, s, m, obj))
+                _emit(fmt, _plain(rep.minimal_text(hand, s, m, obj, limit), ascii), rep.minimal_json(hand, s, m, obj))
             else:
                 table = sizes(hand, progress=progress)
                 done = table[-1].complete
                 if plot:
                     _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp), force)
-                _emit(fmt, rep.sizes_text(hand, table, m), rep.sizes_json(hand, table, m, object_dim()))
+                _emit(fmt, _plain(rep.sizes_text(hand, table, m), ascii), rep.sizes_json(hand, table, m, object_dim()))
         if not done:
             click.echo("interrupted: the answer above covers the sizes surveyed so far", err=True)
             sys.exit(130)
         return
     k = m.M if size is None else size
     if size is None and k > n_axes:  # the user never asked for this K: say why it cannot be
-        click.echo(f'hand "{hand.name}": {rep.too_few_axes(hand, k, n_axes)}')
+        click.echo(_plain(f'hand "{hand.name}": {rep.too_few_axes(hand, k, n_axes)}', ascii))
         return
     if not 0 <= k <= n_axes:
         raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
@@ -507,7 +516,8 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
         rep.stream_failing(result, sys.stdout.write, ascii)
     else:
         obj = object_dim()
-        _emit(fmt, rep.schemes_text(hand, result, m, obj, ascii, limit), rep.schemes_json(hand, result, m, obj, ascii))
+        _emit(fmt, _plain(rep.schemes_text(hand, result, m, obj, ascii, limit), ascii),
+              rep.schemes_json(hand, result, m, obj, ascii))
     if not result.complete:
         click.echo("interrupted: the summary above covers the schemes classified so far", err=True)
         sys.exit(130)

@@ -25,7 +25,7 @@ from .terms import Meet, Phrase, Product, Sub
 # Prose symbols in plain ASCII (the --ascii text and JSON).
 ASCII = str.maketrans({"·": "*", "∩": "&", "∦": "not||", "∥": "||", "≠": "!=", "⊆": "<=", "λ": "lambda",
                        "ε": "eps", "−": "-", "×": "x", "–": "-", "—": "-", "⊥": "_|_", "⊂": "<", "≃": "~=",
-                       "§": "sec."})
+                       "§": "sec.", "←": "<-", "…": "..."})
 
 
 def ascii_text(s: str) -> str:

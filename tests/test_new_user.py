@@ -225,3 +225,13 @@ def test_a_contact_named_as_an_axis_is_called_a_contact(tmp_path, capsys, args):
     text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8").replace("actuate A1 B1 A2 B2", "actuate A1 C2")
     err = _error(text)
     assert err.message == "C2 is the contact of finger 2, not a joint: it has no axis" and err.span.column == 16
+
+
+@pytest.mark.parametrize("args", [("graph", HAND, "--format", "text"), ("graph", HAND, "--stages"),
+                                  ("schemes", "3F-2UR1RR", "--minimal", "--limit", "1"),
+                                  ("schemes", "3F-2UR1RR", "--size", "all"), ("schemes", "3F-2UR1RR", "--limit", "1"),
+                                  ("analyze", "4F-4RRR-level", "--no-certificate", "--actuate", "A1,A3"),
+                                  ("contacts", "planar-without-friction")])
+def test_ascii_output_is_ascii_throughout(capsys, args):
+    code, out, _ = run(capsys, *args, "--ascii")
+    assert code == 0 and out.strip() and out.isascii(), [c for c in out if not c.isascii()]
