@@ -674,6 +674,13 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except click.ClickException as err:
         err.show()
+        if fmt_json and err.exit_code == 2:  # a bad option or argument: as JSON too, where JSON was asked for
+            hint = None
+            if isinstance(err, click.BadParameter):
+                hint = err.param_hint if isinstance(err.param_hint, str) else (
+                    err.param.get_error_hint(err.ctx) if err.param else None)
+            click.echo(json.dumps(DexgroupError(err.format_message(), path=(hint or "<command line>").strip("'"),
+                                                label="usage").to_json(), indent=2, ensure_ascii=False))
         sys.exit(err.exit_code)
 
 

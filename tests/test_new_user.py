@@ -235,3 +235,12 @@ def test_a_contact_named_as_an_axis_is_called_a_contact(tmp_path, capsys, args):
 def test_ascii_output_is_ascii_throughout(capsys, args):
     code, out, _ = run(capsys, *args, "--ascii")
     assert code == 0 and out.strip() and out.isascii(), [c for c in out if not c.isascii()]
+
+
+@pytest.mark.parametrize("args, where", [(("schemes", HAND, "--size", "9"), "--size"),
+                                         (("verify", HAND, "--seed", "-1"), "--seed"),
+                                         (("analyze", HAND, "--actuat", "A1"), "<command line>")])
+def test_a_bad_option_is_a_json_error_where_json_was_asked_for(capsys, args, where):
+    code, out, err = run(capsys, *args, "--format", "json")
+    data = json.loads(out)
+    assert code == 2 and data["error"] == "usage" and data["file"] == where and data["message"] in err
