@@ -65,6 +65,7 @@ class Analysis:
     rules: tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
     contradicted_at: int | None = None  # the first step its own certificate refutes, where one does
     identification: object | None = None  # dexgroup.identify.Identification, where no rule proved the set
+    membership: tuple[str, str] | None = None  # (verdict, detail) of a proved set's two-way membership check
 
     def __repr__(self) -> str:
         what = f" with {', '.join(self.actuated)} actuated" if self.actuated else ""
@@ -96,6 +97,8 @@ class Analysis:
         reported as proved. Where no rule proved the set, what the identification found:
         'identified', 'unnamed' or 'unresolved' (see dexgroup.identify)."""
         if self.contradicted_at is not None or (self.agrees is False and self.derivation.status == "proved"):
+            return "contradicted"
+        if self.membership is not None and self.membership[0] != "holds":
             return "contradicted"
         if self.identification is not None:
             return self.identification.status
@@ -257,6 +260,9 @@ def analyze(
         a.certificate = certify(hand, locked=locked)
         if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
             _identify(a, suggest)
+        elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:
+            progress("membership")
+            a.membership = check_membership(a.result, hand, locked)
     if certify_steps:
         a.step_certificates = certify_derivation(d, progress=progress)
         a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"), None)
@@ -265,7 +271,59 @@ def analyze(
         # fails on dimensions or tangent spaces alone (SVD ranks), so no sampling is needed.
         verdicts = step_verdicts(d, samples=0, progress=progress)
         a.contradicted_at = next((n for n, v in verdicts if v == "fails"), None)
+    elif a.membership is not None and a.membership[0] != "holds":
+        # The set has the right dimension but is not the hand's: the first step whose two sides
+        # differ, by ranks or (as the membership did) by sampled elements.
+        verdicts = list(step_verdicts(d, progress=progress))
+        a.contradicted_at = next((n for n, v in verdicts if v == "fails"),
+                                 next((n for n, v in verdicts if v != "holds"), None))
     return a
+
+
+MEMBERSHIP_SEEDS = (0, 1, 2)  # a witness, and the next ones where least squares lost their way
+MEMBERSHIP_SAMPLES = 2  # sampled elements each way
+
+
+def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) -> tuple[str, str]:
+    """Is the proved set t the hand's, beyond its dimension? Two sets of one dimension can differ
+    (a rule with too weak conditions can rewrite to a wrong one), so: the tangent spaces at the
+    identity (ranks: firm, 'fails'), then, as dexgroup.identify checks a candidate, sampled
+    finite motions of the hand's closure must lie in t and sampled elements of t must keep
+    every contact, both compared as germs at the identity (`certificate.germ`). A sampled
+    element not found is asked again at the next witness, another generic geometry, not a
+    looser test ('inconclusive' where none settles it). Returns (verdict, detail)."""
+    import numpy as np
+
+    from . import lie
+    from .certificate import germ, object_term
+    from .identify import object_tangent
+    from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, sample_path, tangent_at_identity
+    from .witness import make_witness
+
+    obj = object_term(hand, locked)
+    try:
+        w = make_witness(hand, MEMBERSHIP_SEEDS[0])
+        if not lie.same_space(object_tangent(hand, w, locked), tangent_at_identity(t, w)):
+            return "fails", f"another tangent space at the identity than the hand's, at seed {MEMBERSHIP_SEEDS[0]}"
+        for seed in MEMBERSHIP_SEEDS:
+            w = make_witness(hand, seed)
+            rng = np.random.default_rng(seed + 2000)
+            mine, hands = germ(t, w), germ(obj, w)
+            why = None
+            for _ in range(MEMBERSHIP_SAMPLES):
+                path = sample_path(mine, w, rng)
+                if path is not None and not contains(hands, path, w, rng):
+                    why = f"a sampled element breaks a contact at seed {seed}"
+                    break
+                path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
+                if path is not None and not contains(mine, path, w, rng):
+                    why = f"a finite motion of the hand is not in it at seed {seed}"
+                    break
+            if why is None:
+                return "holds", f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
+    except (NumericLimit, np.linalg.LinAlgError) as exc:
+        return "inconclusive", f"the numbers cannot decide: {exc}"
+    return "inconclusive", f"{why} (and at the seeds before it)"
 
 
 def _identify(a: Analysis, suggest: bool = True) -> None:

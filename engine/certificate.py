@@ -308,12 +308,13 @@ def germ(t: Term, w) -> Term:
 
     A part of an intersection whose tangent space at the identity is all six directions
     contains a neighbourhood of the identity (inverse function theorem), so near the identity
-    it constrains nothing and leaves the intersection (all of them: D). Deciding this by the
+    it constrains nothing and leaves the intersection (all of them: D; a product that has them
+    is D too). Deciding this by the
     rank, not by solving for sampled elements in that part, matters where the part is nearly
     singular: its neighbourhood can then be smaller than the sampling scale, and a true
     equality would be refuted at some random geometries and not at others."""
     if not isinstance(t, Meet):
-        return t
+        return t if has_meet(t) or lie.rank(chain(t, w).T) < 6 else Sub("D")
     keep = [p for p in t.parts if has_meet(p) or lie.rank(chain(p, w).T) < 6]
     if len(keep) == len(t.parts):
         return t

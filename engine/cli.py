@@ -304,6 +304,7 @@ def _contradictions(a) -> list[str]:
     out = []
     if a.status == "contradicted" or a.agrees is False:
         out.append(f"step ({a.contradicted_at}) fails its own certificate" if a.contradicted_at is not None else
+                   f"the derived set fails the two-way membership check ({a.membership[1]})" if a.agrees else
                    f"the certificate finds dimension {a.certificate.finite_dim} near the grasp, the derivation {a.dim}")
     for x in a.actuation:
         if not x.ok:

@@ -143,6 +143,10 @@ def _mobility(a) -> tuple[Phrase, ...]:
             ("is within the bound" if a.agrees else "EXCEEDS the bound")
         out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}): {agree} with dim {a.dim}"
                           + (f"; UNSTABLE: {', '.join(c.unstable)}" if c.unstable else "")))
+        if a.membership is not None:  # a proved set: is it the hand's, beyond its dimension?
+            verdict, detail = a.membership
+            out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == "holds" else
+                              f"membership: the derived set FAILS ({detail})"))
     return tuple(out)
 
 
@@ -640,6 +644,9 @@ def to_json(a, ascii: bool = False) -> dict:
             "singular": c.singular,
             "local": c.local.to_json() if c.local is not None else None,
             "unstable_why": c.explain(),
+            # a proved set's two-way membership by sampling; null where it was not checked
+            "membership": ({"verdict": a.membership[0], "detail": a.membership[1]}
+                           if a.membership is not None else None),
         }
     if a.actuated:
         data["actuated"] = list(a.actuated)

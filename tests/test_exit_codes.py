@@ -130,18 +130,19 @@ def test_the_true_rules_do_not_contradict_the_actuate_lines():
 @pytest.mark.slow  # every step of the derivation and of the actuate line, at the witness
 def test_with_certify_steps_a_false_step_of_an_actuate_line_contradicts_it(tmp_path):
     """A false rule of the right dimension: S(C1) ∩ S(C2) is a rotation about line(C1, C2),
-    not the translation along it. The dimensions agree, so only the step certificates tell."""
+    not the translation along it. The dimensions agree; the step certificates tell, and so
+    does (without --certify-steps) the line's membership check, by its tangent space."""
     path = tmp_path / "wrong.rules"
     path.write_text(WRONG_STEP_5.replace("gives  I", "gives  T(line(A, B))"), encoding="utf-8")
     rules = load_rules([path, *sorted(data_dir("rules").glob("*.rules"))])
     hand = dexgroup.load(HANDS_DIR / "2F-2RR.hand")
-    (x,) = dexgroup.analyze(hand, rules=rules).actuation
-    assert (str(x.result), x.dim, x.agrees, x.status) == ("{T(line(C1,C2))}", 1, True, "proved")
-    a = dexgroup.analyze(hand, rules=rules, certify_steps=True)
-    (x,) = a.actuation
     steps = dexgroup.analyze(hand, actuate=LOCKED, rules=rules, certificate=False).derivation.steps
-    assert x.status == "contradicted" and steps[x.contradicted_at - 1].rule == "aaa-wrong-S-S"
-    assert a.status == "proved" and not a.ok
+    for certify_steps in (False, True):
+        a = dexgroup.analyze(hand, rules=rules, certify_steps=certify_steps)
+        (x,) = a.actuation
+        assert (str(x.result), x.dim, x.agrees) == ("{T(line(C1,C2))}", 1, True)
+        assert x.status == "contradicted" and steps[x.contradicted_at - 1].rule == "aaa-wrong-S-S"
+        assert a.status == "proved" and not a.ok
 
 
 def test_a_contradicted_actuate_line_exits_1(wrong_step_5, monkeypatch, capsys):
@@ -216,3 +217,40 @@ def test_progress_only_on_a_terminal(monkeypatch, capsys):
     assert exit_code(["analyze", GRIPPER]) == 0
     err = capsys.readouterr().err
     assert "analyze: deriving" in err and "analyze: certificate" in err
+
+
+# A false rule of the right dimension and tangent space: the true intersection is
+# G(u)·R(A, line(A, B)), and R(A, line(A, B))·G(u) is another 4-dimensional set with the
+# same tangent space at the identity (the rotation conjugates G(u) to G(u') for u' ≠ u).
+# Only sampled elements tell them apart.
+WRONG_ORDER = WRONG.replace("aaa-wrong-GS-GS", "aaa-wrong-order").replace(
+    "gives  G(u)", "gives  R(A, line(A, B)) · G(u)")
+
+
+def test_a_wrong_set_of_the_right_dimension_is_contradicted_by_plain_analyze(tmp_path, monkeypatch, capsys):
+    path = tmp_path / "wrong.rules"
+    path.write_text(WRONG_ORDER, encoding="utf-8")
+    rules = load_rules([path, *sorted(data_dir("rules").glob("*.rules"))])
+    a = dexgroup.analyze(dexgroup.load(HANDS_DIR / "2F-2RR.hand"), rules=rules)
+    last = a.derivation.steps[-1]
+    assert last.rule == "aaa-wrong-order" and str(a.result) == "{R(C1, line(C1,C2))}·{G(y)}"
+    assert a.derivation.status == "proved" and a.agrees is True  # the dimension alone does not tell
+    assert a.membership[0] != "holds" and a.status == "contradicted" and not a.ok
+    assert a.contradicted_at == last.number
+    monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: rules)
+    assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
+    out, err = capsys.readouterr()
+    assert "CONTRADICTED" in out and "membership: the derived set FAILS" in out
+    assert f"error: the analysis is contradicted: step ({last.number}) fails its own certificate" in err
+    assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand", "--format", "json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert (data["displacement"]["status"], data["displacement"]["contradicted_at"]) == ("contradicted", last.number)
+    assert data["certificate"]["membership"]["verdict"] != "holds"
+
+
+def test_a_proved_set_says_its_membership_was_checked():
+    a = dexgroup.analyze(dexgroup.load(HANDS_DIR / "2F-2RR.hand"))
+    assert a.membership[0] == "holds" and a.status == "proved"
+    assert any(line.startswith("membership: the derived set passes two-way membership") for line in a.text().splitlines())
+    assert a.to_json()["certificate"]["membership"]["verdict"] == "holds"
+    assert dexgroup.analyze(a.hand, certificate=False).membership is None  # no certificate, no check
