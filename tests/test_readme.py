@@ -5,7 +5,8 @@ In a quote, a line that begins with `…` stands for any lines (none too), a `�
 any text, and the numbers the witness decides are masked on both sides as the golden files'
 comparison masks them (`test_derive.masked`). Commands are `dexgroup …` (run in-process) and
 `cat FILE`, in a scratch folder; `catalogs/hands/` and `../shared/hands-real/` are the catalog
-and the real hands beside the repository (a block that needs them is skipped without them)."""
+and the real hands beside the repository (a block that needs them is skipped without them).
+Lines of the Python API block show what they return, in the comment after them."""
 
 from __future__ import annotations
 
@@ -115,3 +116,41 @@ def test_the_matcher_skips_only_where_the_quote_says_so():
     assert not matches(["hand x", "…", "result 0.123 at the witness", "done", "more"], actual)
     assert not matches(["hand y", "…"], actual)
     assert not matches(["hand x", "…", "result 0.123 at the witness (dim 2)", "done"], actual)
+
+
+# The README's Python API block: `expression  # what it shows` for these lines (a `…` in the
+# comment stands for any text; prose may follow the value after ': ' or ', ').
+API_LINES = ["hand", "a", "a.result, a.dim, a.status", "a.agrees, a.ok", "dexgroup.__version__",
+             'dexgroup.analyze(hand, actuate=["A1", "B1", "A2", "B2"]).result', "dexgroup.mobility(hand)"]
+
+
+def _api_comments() -> dict[str, str]:
+    text = README.read_text(encoding="utf-8")
+    block = text[text.index("## Python API"):]
+    block = block[block.index("```python\n") + 10:]
+    block = block[:block.index("\n```")]
+    out = {}
+    for line in block.split("\n"):
+        code, _, comment = line.partition("  # ")
+        out[code.strip()] = comment.strip()
+    return out
+
+
+def _shows(comment: str, value: str) -> bool:
+    """Whether the comment (or its part before prose that follows ': ' or ', ') is the value."""
+    cuts = [len(comment)] + [m.start() for m in re.finditer(r"[:,] ", comment)]
+    return any(_pattern(comment[:n]).match(value) for n in cuts)
+
+
+def test_the_readme_python_api_lines_show_what_they_return():
+    import dexgroup
+
+    comments = _api_comments()
+    hand = dexgroup.load("2F-2RR")
+    a = dexgroup.analyze(hand)
+    scope = {"dexgroup": dexgroup, "hand": hand, "a": a}
+    for code in API_LINES:
+        assert code in comments, f"the README's API block no longer has `{code}`"
+        value = eval(code, scope)  # noqa: S307 (the README's own example lines)
+        shown = ", ".join(map(repr, value)) if isinstance(value, tuple) else repr(value)
+        assert _shows(comments[code], shown), f"README: `{code}  # {comments[code]}`, but it is {shown}"
