@@ -249,6 +249,9 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
     from .analysis import analyze as run
 
+    if figures and fmt != "latex":
+        raise click.BadParameter("the figures are TikZ pictures in the LaTeX output: add --format latex",
+                                 param_hint="--figures")
     hand = _load(file)
     if suggest_file:
         _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
@@ -473,6 +476,12 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     limit = rep.LIMIT if limit is None else limit
     if plot and size != "all":
         raise click.BadParameter("--plot draws the table of --size all", param_hint="--plot")
+    if minimal and size is not None:
+        raise click.BadParameter("--minimal finds the least K itself; leave out --size", param_hint="--size")
+    for flag, given in (("--certify", certify), ("--list", list_)):
+        if given and (minimal or size == "all"):
+            raise click.BadParameter(f"{flag} goes with one size of scheme, not with "
+                                     f"{'--minimal' if minimal else '--size all'}", param_hint=flag)
     if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
         raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
 

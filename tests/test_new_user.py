@@ -244,3 +244,12 @@ def test_a_bad_option_is_a_json_error_where_json_was_asked_for(capsys, args, whe
     code, out, err = run(capsys, *args, "--format", "json")
     data = json.loads(out)
     assert code == 2 and data["error"] == "usage" and data["file"] == where and data["message"] in err
+
+
+@pytest.mark.parametrize("args, option", [(("analyze", HAND, "--figures"), "--figures"),
+                                          (("schemes", HAND, "--minimal", "--size", "2"), "--size"),
+                                          (("schemes", HAND, "--size", "all", "--certify"), "--certify"),
+                                          (("schemes", HAND, "--minimal", "--list"), "--list")])
+def test_an_option_that_would_be_ignored_is_refused(capsys, args, option):
+    code, out, err = run(capsys, *args)
+    assert code == 2 and out == "" and f"Invalid value for {option}:" in err
