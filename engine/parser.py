@@ -7,6 +7,7 @@ by `validate.py`, so every error of either kind comes out the same way.
 from __future__ import annotations
 
 import gc
+import re
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
@@ -256,6 +257,9 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
             if opened is not None:
                 message += f"; is a '}}' missing before it, to close the '{{' of line {opened.line}?"
                 notes.append(Note("this '{' is not closed before it", opened))
+    opening = re.match(r"\s*([a-z]+)", lines[line - 1]) if 0 < line <= len(lines) else None
+    if opening and opening[1] in FORMS and column > opening.start(1) + 1:  # inside a statement: its form
+        notes.append(Note(f"{opening[1]} is written `{FORMS[opening[1]]}`"))
     return DexgroupError(
         message,
         path=path,
@@ -268,6 +272,22 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
     )
 
 
+# Each statement's form, for a syntax error inside one (the grammar is grammar/hand.lark).
+FORMS = {
+    "hand": 'hand "NAME" { fingers, relations, actuate and couple lines }',
+    "finger": "finger NAME { joints, then one contact }",
+    "revolute": "revolute P along u",
+    "prismatic": "prismatic [P] along u",
+    "helical": "helical P along u pitch h",
+    "cylindrical": "cylindrical P along u",
+    "universal": "universal P along u, v",
+    "spherical": "spherical P",
+    "contact": "contact C TYPE [normal n] [along w]",
+    "parallel": "parallel a b …, over directions and line(P, Q)",
+    "perpendicular": "perpendicular a b …, over directions and line(P, Q)",
+    "actuate": "actuate A1 B1 …, or actuate NAME: A1 B1 … (axes separated by spaces)",
+    "couple": "couple D1 = 1.0 * B1, or couple D1 = 0.5 * B1 - 0.2 * C1",
+}
 _HAND_LEVEL = {"finger", "parallel", "perpendicular", "actuate", "couple"}  # what only a hand's block holds
 
 

@@ -253,3 +253,22 @@ def test_a_bad_option_is_a_json_error_where_json_was_asked_for(capsys, args, whe
 def test_an_option_that_would_be_ignored_is_refused(capsys, args, option):
     code, out, err = run(capsys, *args)
     assert code == 2 and out == "" and f"Invalid value for {option}:" in err
+
+
+@pytest.mark.parametrize("old, new, form", [
+    ("revolute A1 along u1", "revolute along u1", "revolute is written `revolute P along u`"),
+    ("contact C1 point-with-friction", "contact point-with-friction", "contact is written `contact C TYPE"),
+    ("actuate A1 B1 A2 B2", "actuate A1, B1, A2, B2", "(axes separated by spaces)"),
+    ("parallel u1 v1 u2 v2 y", "parallel(u1, v1)", "parallel is written `parallel a b …"),
+])
+def test_a_syntax_error_inside_a_statement_shows_how_it_is_written(old, new, form):
+    text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    err = _error(text.replace(old, new, 1))
+    assert err.label == "syntax" and any(n.message.startswith(form) or form in n.message for n in err.notes)
+
+
+def test_a_syntax_error_at_a_statement_s_first_word_gets_no_form():
+    text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    err = _error(text.replace("finger 1 {", "finger 1", 1))  # the error is at the next line's `revolute`
+    assert err.message == "unexpected 'revolute'; expected '{'"
+    assert [n.message for n in err.notes if "is written" in n.message] == []
