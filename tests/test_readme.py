@@ -154,3 +154,19 @@ def test_the_readme_python_api_lines_show_what_they_return():
         value = eval(code, scope)  # noqa: S307 (the README's own example lines)
         shown = ", ".join(map(repr, value)) if isinstance(value, tuple) else repr(value)
         assert _shows(comments[code], shown), f"README: `{code}  # {comments[code]}`, but it is {shown}"
+
+
+def _first_block_after(heading: str) -> str:
+    text = README.read_text(encoding="utf-8")
+    block = text[text.index(heading):]
+    block = block[block.index("```\n") + 4:]
+    return block[:block.index("```")]
+
+
+def test_the_readme_s_hand_and_rule_examples_are_the_shipped_ones():
+    from dexgroup.resources import data_dir
+
+    assert _first_block_after("## The `.hand` language") == (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    rule = _first_block_after("## Rules, and how to add them")
+    assert rule.startswith("rule gen-G-3R ")
+    assert rule in data_dir("rules").joinpath("generation.rules").read_text(encoding="utf-8")
