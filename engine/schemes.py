@@ -586,6 +586,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
         layers, options, result.rigid, rigid_state = _programme(hand, size, order, controlling_classes, settled)
         if progress:
             progress(result.rigid, result.total)
+        derived = 0  # a running sum: `result.derived` adds up all the classes each time
         last = layers[-1]
         for state in np.flatnonzero(last.counts[:, size] > 0):
             rigid = state == rigid_state
@@ -613,8 +614,9 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
                         o = Outcome(o.term, o.dim, "bound", bound=True)  # derived from uncoupled chains: ⊆
                     cls = SchemeClass(o, tuple(tuple(subsets) for _, subsets in choice))
                     result.classes.append(cls)
+                    derived += cls.count
                     if progress:
-                        progress(result.rigid + result.derived, result.total)
+                        progress(result.rigid + derived, result.total)
     except KeyboardInterrupt:
         result.complete = False
     return result

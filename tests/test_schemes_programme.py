@@ -207,3 +207,20 @@ def test_dropping_the_hopeless_states_of_rank_5_changes_no_class(n):
     assert rigid == kept
     assert sum(len(x.counts) for x in layers) < sum(len(x.counts) for x in full) / 2  # it does drop
     assert _mobile_paths(layers, options, k) == _mobile_paths(full, options_, k, skip=state)
+
+
+def test_progress_adds_each_class_once(monkeypatch):
+    """The progress of the derivations is a running sum: summing every class so far at each
+    class made `schemes --size all` quadratic in the classes (4,816 at K = 6 on 5F-21axes
+    took 7 s for that alone, 28,313 at K = 9 minutes)."""
+    from support import catalog_hand
+
+    from dexgroup.schemes import Survey
+
+    looked = []
+    real = Survey.derived
+    monkeypatch.setattr(Survey, "derived", property(lambda self: looked.append(1) or real.fget(self)))
+    seen = []
+    s = survey(catalog_hand("3F-2UR1RR"), 3, progress=lambda done, total: seen.append(done))
+    assert len(s.classes) > 10 and not looked
+    assert seen[-1] == s.rigid + sum(c.count for c in s.classes) == s.total
