@@ -170,3 +170,23 @@ def test_the_readme_s_hand_and_rule_examples_are_the_shipped_ones():
     rule = _first_block_after("## Rules, and how to add them")
     assert rule.startswith("rule gen-G-3R ")
     assert rule in data_dir("rules").joinpath("generation.rules").read_text(encoding="utf-8")
+
+
+def test_the_command_table_names_every_option_and_no_other():
+    """Each command's row of the README's table names its options (all but `--format`, which
+    every command takes, and `--help`), and no option the command does not have."""
+    from dexgroup.cli import cli
+
+    rows = {}
+    for line in README.read_text(encoding="utf-8").split("\n"):
+        m = re.match(r"\| `dexgroup ([a-z-]+)( [^`]*)?` \|", line)
+        if m:
+            rows[m[1]] = set(re.findall(r"(?<![\w-])(--?[a-z][a-z-]*)", m[2] or ""))
+    assert set(rows) == set(cli.commands)
+    for name, command in cli.commands.items():
+        options = {o for p in command.params for o in p.opts if o.startswith("-")}
+        named = rows[name]
+        assert named <= options, f"README names {sorted(named - options)} for `dexgroup {name}`, which has no such option"
+        missing = {o for p in command.params if p.opts[0].startswith("-")
+                   for o in [p.opts[0]] if not set(p.opts) & named} - {"--format", "--help", "-h"}
+        assert not missing, f"README's row of `dexgroup {name}` leaves out {sorted(missing)}"
