@@ -19,7 +19,6 @@ from . import api
 from .errors import DexgroupError
 
 
-
 class Choice(click.Choice):
     """click's Choice, whatever the case (`JSON`), and with a suggestion for a misspelt value."""
 
@@ -165,12 +164,12 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
         click.echo(out, nl=False)
 
 
-
 def _axes(actuate: str | None) -> list[str] | None:
     """The axes of `--actuate A1,B1` (or `"A1 B1"`: an axis's name has no space in it)."""
     import re
 
     return [a for a in re.split(r"[,\s]+", actuate) if a] if actuate else None
+
 
 def _plain(text: str, ascii: bool) -> str:
     """`--ascii`: the whole text in plain ASCII, its prose (…, ←, –) as well as its terms."""
