@@ -385,9 +385,12 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
 
     Cheapest refutations first: at each seed, the tangent spaces at the identity and t's
     dimension (ranks, firm: 'fails'); then, seed by seed, sampled elements of t must keep every
-    contact and sampled finite motions of the hand must lie in t. A membership that fails is
-    'inconclusive' (least squares can lose their way), one that holds everywhere is 'holds'."""
-    from .certificate import object_term
+    contact and sampled finite motions of the hand must lie in t, both compared as germs at the
+    identity (`certificate.germ`: a finger with six independent twists there reaches a
+    neighbourhood of the identity, however small where it is nearly singular, and constrains
+    nothing near it). A membership that fails is 'inconclusive' (least squares can lose their
+    way), one that holds everywhere is 'holds'."""
+    from .certificate import germ, object_term
     from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, generic_dim, sample_path, tangent_at_identity
 
     obj = object_term(hand, locked)
@@ -403,13 +406,14 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
         for seed in seeds:
             w = make_witness(hand, seed)
             rng = np.random.default_rng(seed + 2000)
+            mine, hands = germ(t, w), germ(obj, w)
             for _ in range(samples):
-                path = sample_path(t, w, rng)
-                if path is not None and not contains(obj, path, w, rng):
+                path = sample_path(mine, w, rng)
+                if path is not None and not contains(hands, path, w, rng):
                     return "inconclusive", f"a sampled element breaks a contact at seed {seed}"
                 # a path's end is its sampled element: the steps before it only guide solves
-                path = sample_path(obj, w, rng, PATH_STEPS if follows_path(t, w) else 1)
-                if path is not None and not contains(t, path, w, rng):
+                path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
+                if path is not None and not contains(mine, path, w, rng):
                     return "inconclusive", f"a finite motion of the hand is not in it at seed {seed}"
     except (NumericLimit, np.linalg.LinAlgError) as exc:
         return "inconclusive", f"the numbers cannot decide: {exc}"

@@ -207,3 +207,43 @@ def test_the_pictures_screws_are_a_basis_of_the_tangent_space_and_read_back():
     assert not lie.same_space(np.column_stack([s.twist for s in ident.moved]), T)
     angle = float(ident.drift.split("turns by ")[1].split(" rad")[0])
     assert angle > 1e-3
+
+
+# Finger 1 has six twists at the identity (two of a cylindrical joint, two revolutes, two of the
+# soft contact). With B1 at a distance eps from A1, its two revolutes about x differ by the
+# translation (B1 - A1) × x only, so the least singular value of its twists is of order eps,
+# but they stay independent: the finger reaches a neighbourhood of the identity, smaller than
+# the sampling scale, and near the identity the hand's set is finger 2's.
+NEARLY_SINGULAR = """hand "nearly singular" {
+    finger 1 { cylindrical E1 along z  revolute A1 along x  revolute B1 along x  contact C1 soft-finger }
+    finger 2 { revolute A2 along x  revolute B2 along x  revolute D2 along x  contact C2 soft-finger }
+    perpendicular x z
+}
+"""
+
+
+def test_a_nearly_singular_finger_does_not_refute_the_set_near_the_identity(monkeypatch):
+    """The identification's two-way membership compares germs at the identity (as the rule
+    property check does): finger 2's set passes at witnesses where finger 1 is nearly singular,
+    where sampled elements at the sampling scale are not in finger 1's set."""
+    import dataclasses
+
+    import dexgroup.identify as identify_module
+    from dexgroup.hand_terms import finger_term
+    from dexgroup.numeric import chain
+
+    hand = dexgroup.parse_text(NEARLY_SINGULAR)
+    first, second = hand.fingers
+
+    def nearly_singular(h, seed=0, attempts=100):
+        w = make_witness(h, seed)
+        d = np.random.default_rng(seed).normal(size=3)
+        points = {**w.points, "B1": w.points["A1"] + 0.01 * d / np.linalg.norm(d)}
+        return dataclasses.replace(w, points=points, derived={})
+
+    for seed in identify_module.SEEDS:
+        twists = chain(finger_term(first, finite=True), nearly_singular(hand, seed))
+        assert lie.rank(twists.T) == 6 and np.linalg.svd(twists, compute_uv=False)[-1] < 1e-2
+    monkeypatch.setattr(identify_module, "make_witness", nearly_singular)
+    verdict, detail = identify_module._membership(finger_term(second, finite=True), hand, frozenset())
+    assert verdict == "holds", detail
