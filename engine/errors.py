@@ -115,11 +115,13 @@ class DexgroupError(Exception):
 
 
 def did_you_mean(word: str, options) -> str:
-    """A suggestion for a misspelt `word`: the one option it begins (`soft` for `soft-finger`), else the
-    closest by difflib, where a short name one character off counts (`B3` for `B2`)."""
+    """A suggestion for a misspelt `word`: the options it begins, if a few (`soft` for `soft-finger`,
+    `planar` for both planar contacts), else the closest by difflib, where a short name one
+    character off counts (`B3` for `B2`)."""
     import difflib
 
     options = list(options)
     begun = [o for o in options if len(word) >= 2 and o.startswith(word) and o != word]
-    close = begun if len(begun) == 1 else difflib.get_close_matches(word, options, n=1, cutoff=0.5 if len(word) <= 3 else 0.6)
-    return f"; did you mean '{close[0]}'?" if close else ""
+    close = begun if 1 <= len(begun) <= 3 else difflib.get_close_matches(word, options, n=1,
+                                                                          cutoff=0.5 if len(word) <= 3 else 0.6)
+    return "; did you mean " + " or ".join(f"'{c}'" for c in close) + "?" if close else ""

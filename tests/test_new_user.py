@@ -144,7 +144,8 @@ def test_a_word_that_begins_one_option_suggests_it():
     from dexgroup.errors import did_you_mean
 
     assert did_you_mean("soft", ["sf", "soft-finger", "point-with-friction"]) == "; did you mean 'soft-finger'?"
-    assert did_you_mean("2F-2", ["2F-2P-gripper", "2F-2RR", "3F-2UR1RR"]) == "; did you mean '2F-2RR'?"  # not unique
+    assert did_you_mean("2F-2", ["2F-2P-gripper", "2F-2RR", "3F-2UR1RR"]) == "; did you mean '2F-2P-gripper' or '2F-2RR'?"
+    assert did_you_mean("2F-2", [f"2F-2{c * 8}" for c in "ABCD"]) == ""  # too many to list, none close
     assert did_you_mean("zz", ["A1:u1", "B1"]) == ""
 
 
