@@ -225,7 +225,8 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
         # The finite motions are decided at the grasp; the idle motions of each finger
         # (constant rank, so a fibre over its set) add to the chain's.
         finite = local.dim
-        chain_mob = local.dim + sum(idle.values())
+        # (For `finite-image` the chain's set is not the object's: its own dimension, idle motions included.)
+        chain_mob = local.chain_dim if local.chain_dim is not None else local.dim + sum(idle.values())
     else:
         rng = np.random.default_rng(seed + 1000)
         mobs: list[int] = []

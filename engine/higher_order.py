@@ -39,13 +39,20 @@ the grasp is the zero set of a map φ: K → R^c with φ = ½ Uᵀ R₂ + O(3), 
 - every form vanishes on K and dim K > 1: the reduced equation is checked along
   a basis of K and their sums the same way.
 Anything else is `undecided`, with the reason; the certificate then falls back
-to its survey and says why.
+to its survey and says why. (Measured over the catalog, the four real hands of
+`dexgroup import` and the first 120 hands of `benchmarks/random_hands.py`, under
+`analyze`, `verify` and `schemes --certify`: every `undecided` was a finger
+singular at the grasp on a submersion, which `finite-image` now decides.)
 
 Fingers whose chain has constant rank near the grasp (rank at the grasp equal
 to the rank at random parameters) are first cut to independent generators: a
 subchain with as many independent twists is an open part of the same
 manifold, so chain motions and object motions correspond one to one. A finger
-singular at the grasp keeps all its generators.
+singular at the grasp keeps all its generators; then (and for coupled joints with
+idle motions) the verdict is on the chain's set, and the object's set is its image
+under the object's displacement. Where the chain's set is a smooth manifold, that
+image has the dimension of the map's rank at generic points of the manifold
+(`finite-image`, see `_object_image`); a singular chain set stays `undecided`.
 """
 
 from __future__ import annotations
@@ -62,6 +69,8 @@ RESOLVABLE = 1e-5  # the tolerance of order p grows like κ^(p−1); beyond this
 EIG_RTOL = 1e-7  # eigenvalues of a form below this fraction of the largest count as zero
 REDUCED_RADIUS = (0.02, 0.05)  # where the reduced equation is solved for a curve
 REDUCED_TOL = 1e-11
+IMAGE_RADIUS = (0.02, 0.05)  # where the object map's rank is read on a chain manifold (finger singular at the grasp)
+IMAGE_POINTS = 3  # random points per radius
 
 
 def bracket(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -95,7 +104,7 @@ class Branch:
 class Local:
     """What the local analysis decided at the grasp, and the numbers it rests on."""
 
-    verdict: str  # rigid-first-order, rigid, finite, branch-point, cone, undecided
+    verdict: str  # rigid-first-order, rigid, finite, finite-image, branch-point, cone, undecided
     order: int  # the order reached (1: first order; 2: brackets; p: the obstruction's order)
     dim: int | None  # dimension of the object's set near the grasp (None: undecided)
     tangent_dim: int  # object twists at the grasp, to first order
@@ -105,6 +114,7 @@ class Local:
     numbers: dict[str, float] = field(default_factory=dict)
     reason: str = ""  # for undecided, why; otherwise the argument
     singular_fingers: list[int] = field(default_factory=list)
+    chain_dim: int | None = None  # for finite-image: the closed chain's mobility near the grasp, idle motions included
 
     @property
     def decided(self) -> bool:
@@ -129,6 +139,9 @@ class Local:
             dims = ", ".join(str(b.dim) for b in self.branches)
             return (f"a branch point: {len(self.branches)} branches of dimension {dims} (order 2; tangent space"
                     f" {self.tangent_dim}, the branches' tangent spaces are the zeros of the loops' second-order form)")
+        if self.verdict == "finite-image":
+            return (f"a finite motion of dimension {self.dim}, the image of the closed chain's smooth set of dimension"
+                    f" {self.kernel} ({self.reason})")
         if self.verdict == "cone":
             return f"a finite motion of dimension {self.dim} through a conical singular point (order 2)"
         return f"undecided at order {self.order}: {self.reason}"
@@ -224,6 +237,10 @@ class _Loops:
     def reduced(self, x: np.ndarray, iterations: int = 40) -> tuple[float, float]:
         """The Lyapunov–Schmidt reduction at Θ = K x + (row space): solve the range part of the
         closure for the row-space part, return |cokernel part| (φ(x)) and |range part|."""
+        return self.solve(x)[1:]
+
+    def solve(self, x: np.ndarray, iterations: int = 40) -> tuple[np.ndarray, float, float]:
+        """As `reduced`, with the configuration Θ it reached."""
         Theta = self.K @ x
         for _ in range(iterations):
             F = self.cc.residual(Theta)
@@ -233,7 +250,7 @@ class _Loops:
             A = self.R.T @ self.cc.constraint_matrix(Theta) @ self.rowspace
             Theta = Theta - self.rowspace @ np.linalg.solve(A, g)
         F = self.cc.residual(Theta)
-        return float(np.linalg.norm(self.U.T @ F)), float(np.linalg.norm(self.R.T @ F))
+        return Theta, float(np.linalg.norm(self.U.T @ F)), float(np.linalg.norm(self.R.T @ F))
 
 
 def _object_span(loops: _Loops, S: np.ndarray) -> np.ndarray:
@@ -272,18 +289,25 @@ def analyze_chains(chains: list[np.ndarray], params: np.ndarray | None = None) -
     if params is None:
         chains, idle, singular = reduce_fingers(chains)
     else:
-        singular = []
+        idle, singular = [], []
     loops = _Loops(chains, params)
+    local = _chain_verdict(loops, singular)
+    if local.singular_fingers and local.dim:
+        return _object_image(loops, local, sum(idle))
+    return local
+
+
+def _chain_verdict(loops: _Loops, singular: list[int]) -> Local:
+    """The verdict on the (reduced) closed chain's own motions."""
     m, c = loops.K.shape[1], loops.U.shape[1]
     T = _object_span(loops, np.eye(m))
     base = dict(tangent_dim=T.shape[1], kernel=m, cokernel=c, singular_fingers=singular)
     if m == 0:
         return Local("rigid-first-order", 1, 0, **base)
     if T.shape[1] < m and not singular:
-        base["singular_fingers"] = singular = [-1]  # coupled joints that move no contact: idle, not object motion
+        base["singular_fingers"] = [-1]  # coupled joints that move no contact: idle, not object motion
     if c == 0:
-        local = Local("finite", 1, m, branches=[Branch(m, T)], reason="order 1: the loop closure is a submersion", **base)
-        return _singular_caveat(local)
+        return Local("finite", 1, m, branches=[Branch(m, T)], reason="order 1: the loop closure is a submersion", **base)
     A = loops.forms()
     scale = max(1.0, float(np.max(np.abs(A))) if A.size else 0.0)
     lam, least = _stress(A)
@@ -294,27 +318,56 @@ def analyze_chains(chains: list[np.ndarray], params: np.ndarray | None = None) -
         return Local("rigid", 2, 0, numbers=numbers, reason="a self-stress makes the second-order form definite", **base)
     zero = float(np.max(np.abs(A))) < ZERO_TOL * (1 + loops.kappa) if A.size else True
     if m == 1 and zero:
-        return _singular_caveat(_along_one(loops, T, numbers, base))
+        return _along_one(loops, T, numbers, base)
     if zero:
-        return _singular_caveat(_all_extend(loops, T, numbers, base))
+        return _all_extend(loops, T, numbers, base)
     if c == 1:
-        return _singular_caveat(_one_form(loops, A[0], numbers, base))
+        return _one_form(loops, A[0], numbers, base)
     return Local("undecided", 2, None, numbers=numbers,
                  reason=f"{c} second-order forms on {m} first-order motions, no definite combination; their"
                         f" common real zeros are not classified", **base)
 
 
-def _singular_caveat(local: Local) -> Local:
-    """A finger singular at the grasp: chain motions are decided, object motions are not."""
-    if local.singular_fingers and local.dim:
-        return Local("undecided", local.order, None, local.tangent_dim, local.kernel, local.cokernel,
-                     numbers=local.numbers, singular_fingers=local.singular_fingers,
-                     reason=f"the closed chain has {local.describe()}, but "
-                            + ("its coupled joints have idle motions" if local.singular_fingers == [-1] else
-                               f"finger(s) {', '.join(str(i + 1) for i in local.singular_fingers)} are singular at"
-                               " the grasp")
-                            + ", so the object's motions are not in one-to-one correspondence with it")
-    return local
+def _object_image(loops: _Loops, local: Local, dropped: int) -> Local:
+    """A finger singular at the grasp (or coupled joints with idle motions): the chain's
+    motions are decided, and the object's set is their image under the object's displacement.
+
+    Where the chain's set is a smooth manifold M (`finite`), the object's set near the grasp
+    is the image of a connected analytic manifold under an analytic map f; its dimension is
+    the rank of df at generic points of M (the points of lower rank are a proper analytic
+    subset, so the largest rank is the same in every neighbourhood of the grasp: the constant
+    rank theorem gives a submanifold of that dimension in the image, Sard's theorem nothing
+    more). The rank is read at random points of M near the grasp, reached by the Lyapunov–
+    Schmidt solve and checked regular (dim ker J(Θ) = dim M, so ker J(Θ) is M's tangent space
+    there); a branch point or cone of the chain, or ranks that differ, stay undecided."""
+    where = ("its coupled joints have idle motions" if local.singular_fingers == [-1] else
+             f"finger(s) {', '.join(str(i + 1) for i in local.singular_fingers)} are singular at the grasp")
+    m = loops.K.shape[1]
+    ranks, worst, regular = [], 0.0, local.verdict == "finite"
+    if regular:
+        rng = np.random.default_rng(0)
+        for rho in IMAGE_RADIUS:
+            for _ in range(IMAGE_POINTS):
+                x = rng.standard_normal(m)
+                Theta, phi, rest = loops.solve(rho * x / np.linalg.norm(x))
+                worst = max(worst, phi, rest)
+                regular = regular and loops.cc.chain_mobility(Theta) == m
+                ranks.append(loops.cc.object_tangent(Theta).shape[1])
+    if regular and worst < REDUCED_TOL and len(set(ranks)) == 1:
+        numbers = {**local.numbers, "image_residual": worst}
+        return Local("finite-image", local.order, ranks[0], local.tangent_dim, local.kernel, local.cokernel,
+                     numbers=numbers, singular_fingers=local.singular_fingers, chain_dim=m + dropped,
+                     reason=f"{local.reason}; {where}, and the object's displacement has rank {ranks[0]} on the"
+                            f" chain's set near the grasp ({len(ranks)} points, |s| ≤ {max(IMAGE_RADIUS)}),"
+                            f" {local.tangent_dim} at it")
+    why = ("the ranks of the object's displacement differ between points nearby " + str(sorted(set(ranks)))
+           if regular and worst < REDUCED_TOL else
+           "the chain's set is not a manifold there" if local.verdict != "finite" else
+           f"the points reached nearby are not regular points of it (residual {worst:.2g})")
+    return Local("undecided", local.order, None, local.tangent_dim, local.kernel, local.cokernel,
+                 numbers=local.numbers, singular_fingers=local.singular_fingers,
+                 reason=f"the closed chain has {local.describe()}, but {where}, so the object's motions are not in"
+                        f" one-to-one correspondence with it, and {why}")
 
 
 def _along_one(loops: _Loops, T: np.ndarray, numbers: dict, base: dict) -> Local:

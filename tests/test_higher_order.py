@@ -224,3 +224,113 @@ def test_verify_reports_the_branches():
     local = json.loads(r.stdout)["certificate"]["local"]
     assert (local["verdict"], local["order"], local["dim"]) == ("branch-point", 2, 2)
     assert [b["dim"] for b in local["branches"]] == [2, 2]
+
+
+def _stretched_arm(points) -> np.ndarray:
+    """A planar arm of revolutes about z through the given points (x, y, 0)."""
+    z = np.array([0.0, 0.0, 1.0])
+    return np.array([lie.rotation_twist(np.array([x, y, 0.0]), z) for x, y in points])
+
+
+def _log_rank(chain: np.ndarray, theta: np.ndarray, h: float = 1e-6) -> int:
+    """Rank of θ ↦ log g(θ) by central differences of exponentials (no brackets, no Jacobian)."""
+    cols = []
+    for j in range(len(theta)):
+        e = np.zeros(len(theta))
+        e[j] = h
+        cols.append((lie.log(lie.forward(chain, theta + e)[0]) - lie.log(lie.forward(chain, theta - e)[0])) / (2 * h))
+    s = np.linalg.svd(np.column_stack(cols), compute_uv=False)
+    return int(np.sum(s > 1e-6 * s[0]))
+
+
+SPATIAL = np.vstack([np.eye(6)[3:] @ np.eye(6), np.eye(6)[:3]])  # three rotations about the origin, three translations
+
+
+def test_a_finger_singular_at_the_grasp_moves_the_object_by_its_generic_rank():
+    """Finger 1 reaches every displacement (six independent twists), so the object moves as
+    finger 2 does. Finger 2 is a planar 3R arm stretched along x: at the grasp its three
+    twists span only R(z) and T(y) (rank 2), but bent it reaches an open set of planar
+    displacements, so the object's set near the grasp is 3-dimensional (the arm's workspace,
+    one side of the stretched pose), its tangent space at the grasp 2-dimensional. Exponentials
+    confirm the rank 3 a little off the grasp."""
+    arm = _stretched_arm([(0, 0), (1, 0), (2, 0)])
+    local = analyze_chains([SPATIAL, arm])
+    assert local.singular_fingers == [1]
+    assert (local.verdict, local.order, local.dim, local.tangent_dim, local.kernel, local.chain_dim) == (
+        "finite-image", 1, 3, 2, 3, 3)
+    assert _log_rank(arm, np.zeros(3)) == 2 and _log_rank(arm, np.array([0.0, 0.03, -0.02])) == 3
+    assert "rank 3 on the chain's set near the grasp" in local.describe()
+
+
+def test_a_singular_finger_with_an_idle_motion():
+    """Finger 2 is the stretched arm then a prismatic joint along y: T(y) lies in the arm's
+    span at the grasp (rank 2 of 4) and the chain is planar (rank ≤ 3 anywhere), so the finger
+    is singular with one idle motion nearby. Finger 1 is a local diffeomorphism onto
+    displacements, so the chain's set is finger 2's joint space (dimension 4) and the object's
+    set is the chain's planar workspace (dimension 3)."""
+    chain = np.vstack([_stretched_arm([(0, 0), (1, 0), (2, 0)]), lie.translation_twist(np.array([0.0, 1.0, 0.0]))])
+    local = analyze_chains([SPATIAL, chain])
+    assert (local.verdict, local.dim, local.tangent_dim, local.chain_dim) == ("finite-image", 3, 2, 4)
+    assert _log_rank(chain, np.array([0.0, 0.03, -0.02, 0.01])) == 3
+
+
+def test_a_bent_finger_is_cut_not_imaged():
+    """Negative control: the same arm bent (points (0, 0), (1, 0), (1, 1)) has rank 3 at the
+    grasp and nearby: it is cut to independent twists (none to cut here), chain and object
+    motions correspond one to one, and the verdict is the plain `finite` of a submersion."""
+    local = analyze_chains([SPATIAL, _stretched_arm([(0, 0), (1, 0), (1, 1)])])
+    assert (local.verdict, local.order, local.dim, local.singular_fingers, local.chain_dim) == ("finite", 1, 3, [], None)
+
+
+def test_a_singular_finger_on_a_chain_that_is_not_a_manifold_stays_undecided():
+    """Negative control: the image argument needs the chain's set to be a manifold. Given the
+    chain of the first test as if its verdict were a cone (one branch, not smooth), the object's
+    set stays undecided, and says why; the same chain as `finite` is imaged."""
+    from dexgroup.higher_order import Branch, Local, _Loops, _object_image, reduce_fingers
+
+    chains, idle, singular = reduce_fingers([SPATIAL, _stretched_arm([(0, 0), (1, 0), (2, 0)])])
+    loops = _Loops(chains)
+    base = dict(tangent_dim=2, kernel=3, cokernel=0, singular_fingers=singular)
+    cone = Local("cone", 2, 2, branches=[Branch(2, np.zeros((6, 2)), smooth=False)], **base)
+    local = _object_image(loops, cone, sum(idle))
+    assert (local.verdict, local.dim) == ("undecided", None)
+    assert "not in one-to-one correspondence" in local.reason and "not a manifold" in local.reason
+    finite = Local("finite", 1, 3, reason="order 1", **base)
+    assert _object_image(loops, finite, sum(idle)).verdict == "finite-image"
+
+
+FRICTIONLESS_ON_FLEXION = """hand "frictionless-on-flexion" {
+    finger 1 { revolute A1 along x  revolute B1 along v1  revolute D1 along w1  contact C1 soft-finger }
+    finger 2 { revolute A2 along u2  revolute B2 along v2  contact C2 point-without-friction normal u2 }
+    parallel x v1
+    parallel x w1
+    parallel u2 x
+    parallel u2 v2
+}
+"""
+
+
+def test_a_frictionless_fingertip_on_its_flexion_axis_is_decided_without_sampling():
+    """Finger 2 flexes about x and its frictionless contact's normal is x: at the grasp the
+    plane it may slide in holds its flexion twists' translations, so the finger's rank is
+    lower there than nearby, and the object's tangent space (4) is smaller than its set.
+    The closure is a submersion, so the chain's set is a manifold; the object's set is its
+    image, of the rank the object's displacement has there. The survey of sampled nearby
+    configurations (the fallback this replaces) finds the same dimension and chain mobility."""
+    from dexgroup import loads
+
+    h = loads(FRICTIONLESS_ON_FLEXION)
+    c = certify(h)
+    assert all(not r.sampled and r.local.verdict == "finite-image" for r in c.seeds)
+    assert (c.tangent_dim, c.finite_dim, c.chain_mobility, c.unstable) == (4, 5, 6, [])
+    assert c.seeds[0].local.singular_fingers == [1]
+    rng = np.random.default_rng(7)
+    w = make_witness(h, 0)
+    cc = closed_chain(h, w)
+    dims, mobs = [], []
+    while len(dims) < 8:
+        Theta = cc.sample(rng, 0.3)
+        if Theta is not None:
+            dims.append(cc.object_tangent(Theta).shape[1])
+            mobs.append(cc.chain_mobility(Theta))
+    assert (max(dims), max(mobs)) == (5, 6)
