@@ -100,7 +100,8 @@ def bench_certified() -> None:
     for p in HANDS:
         wall, cpu = _cli("analyze", str(p))
         print(f"  {p.stem:<22} {wall:>7.2f}s {cpu:>7.2f}s {'ok' if cpu < 1 else 'MISSED':>8}")
-    print("where its CPU time goes, in a fresh process per hand: start-up (imports, rule tables), then analyze:")
+    print("where its CPU time goes, in a fresh process per hand: start-up (imports, rule tables), then analyze;")
+    print("member: the two-way membership by sampling, the identification's (part of identify) or a proved set's:")
     print(f"  {'hand':<22} {'start-up':>9} {'analyze':>8} {'certify':>8} {'identify':>9} {'member':>8} {'rest':>6}")
     for p in HANDS:
         out = subprocess.run([sys.executable, __file__, "_split", str(p)], capture_output=True, text=True, check=True)
@@ -108,15 +109,16 @@ def bench_certified() -> None:
 
 
 def _split(path: str) -> None:
-    """One hand's analyze with its certificate, split: the identification's two-way membership
-    (identify._membership) inside the identification, the certificate, and the rest (derivation,
-    step dimensions, actuation lines)."""
-    from dexgroup import certificate, cli, higher_order, identify, learn, numeric  # noqa: F401  (lazy in analyze)
+    """One hand's analyze with its certificate, split: the certificate, the identification, the
+    two-way membership by sampling (the identification's, identify._membership, which is part of
+    `identify`, and a proved set's, analysis.check_membership, which is not), and the rest
+    (derivation, step dimensions, actuation lines)."""
+    from dexgroup import analysis, certificate, cli, higher_order, identify, learn, numeric  # noqa: F401  (lazy in analyze)
     from dexgroup.ruleset import default_rules
 
     default_rules()
     start = time.process_time()  # the process's CPU time so far: interpreter, imports, rule tables
-    spent = {"certify": 0.0, "identify": 0.0, "membership": 0.0}
+    spent = {"certify": 0.0, "identify": 0.0, "membership": 0.0, "proved membership": 0.0}
 
     def timed(module, name, key):
         real = getattr(module, name)
@@ -133,13 +135,15 @@ def _split(path: str) -> None:
     timed(certificate, "certify", "certify")
     timed(identify, "identify", "identify")
     timed(identify, "_membership", "membership")
+    timed(analysis, "check_membership", "proved membership")
     h = dexgroup.load(path)
     t = time.process_time()
     analyze(h)
     total = time.process_time() - t
-    rest = total - spent["certify"] - spent["identify"]
+    rest = total - spent["certify"] - spent["identify"] - spent["proved membership"]
+    member = spent["membership"] + spent["proved membership"]
     print(f"  {Path(path).stem:<22} {start:>8.2f}s {total:>7.2f}s {spent['certify']:>7.2f}s {spent['identify']:>8.2f}s"
-          f" {spent['membership']:>7.2f}s {rest:>5.2f}s")
+          f" {member:>7.2f}s {rest:>5.2f}s")
 
 
 def _finger_files(sizes):
