@@ -472,7 +472,6 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     hand = _load(file)
     m = api.mobility(hand)
     n_axes = len(actuable_axes(hand))  # a coupled follower is driven by its leaders' actuator
-    limit = rep.LIMIT if limit is None else limit
     if plot and size != "all":
         raise click.BadParameter("--plot draws the table of --size all", param_hint="--plot")
     if minimal and size is not None:
@@ -481,8 +480,12 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
         if given and (minimal or size == "all"):
             raise click.BadParameter(f"{flag} goes with one size of scheme, not with "
                                      f"{'--minimal' if minimal else '--size all'}", param_hint=flag)
+    if limit is not None and (list_ or size == "all"):
+        raise click.BadParameter(f"--limit counts the classes printed, which {'--list' if list_ else '--size all'}"
+                                 " does not print", param_hint="--limit")
     if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
         raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
+    limit = rep.LIMIT if limit is None else limit
 
     def object_dim() -> int:
         """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""

@@ -250,7 +250,9 @@ def test_a_bad_option_is_a_json_error_where_json_was_asked_for(capsys, args, whe
 @pytest.mark.parametrize("args, option", [(("analyze", HAND, "--figures"), "--figures"),
                                           (("schemes", HAND, "--minimal", "--size", "2"), "--size"),
                                           (("schemes", HAND, "--size", "all", "--certify"), "--certify"),
-                                          (("schemes", HAND, "--minimal", "--list"), "--list")])
+                                          (("schemes", HAND, "--minimal", "--list"), "--list"),
+                                          (("schemes", HAND, "--list", "--limit", "1"), "--limit"),
+                                          (("schemes", HAND, "--size", "all", "--limit", "1"), "--limit")])
 def test_an_option_that_would_be_ignored_is_refused(capsys, args, option):
     code, out, err = run(capsys, *args)
     assert code == 2 and out == "" and f"Invalid value for {option}:" in err
