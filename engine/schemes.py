@@ -529,52 +529,89 @@ def _paths(layers: list[_Layer], options, state: int, need: int, i: int):
 # -- stage 2: the derivation of the schemes that keep a tangent direction -----------
 
 
+class _Rules:
+    """The rules' work on one hand's finger constraints, memoised: per finger and locked
+    subset its constraint, per set of parts and next finger their reduction, per set of
+    parts its outcome. None of it depends on the size of the schemes, so the surveys of
+    every size (`sizes`) share one: the cost follows the distinct problems, not the classes."""
+
+    def __init__(self, hand: Hand, rules=None):
+        self.hand = hand
+        self.engine = Engine(hand, rules)
+        self.finger = lru_cache(maxsize=None)(self._finger)
+        self.add = lru_cache(maxsize=None)(self._add)
+        self.outcome = lru_cache(maxsize=None)(self._outcome)
+        self.bound = lru_cache(maxsize=None)(self._bound)
+        self.groups = lru_cache(maxsize=None)(self._groups)
+        self.reduce = lru_cache(maxsize=None)(self._reduce)
+
+    def _finger(self, i: int, mask: int) -> Term:
+        from .coupling import fixed_axes
+
+        locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
+        return self.engine.serial_reduce(_Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
+
+    def _groups(self, i: int, c: int, k: int, rigid: bool) -> list[tuple[Term | None, tuple[frozenset[str], ...]]]:
+        """Finger i's locked subsets of option c and size k, grouped by the constraint they
+        leave (one group, constraint None, where the schemes are rigid and none is derived)."""
+        names, options = _options(self.hand, i)
+        masks = [m for m in options[c].masks if m.bit_count() == k]
+        if rigid:
+            return [(None, tuple(_locked(names, m) for m in masks))]
+        by_term: dict[Term, list[frozenset[str]]] = {}
+        for m in masks:
+            by_term.setdefault(self.finger(i, m), []).append(_locked(names, m))
+        return [(t, tuple(x)) for t, x in by_term.items()]
+
+    def _reduce(self, constraints: tuple[Term, ...]) -> Outcome:
+        """What escapes fingers with these constraints: their parallel reduction's outcome."""
+        parts: tuple[Term, ...] = ()
+        for t in constraints:
+            parts = self.add(parts, t) if parts else (t,)
+        return self.outcome(parts)
+
+    def _bound(self, i: int, locked: frozenset[str]) -> bool:
+        """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
+        from .coupling import active_couplings, fixed_axes
+
+        axes = {a.name for a in self.hand.fingers[i].axes()}
+        return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
+
+    def _add(self, parts: tuple[Term, ...], t: Term) -> tuple[Term, ...]:
+        """Intersect t into a set of parts no rule reduces further: the parallel
+        reduction, one finger at a time, memoised on (parts so far, next finger)."""
+        engine = self.engine
+        for i, p in enumerate(parts):
+            hit = engine.intersect_pair(p, t)
+            if hit is not None:
+                reduced, _ = engine.simplify(_Scratch(hand=self.hand), "P", hit[1], None)
+                rest = parts[:i] + parts[i + 1 :]
+                return self.add(rest, reduced) if rest else (reduced,)
+        return tuple(sorted(parts + (t,), key=str))
+
+    def _outcome(self, parts: tuple[Term, ...]) -> Outcome:
+        if len(parts) == 1:
+            return Outcome(parts[0], _proved_dim(parts[0], self.engine), "proved")
+        t = meet(*parts)
+        return Outcome(t, tangent_dim(self.hand, t), "unresolved")
+
+
 @single_threaded()
-def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes: bool = False) -> Survey:
+def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes: bool = False,
+           memo: _Rules | None = None) -> Survey:
     """Classify every choice of `size` actuated axes. `progress(done, total)` is
     called as schemes are accounted for: while counting, batch by batch, as they are
     known rigid; then class by class. KeyboardInterrupt returns what is done.
     With `controlling_classes`, the schemes rigid at first order are also read
-    back, as classes (`Survey.rigid_classes`): what `--minimal` lists."""
-    engine = Engine(hand, rules)
-    from .coupling import active_couplings, check_within_fingers, fixed_axes
+    back, as classes (`Survey.rigid_classes`): what `--minimal` lists. `memo`:
+    the rules' memoised work, to share between surveys of one hand (`sizes`)."""
+    from .coupling import check_within_fingers
 
     check_within_fingers(hand)
     result = Survey(hand, size, comb(len(actuable_axes(hand)), size))
     if size > len(actuable_axes(hand)):
         return result
-
-    @lru_cache(maxsize=None)
-    def finger(i: int, mask: int) -> Term:
-        locked = fixed_axes(hand, _locked(_options(hand, i)[0], mask))
-        return engine.serial_reduce(_Scratch(hand=hand), hand.fingers[i], locked)[1]
-
-    def bound(i: int, locked: frozenset[str]) -> bool:
-        """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
-        axes = {a.name for a in hand.fingers[i].axes()}
-        return any(moving & axes for _, moving in active_couplings(hand, fixed_axes(hand, locked)))
-
-    @lru_cache(maxsize=None)
-    def add(parts: tuple[Term, ...], t: Term) -> tuple[Term, ...]:
-        """Intersect t into a set of parts no rule reduces further: the parallel
-        reduction, one finger at a time, memoised on (parts so far, next finger)."""
-        for i, p in enumerate(parts):
-            hit = engine.intersect_pair(p, t)
-            if hit is not None:
-                reduced, _ = engine.simplify(_Scratch(hand=hand), "P", hit[1], None)
-                rest = parts[:i] + parts[i + 1 :]
-                return add(rest, reduced) if rest else (reduced,)
-        return tuple(sorted(parts + (t,), key=str))
-
-    @lru_cache(maxsize=None)
-    def outcome(parts: tuple[Term, ...]) -> Outcome:
-        if len(parts) == 1:
-            return Outcome(parts[0], _proved_dim(parts[0], engine), "proved")
-        t = meet(*parts)
-        return Outcome(t, tangent_dim(hand, t), "unresolved")
-
-    def subsets(layer: int, c: int, k: int) -> list[int]:
-        return [m for m in options[layer][c].masks if m.bit_count() == k]
+    memo = memo if memo is not None else _Rules(hand, rules)
 
     try:
         def settled(n: int) -> None:  # an interrupted count keeps the schemes known rigid so far
@@ -589,30 +626,21 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
         derived = 0  # a running sum: `result.derived` adds up all the classes each time
         last = layers[-1]
         for state in np.flatnonzero(last.counts[:, size] > 0):
-            rigid = state == rigid_state
+            rigid = bool(state == rigid_state)
             for path in _paths(layers, options, int(state), size, len(layers) - 1):
                 # each finger: its locked subsets of this option and size, grouped by the constraint
                 groups = [None] * len(order)
-                for layer, (i, (c, k)) in enumerate(zip(order, path)):
-                    names = _options(hand, i)[0]
-                    if rigid:  # one group: every subset of this option gives a rigid scheme
-                        groups[i] = [(None, [_locked(names, m) for m in subsets(layer, c, k)])]
-                        continue
-                    by_term: dict[Term, list[frozenset[str]]] = {}
-                    for m in subsets(layer, c, k):
-                        by_term.setdefault(finger(i, m), []).append(_locked(names, m))
-                    groups[i] = list(by_term.items())
+                for i, (c, k) in zip(order, path):
+                    groups[i] = memo.groups(i, c, k, rigid)
                 for choice in cartesian(*groups):
                     if rigid:
-                        result.rigid_classes.append(SchemeClass(RIGID, tuple(tuple(x) for _, x in choice)))
+                        result.rigid_classes.append(SchemeClass(RIGID, tuple(x for _, x in choice)))
                         continue
-                    parts: tuple[Term, ...] = ()
-                    for t, _ in choice:
-                        parts = add(parts, t) if parts else (t,)
-                    o = outcome(parts)
-                    if o.status == "proved" and any(bound(i, subsets[0]) for i, (_, subsets) in enumerate(choice)):
+                    o = memo.reduce(tuple(t for t, _ in choice))
+                    if o.status == "proved" and hand.couplings and any(
+                            memo.bound(i, subsets[0]) for i, (_, subsets) in enumerate(choice)):
                         o = Outcome(o.term, o.dim, "bound", bound=True)  # derived from uncoupled chains: ⊆
-                    cls = SchemeClass(o, tuple(tuple(subsets) for _, subsets in choice))
+                    cls = SchemeClass(o, tuple(subsets for _, subsets in choice))
                     result.classes.append(cls)
                     derived += cls.count
                     if progress:
@@ -624,9 +652,9 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
 
 def sizes(hand: Hand, rules=None, progress=None) -> list[Survey]:
     """The survey for every K from 0 to J (`schemes --size all`)."""
-    out = []
+    out, memo = [], _Rules(hand, rules)
     for k in range(len(actuable_axes(hand)) + 1):
-        out.append(survey(hand, k, rules, progress))
+        out.append(survey(hand, k, rules, progress, memo=memo))
         if not out[-1].complete:
             break
     return out
@@ -635,8 +663,9 @@ def sizes(hand: Hand, rules=None, progress=None) -> list[Survey]:
 def minimal(hand: Hand, rules=None, progress=None) -> Survey | None:
     """The survey at the least K for which some scheme controls the object, with its
     controlling schemes in classes; None when no K does (the object is never controlled)."""
+    memo = _Rules(hand, rules)
     for k in range(len(actuable_axes(hand)) + 1):
-        s = survey(hand, k, rules, progress, controlling_classes=True)
+        s = survey(hand, k, rules, progress, controlling_classes=True, memo=memo)
         if s.controlling or not s.complete:
             return s
     return None

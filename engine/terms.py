@@ -25,6 +25,27 @@ from .errors import DexgroupError
 from .span import Span
 
 
+class _Kept:
+    """A term's hash and text, kept beside its fields once computed: terms key the rules'
+    memos and are sorted by their text throughout step 5, and both walk the whole tree."""
+
+    def __hash__(self) -> int:
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = self.__dict__["_hash"] = hash(tuple(getattr(self, f) for f in self.__dataclass_fields__))
+        return h
+
+    def __str__(self) -> str:
+        s = self.__dict__.get("_str")
+        if s is None:
+            s = self.__dict__["_str"] = self.render()
+        return s
+
+    def __getstate__(self) -> dict:
+        # Not the kept hash: a string's hash differs from one process to the next.
+        return {k: v for k, v in self.__dict__.items() if k not in ("_hash", "_str")}
+
+
 @dataclass(frozen=True, order=True)
 class Pt:
     """A named point: a joint's point or a contact point."""
@@ -126,7 +147,7 @@ SUBGROUPS = tuple(k for k in SIGNATURES if k != "S2")
 
 
 @dataclass(frozen=True, order=True)
-class Sub:
+class Sub(_Kept):
     """One of Hervé's 12 subgroups, or the named factor S2(N)."""
 
     kind: str
@@ -152,14 +173,14 @@ class Sub:
     def render(self, ascii: bool = False) -> str:
         return render(self, ascii)
 
-    def __str__(self) -> str:
-        return self.render()
+    __hash__ = _Kept.__hash__  # said here, or the dataclass would write its own
 
-    __repr__ = __str__  # at the REPL a term shows itself in the paper's notation
+    def __repr__(self) -> str:  # at the REPL a term shows itself in the paper's notation
+        return str(self)
 
 
 @dataclass(frozen=True, order=True)
-class Product:
+class Product(_Kept):
     """A kinematic constraint A·B·…: the set of products of elements, in order."""
 
     factors: tuple
@@ -167,14 +188,14 @@ class Product:
     def render(self, ascii: bool = False) -> str:
         return render(self, ascii)
 
-    def __str__(self) -> str:
-        return self.render()
+    __hash__ = _Kept.__hash__  # said here, or the dataclass would write its own
 
-    __repr__ = __str__  # at the REPL a term shows itself in the paper's notation
+    def __repr__(self) -> str:  # at the REPL a term shows itself in the paper's notation
+        return str(self)
 
 
 @dataclass(frozen=True, order=True)
-class Meet:
+class Meet(_Kept):
     """An intersection A ∩ B that no rule has reduced: kept, never guessed."""
 
     parts: tuple
@@ -182,10 +203,10 @@ class Meet:
     def render(self, ascii: bool = False) -> str:
         return render(self, ascii)
 
-    def __str__(self) -> str:
-        return self.render()
+    __hash__ = _Kept.__hash__  # said here, or the dataclass would write its own
 
-    __repr__ = __str__  # at the REPL a term shows itself in the paper's notation
+    def __repr__(self) -> str:  # at the REPL a term shows itself in the paper's notation
+        return str(self)
 
 
 @dataclass(frozen=True, order=True)

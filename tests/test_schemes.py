@@ -439,6 +439,33 @@ def test_sizes_and_minimal_of_the_general_4f():
     assert (s.size, s.controlling) == (2, 66)
 
 
+def _summary(s):
+    """A survey's counts and its failing classes (what escapes, how many schemes, which)."""
+    failing = {str(t): sorted(x for c in cs for x in c.schemes()) for t, cs in s.failing().items()}
+    return s.size, s.total, s.rigid, s.controlling, s.failing_total, failing
+
+
+def _sizes_agree_with_each_survey(name, ks):
+    """`sizes` shares the rules' memoised work between its surveys (`schemes._Rules`); each K
+    surveyed alone, with a fresh memo, must give the same counts and the same classes."""
+    h = catalog_hand(name)
+    table = sizes(h)
+    assert [s.size for s in table] == list(range(len(h.axes()) + 1))
+    for k in ks:
+        assert _summary(table[k]) == _summary(survey(h, k))
+
+
+def test_sizes_agree_with_each_size_surveyed_alone():
+    _sizes_agree_with_each_survey("3F-3RRR-dclaw", range(10))
+    _sizes_agree_with_each_survey("3F-2UR1RR", range(9))
+
+
+@pytest.mark.slow
+def test_sizes_agree_with_each_size_surveyed_alone_on_5f_21axes():
+    """The 21-axis hand: failing classes from K = 0 to 12, sharing finger constraints."""
+    _sizes_agree_with_each_survey("5F-21axes", (3, 7, 12))
+
+
 def test_2f_2rr_is_never_controlled():
     """Even with all four axes locked the rotation about the contact line escapes, and fewer
     locks leave a larger set: no K controls, and --minimal says so."""
@@ -528,13 +555,13 @@ def test_ctrl_c_during_size_all_and_minimal_keeps_what_is_done_and_exits_130(mon
     real = schemes.survey
 
     def interrupted_at(k_stop):
-        def survey_(hand, size, rules=None, progress=None, controlling_classes=False):
+        def survey_(hand, size, rules=None, progress=None, controlling_classes=False, memo=None):
             if size == k_stop:
                 def stop(done, total):
                     raise KeyboardInterrupt
 
                 progress = stop
-            return real(hand, size, rules, progress, controlling_classes)
+            return real(hand, size, rules, progress, controlling_classes, memo)
 
         return survey_
 
