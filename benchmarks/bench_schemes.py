@@ -7,7 +7,8 @@ one batched eigen-decomposition over all schemes) and their ratio. Both start
 from the same warm state: hand parsed, rules loaded, witness drawn; neither
 reuses the other's per-finger work. Each is the best of REPEAT runs, with its
 caches cleared between runs. Goals (issue 5): enumeration under 0.5 s, CLI
-under 1 s, at least 5× faster than the baseline.
+under 1 s, at least 5× faster than the baseline. Then `--size all` (every K from 0 to 21)
+as a whole CLI run: the median CPU of three fresh processes.
 
     python benchmarks/bench_schemes.py          # 5F-21axes, then the hands of 5 to 9 fingers
     python benchmarks/bench_schemes.py scale 9  # only the scale part, up to 9 fingers
@@ -137,6 +138,26 @@ def main() -> None:
     print(f"  whole CLI run           {t_cli:8.3f} s   (goal < 0.5 s wall, start-up included)")
     print(f"  numeric baseline        {t_num:8.3f} s CPU")
     print(f"  ratio baseline/survey   {t_num / t_sym:8.2f}×   (goal ≥ 5×)")
+    print(f"  --size all, whole CLI   {_size_all_cpu():8.3f} s CPU (median of 3; every K from 0 to 21)")
+
+
+def _size_all_cpu(runs: int = 3) -> float:
+    """`dexgroup schemes 5F-21axes.hand --size all` in fresh processes: the median of their CPU
+    time (user + system of the child, start-up included)."""
+    import resource
+    from statistics import median
+
+    def cpu() -> float:
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return r.ru_utime + r.ru_stime
+
+    out = []
+    for _ in range(runs):
+        t = cpu()
+        subprocess.run([sys.executable, "-m", "dexgroup.cli", "schemes", str(HAND), "--size", "all"],
+                       capture_output=True, check=True)
+        out.append(cpu() - t)
+    return median(out)
 
 
 if __name__ == "__main__":

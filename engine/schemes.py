@@ -510,20 +510,27 @@ def _hopeful(N: np.ndarray, counts: np.ndarray, later: list[list[_Option]], size
     return alive
 
 
-def _paths(layers: list[_Layer], options, state: int, need: int, i: int):
-    """Tuples ((option, size) per finger ≤ i) that reach `state` with `need` locked axes."""
-    if i < 0:
-        if need == 0:
-            yield ()
-        return
+def _paths(layers: list[_Layer], options, state: int, need: int, i: int, heads: dict | None = None):
+    """Tuples ((option, size) per finger ≤ i) that reach `state` with `need` locked axes:
+    streamed at the last finger; below it, each (finger, state, need)'s are listed once in
+    `heads` (one per survey), since many states after share the states they came from."""
+    if heads is None:
+        heads = {}
     lay = layers[i]
     before = layers[i - 1].counts if i else np.eye(1, lay.counts.shape[1], dtype=np.int64)
     for t in lay.into(state):
         s, c = int(lay.parent[t]), int(lay.option[t])
         for k, n in enumerate(options[i][c].sizes[: need + 1]):
             if n and before[s, need - k]:
-                for head in _paths(layers, options, s, need - k, i - 1):
+                for head in _heads(layers, options, s, need - k, i - 1, heads):
                     yield head + ((c, k),)
+
+
+def _heads(layers, options, state: int, need: int, i: int, heads: dict) -> list[tuple]:
+    key = (i, state, need)
+    if key not in heads:
+        heads[key] = ([()] if need == 0 else []) if i < 0 else list(_paths(layers, options, state, need, i, heads))
+    return heads[key]
 
 
 # -- stage 2: the derivation of the schemes that keep a tangent direction -----------
@@ -544,6 +551,8 @@ class _Rules:
         self.bound = lru_cache(maxsize=None)(self._bound)
         self.groups = lru_cache(maxsize=None)(self._groups)
         self.reduce = lru_cache(maxsize=None)(self._reduce)
+        self.simplify = lru_cache(maxsize=None)(
+            lambda t: self.engine.simplify(_Scratch(hand=hand), "P", t, None)[0])
 
     def _finger(self, i: int, mask: int) -> Term:
         from .coupling import fixed_axes
@@ -584,7 +593,7 @@ class _Rules:
         for i, p in enumerate(parts):
             hit = engine.intersect_pair(p, t)
             if hit is not None:
-                reduced, _ = engine.simplify(_Scratch(hand=self.hand), "P", hit[1], None)
+                reduced = self.simplify(hit[1])
                 rest = parts[:i] + parts[i + 1 :]
                 return self.add(rest, reduced) if rest else (reduced,)
         return tuple(sorted(parts + (t,), key=str))
@@ -624,10 +633,10 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
         if progress:
             progress(result.rigid, result.total)
         derived = 0  # a running sum: `result.derived` adds up all the classes each time
-        last = layers[-1]
+        last, heads = layers[-1], {}
         for state in np.flatnonzero(last.counts[:, size] > 0):
             rigid = bool(state == rigid_state)
-            for path in _paths(layers, options, int(state), size, len(layers) - 1):
+            for path in _paths(layers, options, int(state), size, len(layers) - 1, heads):
                 # each finger: its locked subsets of this option and size, grouped by the constraint
                 groups = [None] * len(order)
                 for i, (c, k) in zip(order, path):
@@ -636,11 +645,12 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
                     if rigid:
                         result.rigid_classes.append(SchemeClass(RIGID, tuple(x for _, x in choice)))
                         continue
-                    o = memo.reduce(tuple(t for t, _ in choice))
+                    constraints, per_finger = zip(*choice)
+                    o = memo.reduce(constraints)
                     if o.status == "proved" and hand.couplings and any(
-                            memo.bound(i, subsets[0]) for i, (_, subsets) in enumerate(choice)):
+                            memo.bound(i, subsets[0]) for i, subsets in enumerate(per_finger)):
                         o = Outcome(o.term, o.dim, "bound", bound=True)  # derived from uncoupled chains: ⊆
-                    cls = SchemeClass(o, tuple(subsets for _, subsets in choice))
+                    cls = SchemeClass(o, per_finger)
                     result.classes.append(cls)
                     derived += cls.count
                     if progress:
