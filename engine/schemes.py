@@ -16,9 +16,11 @@ A finger's constraint depends only on which of its own axes are locked
 2. Deriving. The schemes that keep a common tangent direction are read back
    from the programme, not one by one but as products of per-finger options
    (each finger's locked subsets of one size that exclude the same twists),
-   and derived by the rules per tuple of finger constraints (memoised): what
-   escapes them, proved or kept unreduced. A class is such a product; its
-   schemes are never materialised (`Survey.failing_schemes` streams them).
+   and derived by the rules per tuple of finger constraints (memoised in
+   `_Rules`, which the surveys of every K share under `--size all` and
+   `--minimal`): what escapes them, proved or kept unreduced. A class is such a
+   product; its schemes are never materialised (`Survey.failing_schemes`
+   streams them).
 """
 
 from __future__ import annotations
