@@ -132,12 +132,16 @@ def test_the_equality_is_false_at_Y():
 
 def test_the_property_check_refutes_the_rule_at_geometry_like_Y(learned):
     """The same by the property check's own comparison: drawn with d2 ⊥ line(N3, N4) as well,
-    a sampled element of the right side is not in the left side (and the left side's tangent
-    space at the identity is not the right side's), at every geometry."""
+    the left side's tangent space at the identity is not the right side's, at every geometry
+    (S(N3)·T(d2)·S(N4) has five twists there: d2 adds nothing to s(N3) + s(N4)), and a
+    sampled element of the right side is not in the left side at some geometry (membership is
+    sampled: an element that moves N4 away from N3 is in both sides, so a geometry whose few
+    samples all do that cannot tell)."""
     (rule,) = parse_rules(learned.text, "learned.rules")
     like_y = [rule.conditions[0], Condition("perpendicular", (LineDir("N3", "N4"), Dir("d2")))]
-    for _, cmp in compare_rule(rule, like_y):
-        assert not cmp.rhs_in_lhs and not sound(rule, cmp)
+    comparisons = [cmp for _, cmp in compare_rule(rule, like_y)]
+    assert all(not cmp.same_tangent and not sound(rule, cmp) for cmp in comparisons)
+    assert any(not cmp.rhs_in_lhs for cmp in comparisons)
 
 
 def _unit(v):
