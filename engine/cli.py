@@ -409,8 +409,18 @@ def _progress(label: str, fmt: str):
     if not (sys.stderr.isatty() and fmt == "text"):
         yield lambda done, total: None
         return
+    import time
+
     with click.progressbar(length=1, label=label, file=sys.stderr) as bar:
+        shown = [0.0]
+
         def update(done, total):
+            # Drawn at most ten times a second: a survey may report 10⁵ classes, and drawing
+            # the bar for each costs more than the classes.
+            now = time.monotonic()
+            if now - shown[0] < 0.1 and done < total:
+                return
+            shown[0] = now
             bar.length = total
             bar.update(done - bar.pos)
 
