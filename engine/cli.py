@@ -16,7 +16,7 @@ from contextlib import contextmanager
 import click
 
 from . import api
-from .errors import DexgroupError
+from .errors import DexgroupError, unreadable
 
 
 class Choice(click.Choice):
@@ -112,7 +112,7 @@ def cli() -> None:
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def check(file: str, fmt: str) -> None:
     """Parse and validate FILE; one line per finger, and the structural mobility."""
@@ -123,12 +123,12 @@ def check(file: str, fmt: str) -> None:
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--format", "fmt", type=Choice(["dot", "json", "text"]), default=None,
               help="What to print (default dot; text with --stages); with -o, what to write when OUT is not .svg/.png/.pdf.")
 @click.option("--stages", is_flag=True, help="The graph as written, after serial reduction and after each parallel reduction.")
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation in the text output.")
-@click.option("-o", "--output", type=click.Path(dir_okay=False), help="Write to OUT; .svg, .png or .pdf are drawn by Graphviz's dot.")
+@click.option("-o", "--output", type=click.Path(), help="Write to OUT; .svg, .png or .pdf are drawn by Graphviz's dot.")
 @FORCE
 def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | None, force: bool) -> None:
     """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4)."""
@@ -184,12 +184,12 @@ MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--actuate", help="Comma-separated axes the actuators hold, e.g. A1,B1,A2:z; draws what escapes them in red.")
 @click.option("--at", "at", multiple=True, metavar="AXIS=VALUE",
               help="Draw the hand with this axis turned (radians) or slid by VALUE from the grasp, the rest of the "
                    "chain following (repeatable).")
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="OUT.svg, OUT.png or OUT.pdf.")
+@click.option("-o", "--output", required=True, type=click.Path(), help="OUT.svg, OUT.png or OUT.pdf.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True,
               help="What to print besides the file: a summary, or the drawing's data (coordinates of every element).")
 @FORCE
@@ -229,18 +229,18 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--format", "fmt", type=Choice(["text", "markdown", "json", "latex"]), default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation (* for ·, & for ∩) for terminals without Unicode.")
 @click.option("--actuate", help="Comma-separated axes to lock, e.g. A1,B1,A2:z; prints what escapes them.")
 @click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
 @click.option("--no-certificate", is_flag=True, help="Skip the numeric certificate of the result.")
-@click.option("--rules", "rule_files", multiple=True, type=click.Path(dir_okay=False),
+@click.option("--rules", "rule_files", multiple=True, type=click.Path(),
               help="A rule file to use besides the shipped tables (repeatable); its rules are checked first.")
 @click.option("--figures", is_flag=True, help="With --format latex: the staged graphs of kinematic constraints as TikZ.")
 @click.option("--explain-rules", is_flag=True,
               help="After the derivation, how often each rule was tried, matched and failed a condition.")
-@click.option("--suggest-rules", "suggest_file", type=click.Path(dir_okay=False),
+@click.option("--suggest-rules", "suggest_file", type=click.Path(),
               help="Append the rules proposed for identified sets that pass the property check to this file "
                    "(never overwrites; a rule already there is not written again).")
 def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool,
@@ -348,6 +348,8 @@ def _rule_file_to_append(path: str) -> None:
     from .ruleset import load_rules
 
     target = Path(path)
+    if target.is_dir():
+        raise DexgroupError(f"{path} is a directory; give a rule file to append to", path=path, label="bad-output")
     if not target.parent.is_dir():
         raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
                             label="bad-output")
@@ -364,11 +366,14 @@ def _rule_files_exist(files) -> None:
 
     for f in files:
         if not Path(f).is_file():
-            raise DexgroupError(f"no such rule file: {f}", path=f, label="no-file")
+            err = unreadable(f)
+            if err.label == "no-file":
+                err.message = f"no such rule file: {f}"
+            raise err
 
 
 @cli.command("check-rules")
-@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.argument("files", nargs=-1, required=True, type=click.Path())
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def check_rules(files: tuple[str, ...], fmt: str) -> None:
     """Check every rule of FILES numerically: holds, fails, or cannot be checked.
@@ -460,7 +465,7 @@ class _Size(click.ParamType):
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--size", type=_Size(),
               help="How many axes each scheme actuates (default: the structural mobility M); 'all': every K.")
 @click.option("--minimal", is_flag=True, help="The least K for which some scheme controls the object, and those schemes.")
@@ -469,7 +474,7 @@ class _Size(click.ParamType):
 @click.option("--list", "list_", is_flag=True, help="Stream every failing scheme as JSON Lines instead of the summary.")
 @click.option("--limit", type=click.IntRange(min=0), default=None,
               help="How many classes to print (default 20); the rest are counted.")
-@click.option("--plot", type=click.Path(dir_okay=False), help="With --size all: draw the table, e.g. sizes.svg.")
+@click.option("--plot", type=click.Path(), help="With --size all: draw the table, e.g. sizes.svg.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
 @FORCE
@@ -546,7 +551,7 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
 
 
 @cli.command()
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--claim", help='A displacement set to check, e.g. "{T(z)}·{R(C1, line(C1,C2))}".')
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="First of the three witness seeds.")
@@ -570,7 +575,7 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
 
 
 @cli.command("import")
-@click.argument("file", type=click.Path(dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--palm", help="The palm body (default: where the tips' chains meet).")
 @click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
               help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf bodies).")
@@ -578,7 +583,7 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
 @click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
               help="Analyse this one configuration (radians, metres; repeatable); the relations that hold there are kept.")
 @click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005).")
-@click.option("-o", "out", type=click.Path(dir_okay=False),
+@click.option("-o", "out", type=click.Path(),
               help="Write the .hand file here (never over a different file without --force).")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @FORCE

@@ -125,3 +125,15 @@ def did_you_mean(word: str, options) -> str:
     close = begun if 1 <= len(begun) <= 3 else difflib.get_close_matches(word, options, n=1,
                                                                           cutoff=0.5 if len(word) <= 3 else 0.6)
     return "; did you mean " + " or ".join(f"'{c}'" for c in close) + "?" if close else ""
+
+
+def unreadable(path, exc: OSError | None = None) -> DexgroupError:
+    """Why the input file `path` cannot be read, in one message: no such file, a directory, or the
+    system's reason (no permission, a name too long ...)."""
+    import os
+
+    if isinstance(exc, FileNotFoundError) or (exc is None and not os.path.exists(path)):
+        return DexgroupError(f"no such file: {path}", path=str(path), label="no-file")
+    if os.path.isdir(path):  # checked, not inferred from the error: Windows says "permission denied"
+        return DexgroupError(f"{path} is a directory, not a file", path=str(path), label="unreadable")
+    return DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable")

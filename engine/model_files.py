@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DexgroupError
+from .errors import DexgroupError, unreadable
 from .model import Span
 
 MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is refused
@@ -99,10 +99,10 @@ def read(path: str | Path) -> Tree:
     path = Path(path)
     try:
         size = path.stat().st_size
-    except FileNotFoundError:
-        raise DexgroupError(f"no such file: {path}", path=str(path), label="no-file") from None
     except OSError as exc:
-        raise DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable") from None
+        raise unreadable(path, exc) from None
+    if path.is_dir():
+        raise unreadable(path)
     if size > MAX_BYTES:
         raise DexgroupError(f"{path} is {size} bytes; model files over {MAX_BYTES} bytes are refused",
                             path=str(path), label="too-large")

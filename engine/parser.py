@@ -17,7 +17,7 @@ from lark import Lark, Token, Tree
 from lark.lark import PostLex
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from .errors import DexgroupError, Note, did_you_mean, source_lines
+from .errors import DexgroupError, Note, did_you_mean, source_lines, unreadable
 from .model import (
     Actuation,
     AxisRef,
@@ -349,10 +349,8 @@ def load(path: str | Path) -> Hand:
     path = Path(path)
     try:
         data = path.read_bytes()
-    except FileNotFoundError:
-        raise DexgroupError(f"no such file: {path}", path=str(path), label="no-file") from None
-    except OSError as exc:  # a directory, no permission, a name too long …
-        raise DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable") from None
+    except OSError as exc:  # no such file, a directory, no permission, a name too long …
+        raise unreadable(path, exc) from None
     text = decode(data, str(path))
     return parse_text(text.replace("\r\n", "\n").replace("\r", "\n"), str(path))  # newlines as text mode reads them
 

@@ -196,7 +196,7 @@ def test_bad_catalog(tmp_path, toml, words, where):
     "make, label, words",
     [
         pytest.param(lambda tmp: tmp / "missing.hand", "no-file", ["no such file"], id="missing-file"),
-        pytest.param(lambda tmp: tmp, "unreadable", ["cannot read"], id="directory"),
+        pytest.param(lambda tmp: tmp, "unreadable", ["is a directory, not a file"], id="directory"),
         pytest.param(lambda tmp: tmp / ("a" * 300 + ".hand"), "unreadable", ["cannot read"], id="name-too-long"),
     ],
 )

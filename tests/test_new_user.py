@@ -275,3 +275,24 @@ def test_a_syntax_error_at_a_statement_s_first_word_gets_no_form():
     err = _error(text.replace("finger 1 {", "finger 1", 1))  # the error is at the next line's `revolute`
     assert err.message == "unexpected 'revolute'; expected '{'"
     assert [n.message for n in err.notes if "is written" in n.message] == []
+
+
+@pytest.mark.parametrize("args", [("check", "{d}"), ("graph", "{d}"), ("draw", "{d}", "-o", "{d}/h.svg"),
+                                  ("analyze", "{d}"), ("schemes", "{d}"), ("verify", "{d}"), ("import", "{d}"),
+                                  ("check-rules", "{d}"), ("analyze", HAND, "--rules", "{d}"),
+                                  ("check", "{d}", "--format", "json")])
+def test_a_folder_given_as_an_input_file_is_one_message(tmp_path, capsys, args):
+    code, out, err = run(capsys, *[a.format(d=tmp_path) for a in args])
+    assert code == 2 and err.startswith(f"{tmp_path}: error[unreadable]: {tmp_path} is a directory, not a file")
+    assert "Usage:" not in err and "Traceback" not in err
+    if "json" in args:
+        assert json.loads(out)["error"] == "unreadable"
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args", [("graph", HAND, "-o", "{d}"), ("draw", HAND, "-o", "{d}"),
+                                  ("analyze", HAND, "--no-certificate", "--suggest-rules", "{d}")])
+def test_a_folder_given_as_an_output_file_is_one_message(tmp_path, capsys, args):
+    code, _, err = run(capsys, *[a.format(d=tmp_path) for a in args])
+    assert code == 2 and f"{tmp_path}: error[bad-output]" in err and "Usage:" not in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
