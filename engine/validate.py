@@ -14,6 +14,12 @@ import math
 from functools import lru_cache
 
 from .catalog import contact_names, load_contacts
+
+# The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
+# screw's translation part |p| times its rotation part. On a helical finger against a revolute one
+# (object mobility 2 for any nonzero pitch) the certificate agrees up to 1e7, its seeds disagree at
+# 1e8 and it finds dimension 0 at 1e10, with overflow warnings at 1e300: 1e6 keeps a decade spare.
+MAX_PITCH = 1e6
 from .errors import ERROR_LIMIT, DexgroupError, Note, did_you_mean
 from .geometry import PALM, Contradiction, Geometry
 from .model import (Actuation, AxisRef, Contact, Coupling, DirectionName, Finger, Hand, Joint, RawFinger, Relation,
@@ -141,6 +147,9 @@ def _finger(check: _Checker, raw) -> Finger:
     for j in joints:
         if isinstance(j.pitch, float) and not math.isfinite(j.pitch):  # 1e999 reads as inf
             raise check.fail("bad-number", f"the pitch of {j.point} is not a finite number", j.span)
+        if isinstance(j.pitch, float) and abs(j.pitch) > MAX_PITCH:
+            raise check.fail("bad-number", f"the pitch of {j.point} is {j.pitch:g}; pitches above {MAX_PITCH:g} in "
+                             "absolute value are refused (the numeric checks cannot follow them)", j.span)
     contact = contacts[0]
     with check.unit():  # a finger with a contact type to fix still declares its names
         contact = _contact(check, contact)

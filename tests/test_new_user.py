@@ -296,3 +296,30 @@ def test_a_folder_given_as_an_output_file_is_one_message(tmp_path, capsys, args)
     code, _, err = run(capsys, *[a.format(d=tmp_path) for a in args])
     assert code == 2 and f"{tmp_path}: error[bad-output]" in err and "Usage:" not in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def _helical(pitch: str) -> str:
+    return ('hand "x" {\n    finger 1 {\n        helical A1 along u1 pitch ' + pitch + '\n'
+            '        contact C1 point-with-friction\n    }\n'
+            '    finger 2 {\n        revolute A2 along u2\n        contact C2 point-with-friction\n    }\n}\n')
+
+
+@pytest.mark.parametrize("pitch", ["1e300", "-1e300", "1.5e6"])
+def test_a_pitch_too_large_for_the_numeric_checks_is_an_error_at_its_line(pitch):
+    err = _error(_helical(pitch))
+    assert err.label == "bad-number" and err.span.line == 3
+    assert err.message.startswith("the pitch of A1 is") and "above 1e+06" in err.message
+
+
+@pytest.mark.parametrize("pitch", ["1e6", "-1e6", "1e-12"])
+def test_a_pitch_up_to_the_bound_is_analysed_like_any_other_without_warnings(tmp_path, capsys, pitch):
+    import warnings
+
+    path = tmp_path / "h.hand"
+    path.write_text(_helical(pitch), encoding="utf-8")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = run(capsys, "analyze", path)
+    assert code == 0 and err == "" and not caught
+    # any nonzero pitch: the helical finger and the revolute one leave the object two motions
+    assert "object mobility 2" in out and "certificate (seeds 0, 1, 2): agrees with dim 2" in out
