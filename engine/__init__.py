@@ -4,18 +4,12 @@ over Hervé's Lie group of rigid-body displacements.
 The public API: `load(path or catalog name) -> Hand`, `loads(text) -> Hand`,
 `analyze(hand, actuate=None) -> Analysis`, `mobility(hand)`, `verify(hand, claim)`,
 `catalog()`. Names are imported on first use, so that the command line
-starts fast and pays for numpy only when it computes.
+starts fast and pays for numpy only when it computes. The modules behind `catalog()` and
+`mobility()` are `_catalog` and `_mobility`, so that `dexgroup.catalog` and `dexgroup.mobility`
+are the functions however the package is imported.
 """
 
 from importlib import import_module
-
-# `mobility` is both a function and its module's name: bind the function eagerly,
-# so that importing the module later does not shadow it.
-from .mobility import Mobility, mobility
-
-# `catalog` likewise: the function, not the module of contact and joint tables (imported here once,
-# so that no later import rebinds the name to it).
-from . import catalog as _catalog_tables  # noqa: F401
 
 
 def catalog():
@@ -30,13 +24,15 @@ _EXPORTS = {
     "loads": "api",
     "parse_text": "api",
     "verify": "api",
+    "mobility": "_mobility",
+    "Mobility": "_mobility",
     "analyze": "analysis",
     "Analysis": "analysis",
     "Hand": "model",
     "DexgroupError": "errors",
 }
 
-__all__ = [*_EXPORTS, "mobility", "Mobility", "__version__"]
+__all__ = [*_EXPORTS, "catalog", "__version__"]
 
 
 def __getattr__(name):

@@ -11,7 +11,7 @@ from functools import lru_cache
 from typing import TYPE_CHECKING
 
 from .derive import Derivation, Engine
-from .mobility import Mobility, mobility
+from ._mobility import Mobility, mobility
 from .model import Hand
 from .ruleset import default_rules
 from .terms import Product, Sub, Term, factors

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from . import parser
 from .hand_terms import contact_equivalent, joint_subgroup
-from .mobility import Mobility, mobility
+from ._mobility import Mobility, mobility
 from .model import Hand
 from .parser import parse_text
 

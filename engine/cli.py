@@ -646,7 +646,7 @@ def _assignment(text: str):
 def contacts(name: str | None, fmt: str, ascii: bool) -> None:
     """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
     from . import contacts as bh
-    from .catalog import load_contacts
+    from ._catalog import load_contacts
 
     names = [name] if name else list(load_contacts())
     found = [bh.contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)

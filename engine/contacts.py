@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
+from ._catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
 from .conditions import Context
 from .derive import Engine, Step, normalize
 from .errors import DexgroupError, Note, did_you_mean

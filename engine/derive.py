@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from itertools import combinations
 
-from .catalog import contact_names, load_contacts
+from ._catalog import contact_names, load_contacts
 from .conditions import CONDITIONS, Context
 from .hand_terms import contact_term, finger_term, finite_contact_term
 from .model import DirectionName, Hand, Line

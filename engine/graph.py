@@ -8,7 +8,7 @@ subgroups, written over the hand's own names.
 
 from __future__ import annotations
 
-from .catalog import contact_names, load_contacts
+from ._catalog import contact_names, load_contacts
 from .hand_terms import contact_equivalent, joint_subgroup
 from .model import Hand
 

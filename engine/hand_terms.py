@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .catalog import contact_names, joint_kinds, load_contacts
+from ._catalog import contact_names, joint_kinds, load_contacts
 from .model import Contact, Finger, Joint, Line
 from .terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, parse_term, product, sub
 

@@ -259,7 +259,7 @@ def import_model(path: str, opts: Options | None = None) -> Imported:
 
 
 def import_tree(tree: Tree, opts: Options) -> Imported:
-    from .catalog import contact_names, load_contacts
+    from ._catalog import contact_names, load_contacts
 
     entry = contact_names(load_contacts()).get(opts.contact)
     if entry is None:

@@ -84,13 +84,13 @@ class Joint(Frozen):
 
     @property
     def dof(self) -> int:
-        from .catalog import joint_kinds
+        from ._catalog import joint_kinds
 
         return joint_kinds()[self.kind].dof
 
     def axes(self) -> tuple[Axis, ...]:
         """The joint's actuable axes, named as the joint catalog says (`P:u`, …)."""
-        from .catalog import joint_kinds
+        from ._catalog import joint_kinds
 
         out = []
         for spec in joint_kinds()[self.kind].axes:

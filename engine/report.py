@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 from .certificate import Certificate, Comparison
-from .mobility import mobility
+from ._mobility import mobility
 from .model import Hand
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-from .catalog import contact_names, load_contacts
+from ._catalog import contact_names, load_contacts
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
 # screw's translation part |p| times its rotation part. On a helical finger against a revolute one

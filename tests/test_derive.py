@@ -182,7 +182,7 @@ def test_the_engine_modules_import_in_layers():
     def imports(name):
         return set(re.findall(r"from \.(\w+) import", (src / f"{name}.py").read_text(encoding="utf-8")))
 
-    assert "model" not in imports("errors") | imports("catalog") | imports("terms")
+    assert "model" not in imports("errors") | imports("_catalog") | imports("terms")
     assert "parser" not in imports("validate")
     assert "witness" not in {m for m in re.findall(r"^from \.(\w+) import", (src / "numeric.py").read_text(), re.M)}
 

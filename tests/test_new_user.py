@@ -90,9 +90,25 @@ def test_a_robot_model_where_a_hand_file_is_expected_says_how_to_import_it(tmp_p
 
 
 def test_the_api_catalog_is_the_function_even_after_the_tables_are_read():
-    dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup.catalog)
+    dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup._catalog)
     hands = dexgroup.catalog()
     assert hands["2F-2RR"] == HANDS_DIR / "2F-2RR.hand" and set(hands) == {p.stem for p in HANDS_DIR.glob("*.hand")}
+
+
+def test_catalog_and_mobility_are_the_functions_however_they_are_imported():
+    import importlib.util
+    import subprocess
+    import sys
+
+    from dexgroup import catalog, mobility
+
+    assert callable(catalog) and callable(mobility) and catalog is dexgroup.catalog
+    assert mobility(dexgroup.load("2F-2RR")).M == 4
+    # no submodule of the same name, which `import dexgroup.catalog as m` would have bound to m
+    assert importlib.util.find_spec("dexgroup.catalog") is None and importlib.util.find_spec("dexgroup.mobility") is None
+    # and in a fresh process, where nothing has been imported yet, the attribute is the function
+    code = "import dexgroup; dexgroup.load('2F-2RR'); print(callable(dexgroup.catalog), callable(dexgroup.mobility))"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "True True\n"
 
 
 @pytest.mark.parametrize("before", ["    finger 2 {", "    parallel u1 v1 u2 v2 y"])

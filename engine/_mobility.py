@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .catalog import contact_names, load_contacts
+from ._catalog import contact_names, load_contacts
 from .model import Hand
 from .span import Frozen
 
