@@ -16,10 +16,13 @@ from functools import lru_cache
 from ._catalog import contact_names, load_contacts
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
-# screw's translation part |p| times its rotation part. On a helical finger against a revolute one
-# (object mobility 2 for any nonzero pitch) the certificate agrees up to 1e7, its seeds disagree at
-# 1e8 and it finds dimension 0 at 1e10, with overflow warnings at 1e300: 1e6 keeps a decade spare.
-MAX_PITCH = 1e6
+# screw's translation part |p| times its rotation part; a coupling ratio r makes one axis turn |r|
+# times as fast as another. On a helical finger against a revolute one (object mobility 2 for any
+# nonzero pitch), and on a coupled 2R finger against a revolute one, the certificate agrees up to
+# 1e7, its seeds disagree at 1e8 and it finds other dimensions from 1e10; 1e300 gave overflow
+# warnings, and a traceback for a ratio. 1e6 keeps a decade spare. (Tiny values, down to 1e-300,
+# are analysed alike: nothing to refuse there.)
+MAX_NUMBER = 1e6
 from .errors import ERROR_LIMIT, DexgroupError, Note, did_you_mean
 from .geometry import PALM, Contradiction, Geometry
 from .model import (Actuation, AxisRef, Contact, Coupling, DirectionName, Finger, Hand, Joint, RawFinger, Relation,
@@ -147,8 +150,8 @@ def _finger(check: _Checker, raw) -> Finger:
     for j in joints:
         if isinstance(j.pitch, float) and not math.isfinite(j.pitch):  # 1e999 reads as inf
             raise check.fail("bad-number", f"the pitch of {j.point} is not a finite number", j.span)
-        if isinstance(j.pitch, float) and abs(j.pitch) > MAX_PITCH:
-            raise check.fail("bad-number", f"the pitch of {j.point} is {j.pitch:g}; pitches above {MAX_PITCH:g} in "
+        if isinstance(j.pitch, float) and abs(j.pitch) > MAX_NUMBER:
+            raise check.fail("bad-number", f"the pitch of {j.point} is {j.pitch:g}; pitches above {MAX_NUMBER:g} in "
                              "absolute value are refused (the numeric checks cannot follow them)", j.span)
     contact = contacts[0]
     with check.unit():  # a finger with a contact type to fix still declares its names
@@ -411,6 +414,9 @@ def _check_couplings(check: _Checker, hand: Hand, couplings: tuple[Coupling, ...
                                  [Note("first named here", seen[leader].span)])
             if not math.isfinite(ratio):
                 raise check.fail("bad-number", f"the ratio of {leader} is not a finite number", ref.span)
+            if abs(ratio) > MAX_NUMBER:
+                raise check.fail("bad-number", f"the ratio of {leader} is {ratio:g}; ratios above {MAX_NUMBER:g} in "
+                                 "absolute value are refused (the numeric checks cannot follow them)", ref.span)
             if ratio == 0:
                 raise check.fail("zero-coupling", f"the ratio of {leader} is 0: leave the term out", ref.span)
             seen[leader] = ref

@@ -339,3 +339,15 @@ def test_a_pitch_up_to_the_bound_is_analysed_like_any_other_without_warnings(tmp
     assert code == 0 and err == "" and not caught
     # any nonzero pitch: the helical finger and the revolute one leave the object two motions
     assert "object mobility 2" in out and "certificate (seeds 0, 1, 2): agrees with dim 2" in out
+
+
+@pytest.mark.parametrize("ratio", ["1e300", "-2e6"])
+def test_a_coupling_ratio_too_large_for_the_numeric_checks_is_an_error_at_its_term(ratio):
+    text = ('hand "x" {\n    finger 1 {\n        revolute A1 along u1\n        revolute B1 along v1\n'
+            '        contact C1 point-with-friction\n    }\n'
+            '    finger 2 {\n        revolute A2 along u2\n        contact C2 point-with-friction\n    }\n'
+            f'    couple A1 = {ratio} * B1\n}}\n')
+    err = _error(text)
+    assert err.label == "bad-number" and (err.span.line, err.span.column) == (11, 17 + len(ratio) + 3)
+    assert err.message.startswith("the ratio of B1:v1 is") and "above 1e+06" in err.message
+    assert dexgroup.loads(text.replace(ratio, "1e6")).couplings  # the bound itself is accepted
