@@ -71,6 +71,19 @@ def _load(file: str):
 FORCE = click.option("--force", is_flag=True, help="Replace an existing output file that differs from what is written.")
 
 
+def _output_target(path: str, wanted: str):
+    """The Path of an output file, refused (bad-output) where it is a folder or its folder is missing."""
+    from pathlib import Path
+
+    target = Path(path)
+    if target.is_dir():
+        raise DexgroupError(f"{path} is a directory; give {wanted}", path=path, label="bad-output")
+    if not target.parent.is_dir():
+        raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
+                            label="bad-output")
+    return target
+
+
 def _write_new(path: str, write, force: bool) -> None:
     """Write the output file `path` by `write(tmp)`, a path beside it with the same suffix, then move it
     into place. An existing file with other content is kept unless `force` (nothing the user wrote is
@@ -78,14 +91,8 @@ def _write_new(path: str, write, force: bool) -> None:
     import filecmp
     import os
     import tempfile
-    from pathlib import Path
 
-    target = Path(path)
-    if target.is_dir():
-        raise DexgroupError(f"{path} is a directory; give a file name to write", path=path, label="bad-output")
-    if not target.parent.is_dir():
-        raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
-                            label="bad-output")
+    target = _output_target(path, "a file name to write")
     fd, tmp = tempfile.mkstemp(prefix=".dexgroup-", suffix=target.suffix, dir=target.parent)
     os.close(fd)
     try:
@@ -342,17 +349,10 @@ def _explain_text(rows: list[dict], total: int) -> str:
 def _rule_file_to_append(path: str) -> None:
     """`--suggest-rules FILE` appends to a rule file: refuse a folder that does not exist, and a file
     that does not read as rules (a .hand file given by mistake), before anything is written."""
-    from pathlib import Path
-
     from .errors import Note
     from .ruleset import load_rules
 
-    target = Path(path)
-    if target.is_dir():
-        raise DexgroupError(f"{path} is a directory; give a rule file to append to", path=path, label="bad-output")
-    if not target.parent.is_dir():
-        raise DexgroupError(f"cannot write {path}: there is no directory {target.parent}", path=path,
-                            label="bad-output")
+    target = _output_target(path, "a rule file to append to")
     if target.exists():
         try:
             load_rules([target])

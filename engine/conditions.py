@@ -31,7 +31,7 @@ from typing import Callable
 
 from .geometry import Geometry
 from .model import DirectionName, Line
-from .terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var
+from .terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var, note_names
 
 MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)
 EXACT = 1e-9  # special positions hold to this
@@ -394,16 +394,7 @@ def _forced(this, others: tuple, s2: frozenset) -> tuple:
     kinds = {}
     for c in (this, *others):
         for a in c.args:
-            if isinstance(a, Pt):
-                kinds[a.name] = "point"
-            elif isinstance(a, Dir):
-                kinds[a.name] = "direction"
-            elif isinstance(a, LineDir):
-                kinds[a.p] = kinds[a.q] = "point"
-            elif isinstance(a, Cross):
-                kinds[a.u] = kinds[a.v] = "direction"
-            elif isinstance(a, Pitch) and isinstance(a.value, str):
-                kinds[a.value] = "pitch"
+            note_names(a, kinds)
     inst = Instance(None, None, kinds, list(others))
     rng = np.random.default_rng(zlib.crc32(f"{this}; {', '.join(map(str, others))}".encode()))
     forced = None

@@ -21,7 +21,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from .errors import DexgroupError, did_you_mean, source_lines
 from .span import NOWHERE, Span
 from .resources import data_dir
-from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, map_args, parse_term
+from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, map_args, note_names, parse_term
 
 FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
 
@@ -110,16 +110,7 @@ def _variables(t: Term, out: dict[str, str]) -> dict[str, str]:
     """Variable names of a pattern with their kind: point, direction, pitch, term."""
 
     def arg(a):
-        if isinstance(a, Pt):
-            out[a.name] = "point"
-        elif isinstance(a, Dir):
-            out[a.name] = "direction"
-        elif isinstance(a, LineDir):
-            out[a.p] = out[a.q] = "point"
-        elif isinstance(a, Cross):
-            out[a.u] = out[a.v] = "direction"
-        elif isinstance(a, Pitch) and isinstance(a.value, str):
-            out[a.value] = "pitch"
+        note_names(a, out)
         return a
 
     def var(v):

@@ -295,6 +295,20 @@ def map_args(t: Term, f: Callable[[Arg], Arg], var: Callable[[Var], Term] | None
     return Sub(t.kind, tuple(f(a) for a in t.args))
 
 
+def note_names(a: Arg, out: dict[str, str]) -> None:
+    """Record the names an argument uses with their kind (point, direction, pitch) in `out`."""
+    if isinstance(a, Pt):
+        out[a.name] = "point"
+    elif isinstance(a, Dir):
+        out[a.name] = "direction"
+    elif isinstance(a, LineDir):
+        out[a.p] = out[a.q] = "point"
+    elif isinstance(a, Cross):
+        out[a.u] = out[a.v] = "direction"
+    elif isinstance(a, Pitch) and isinstance(a.value, str):
+        out[a.value] = "pitch"
+
+
 def args_of(t: Term) -> Iterator[Arg]:
     """Every argument of every subgroup in t, left to right."""
     if isinstance(t, (Product, Meet)):
