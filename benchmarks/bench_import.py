@@ -1,7 +1,7 @@
 """How `dexgroup import` scales: synthetic URDF hands of n fingers (4 revolute joints each,
 fingers round the palm at distinct angles), median wall and CPU time of the import (parse,
 kinematics at 8 configurations, relations, .hand text, parse back, witness check) per n,
-and how the CPU time grew from the size before. Then the real hands of ../shared/hands-real,
+and how the CPU time grew from the size before. Then the real hands of tests/models/real,
 when it is beside the repository.
 
     python benchmarks/bench_import.py [N ...]      (default 2 4 8 16 32 64)"""
@@ -17,8 +17,7 @@ from pathlib import Path
 from dexgroup.importer import import_model
 
 REPO = Path(__file__).resolve().parents[1]
-REAL = next((p for p in (REPO.parent / "shared" / "hands-real", REPO.parent.parent / "shared" / "hands-real")
-             if p.is_dir()), None)
+REAL = REPO / "tests" / "models" / "real"  # the real hands' URDFs, with their licences (MANIFEST.md)
 
 
 def synthetic(n: int) -> str:

@@ -1,4 +1,4 @@
-"""`dexgroup import`: the real hands of ../shared/hands-real, two coupled models made for
+"""`dexgroup import`: the real hands of tests/models/real, two coupled models made for
 the tests, and bad files.
 
 Expected values are reasoned out here and confirmed by the certificate at the real
@@ -37,10 +37,7 @@ from dexgroup.schemes import survey
 
 REPO = Path(__file__).resolve().parents[1]
 MODELS = Path(__file__).parent / "models"
-# CI puts shared/ beside the clone; a worktree one level deeper finds it one more up.
-REAL = next((p for p in (REPO.parent / "shared" / "hands-real", REPO.parent.parent / "shared" / "hands-real")
-             if p.is_dir()), None)
-needs_real = pytest.mark.skipif(REAL is None, reason="../shared/hands-real (the real hands' URDFs) is not beside the repo")
+REAL = REPO / "tests" / "models" / "real"  # the real hands' URDFs, with their licences (MANIFEST.md)
 
 # file: (fingers, M, failing schemes of M axes). The failing ones lock two whole fingers,
 # leaving the rotation about the line through their contacts, while every other finger
@@ -69,10 +66,9 @@ def cli(*args, cwd=None):
 
 @pytest.fixture(scope="module")
 def imported():
-    return {name: import_model(REAL / name) for name in HANDS} if REAL else {}
+    return {name: import_model(REAL / name) for name in HANDS}
 
 
-@needs_real
 @pytest.mark.parametrize("name", HANDS)
 def test_real_hand_imports_checks_and_analyses(name, imported):
     imp = imported[name]
@@ -118,7 +114,6 @@ def _first_order_failing(hand, w, size: int) -> int:
     return failing
 
 
-@needs_real
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n.startswith("shadow") else n for n in HANDS])
 def test_real_hand_schemes(name, imported):
     imp = imported[name]
@@ -134,7 +129,6 @@ def test_real_hand_schemes(name, imported):
     assert certify(imp.hand, witness=imp.witness, locked=scheme).finite_dim == 1
 
 
-@needs_real
 @pytest.mark.parametrize("name", [n if n.startswith("robel") else pytest.param(n, marks=pytest.mark.slow) for n in HANDS])
 def test_real_hand_cli_end_to_end(name, tmp_path):
     out = tmp_path / "imported.hand"
@@ -156,7 +150,6 @@ def test_real_hand_cli_end_to_end(name, tmp_path):
     assert r.returncode == 2 and "not overwritten" in r.stderr and out.read_text().endswith("# mine\n")
 
 
-@needs_real
 def test_structure_of_the_real_hands(imported):
     shadow = imported["shadow_hand_right.urdf"].report
     assert shadow["palm"] == "palm"
@@ -173,7 +166,6 @@ def test_structure_of_the_real_hands(imported):
     assert [j["point"] for j in leap["joints"]] == ["j1", "j0", "j2", "j3"]
 
 
-@needs_real
 def test_relations_are_architectural(imported):
     """Allegro's flexion axes of two fingers are parallel at the reference pose (abduction at
     zero) but not in general: a comment, not a relation. A finger's own flexion axes stay
@@ -191,7 +183,6 @@ def test_relations_are_architectural(imported):
     assert "parallel y u_joint_f3_0" not in [r["text"] for r in tight.report["relations"]]
 
 
-@needs_real
 def test_at_keeps_the_relations_of_that_grasp():
     """At the reference pose the middle finger points straight (flexion axes along the palm's
     y) and the index finger's tip lies on its own abduction axis: kept for that grasp, and
@@ -347,7 +338,6 @@ def test_cli_bad_file_exits_2_with_a_located_message(tmp_path):
     assert r.returncode == 2 and json.loads(r.stdout)["error"] == "missing-link"
 
 
-@needs_real
 @pytest.mark.slow
 def test_shadow_nearly_degenerate_scheme_is_rigid_at_the_real_geometry(imported):
     """One of the 27 schemes whose fingers' excluded twists nearly fail to span at the real

@@ -4,7 +4,7 @@ the line before it is run, command by command, and its output compared with the 
 In a quote, a line that begins with `…` stands for any lines (none too), a `…` inside a line for
 any text, and the numbers the witness decides are masked on both sides as the golden files'
 comparison masks them (`test_derive.masked`). Commands are `dexgroup …` (run in-process) and
-`cat FILE`, in a scratch folder; `catalogs/hands/` and `../shared/hands-real/` are the catalog
+`cat FILE`, in a scratch folder; `catalogs/hands/` and `tests/models/real/` are the catalog
 and the real hands beside the repository (a block that needs them is skipped without them).
 Lines of the Python API block show what they return, in the comment after them."""
 
@@ -23,8 +23,7 @@ from test_derive import masked
 REPO = Path(__file__).resolve().parent.parent
 README = REPO / "README.md"
 MARK = "<!-- readme-check -->"
-REAL = next((p for p in (REPO.parent / "shared" / "hands-real", REPO.parent.parent / "shared" / "hands-real")
-             if p.is_dir()), None)
+REAL = REPO / "tests" / "models" / "real"  # the real hands' URDFs, with their licences (MANIFEST.md)
 
 
 def checked_blocks(text: str) -> list[tuple[int, list[str]]]:
@@ -72,10 +71,8 @@ def matches(quoted: list[str], actual: list[str]) -> bool:
 def _arg(word: str) -> str:
     if word.startswith("catalogs/hands/"):
         return str(HANDS_DIR / word.removeprefix("catalogs/hands/"))
-    if word.startswith("../shared/hands-real/"):
-        if REAL is None:
-            pytest.skip("../shared/hands-real (the real hands' URDFs) is not beside the repository")
-        return str(REAL / word.removeprefix("../shared/hands-real/"))
+    if word.startswith("tests/models/real/"):
+        return str(REAL / word.removeprefix("tests/models/real/"))
     return word
 
 
