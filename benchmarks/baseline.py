@@ -16,7 +16,7 @@ import numpy as np
 
 from dexgroup import lie
 from dexgroup.hand_terms import finger_term
-from dexgroup.model import Hand
+from dexgroup.hand.model import Hand
 from dexgroup.numeric import chain
 from dexgroup.schemes import EIG_TOL
 from dexgroup.threads import single_threaded

@@ -4,9 +4,9 @@ over Hervé's Lie group of rigid-body displacements.
 The public API: `load(path or catalog name) -> Hand`, `loads(text) -> Hand`,
 `analyze(hand, actuate=None) -> Analysis`, `mobility(hand)`, `verify(hand, claim)`,
 `catalog()`. Names are imported on first use, so that the command line
-starts fast and pays for numpy only when it computes. The modules behind `catalog()` and
-`mobility()` are `_catalog` and `_mobility`, so that `dexgroup.catalog` and `dexgroup.mobility`
-are the functions however the package is imported.
+starts fast and pays for numpy only when it computes. No module at the package's top is called
+`catalog` or `mobility` (they are `hand.catalog` and `hand.mobility`), so that
+`dexgroup.catalog` and `dexgroup.mobility` are the functions however the package is imported.
 """
 
 from importlib import import_module
@@ -24,11 +24,11 @@ _EXPORTS = {
     "loads": "api",
     "parse_text": "api",
     "verify": "api",
-    "mobility": "_mobility",
-    "Mobility": "_mobility",
+    "mobility": "hand.mobility",
+    "Mobility": "hand.mobility",
     "analyze": "analysis",
     "Analysis": "analysis",
-    "Hand": "model",
+    "Hand": "hand.model",
     "DexgroupError": "errors",
 }
 

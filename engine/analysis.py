@@ -11,8 +11,8 @@ from functools import lru_cache
 from typing import TYPE_CHECKING
 
 from .derive import Derivation, Engine
-from ._mobility import Mobility, mobility
-from .model import Hand
+from .hand.mobility import Mobility, mobility
+from .hand.model import Hand
 from .ruleset import default_rules
 from .terms import Product, Sub, Term, factors
 from .threads import single_threaded
@@ -217,8 +217,8 @@ def analyze(
     identified set gets the rule that would prove it (dexgroup.learn: a property check); the
     `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
     progress = progress or (lambda stage: None)
+    from .hand.model import AxisRef
     from .validate import no_axis, resolve_axis
-    from .model import AxisRef
 
     rules = rules if rules is not None else default_rules()
     locked = frozenset()

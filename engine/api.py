@@ -14,9 +14,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import parser
+from .hand.mobility import Mobility, mobility
+from .hand.model import Hand
 from .hand_terms import contact_equivalent, joint_subgroup
-from ._mobility import Mobility, mobility
-from .model import Hand
 from .parser import parse_text
 
 __all__ = ["load", "loads", "parse_text", "catalog", "mobility", "Mobility", "verify", "summary_text", "summary_json"]
@@ -95,9 +95,8 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
 def _check_claim_names(hand: Hand, term, text: str) -> None:
     """Every point, direction and named pitch a claim names must be the hand's, and a cross product's
     directions not parallel."""
-    from .errors import DexgroupError, did_you_mean
-    from .model import Span
-    from .terms import Cross, Dir, LineDir, Pitch, Pt, args_of
+    from .errors import DexgroupError, Span, did_you_mean
+    from .terms import Cross, Dir, LineDir, Pt, args_of
     from .validate import declared_names
 
     points, directions = declared_names(hand)
@@ -131,7 +130,7 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
                                 span=Span(line=1, column=col, end_line=1, end_column=col + 4), text=text,
                                 label="degenerate-line")  # as in a .hand file
         if isinstance(a, Cross):  # u × v names a direction only where u ∦ v
-            from .model import DirectionName
+            from .hand.model import DirectionName
             from .validate import geometry
 
             if geometry(hand).parallel(DirectionName(name=a.u), DirectionName(name=a.v)):

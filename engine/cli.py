@@ -141,8 +141,7 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
     """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4)."""
     from pathlib import Path
 
-    from . import graph as gr
-    from . import stages as st
+    from . import graph as gr, stages as st
 
     hand = _load(file)
     if stages:
@@ -646,7 +645,7 @@ def _assignment(text: str):
 def contacts(name: str | None, fmt: str, ascii: bool) -> None:
     """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
     from . import contacts as bh
-    from ._catalog import load_contacts
+    from .hand.catalog import load_contacts
 
     names = [name] if name else list(load_contacts())
     found = [bh.contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)

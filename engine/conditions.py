@@ -30,7 +30,7 @@ from itertools import combinations
 from typing import Callable
 
 from .geometry import Geometry
-from .model import DirectionName, Line
+from .hand.model import DirectionName, Line
 from .terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var, note_names
 
 MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)

@@ -34,14 +34,27 @@ from pathlib import Path
 
 import numpy as np
 
-from ._catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
 from .conditions import Context
 from .derive import Engine, Step, normalize
 from .errors import DexgroupError, Note, did_you_mean
 from .geometry import Geometry
-from .model import DirectionName, Line
+from .hand.catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
+from .hand.model import DirectionName, Line
 from .resources import data_file
-from .terms import IDENTITY, Cross, Dir, LineDir, Meet, Product, Pt, Sub, Term, factors, has_meet, map_args, parse_term, product
+from .terms import (
+    IDENTITY,
+    Cross,
+    Dir,
+    LineDir,
+    Pt,
+    Sub,
+    Term,
+    factors,
+    has_meet,
+    map_args,
+    parse_term,
+    product,
+)
 from .witness import Valuation
 
 FIRST_ORDER = "≃"  # the relation of a first-order step: same tangent space at the identity
@@ -365,7 +378,6 @@ def _a(shape: str) -> str:
 def check_contact(d: ContactDerivation, path: Path | None = None, rules=None) -> ContactDerivation:
     """Does the derivation reach the catalog's equivalent? Records the verdict in d and
     returns it; a mismatch raises a DexgroupError pointing at the catalog entry."""
-    from .ruleset import default_rules
 
     path = path or data_file("catalogs", "contacts.toml")
     entry = d.entry

@@ -17,13 +17,27 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from itertools import combinations
 
-from ._catalog import contact_names, load_contacts
 from .conditions import CONDITIONS, Context
+from .hand.catalog import contact_names, load_contacts
+from .hand.model import DirectionName, Hand, Line
 from .hand_terms import contact_term, finger_term, finite_contact_term
-from .model import DirectionName, Hand, Line
 from .ruleset import Rule, RuleSet
-from .terms import (Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, factors, has_meet, map_args,
-                    meet, product)
+from .terms import (
+    Cross,
+    Dir,
+    LineDir,
+    Meet,
+    Pitch,
+    Pt,
+    Sub,
+    Term,
+    Var,
+    factors,
+    has_meet,
+    map_args,
+    meet,
+    product,
+)
 from .validate import geometry
 
 
@@ -483,7 +497,7 @@ class Engine:
 
     def serial_reduce(self, d: Derivation, f, locked: frozenset[str]) -> tuple[str, Term, int]:
         """Serial reduction of one finger, palm to fingertip: (label, constraint, last step)."""
-        from .coupling import active_couplings
+        from .hand.couplings import active_couplings
 
         label = f"S{f.name}"
         raw = finger_term(f, locked, finite=True)  # a contact's finite model (hand_terms.FINITE_CONTACTS)

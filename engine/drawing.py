@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import lie
+from .hand.model import Hand
 from .hand_terms import contact_term, joint_term
-from .model import Hand
 from .terms import Dir, LineDir, Sub, Term, factors, has_meet
 
 FREE, UNCONTROLLED = "tab:blue", "tab:red"
@@ -224,7 +224,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     (least-norm Gauss–Newton). A value the chain cannot reach is an error."""
     from .certificate import closed_chain
     from .errors import DexgroupError
-    from .model import AxisRef
+    from .hand.model import AxisRef
     from .validate import no_axis, resolve_axis
 
     cc = closed_chain(hand, w)

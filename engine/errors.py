@@ -1,10 +1,26 @@
-"""Errors for people: one message, the file, the line and column, the line itself and a caret."""
+"""Errors for people: one message, the file, the line and column, the line itself and a caret.
+
+Here too, below everything else, is `Span`: where a piece of the input stands in its source.
+Errors, the catalogs, terms and models all point into source text, and none of them needs the
+others for that.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .span import NOWHERE, Span
+
+@dataclass(frozen=True, kw_only=True)
+class Span:
+    """Where a piece of the model stands in its source: 1-based lines and columns."""
+
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+
+NOWHERE = Span(line=0, column=0, end_line=0, end_column=0)
 
 
 def source_lines(text: str) -> list[str]:

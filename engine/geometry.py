@@ -23,12 +23,12 @@ below are used; `witness` and `derive` read nothing else.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import re
+from dataclasses import dataclass, field
 from itertools import combinations
 
 from .errors import Note
-from .model import Direction, DirectionName
+from .hand.model import Direction, DirectionName
 
 PALM = ("x", "y", "z")
 PALM_FRAME = Note("the palm directions x, y, z are orthonormal")
@@ -233,7 +233,7 @@ class Geometry:
         """Close the base once and for all (see the module's docstring); returns it."""
         if self._frozen:
             return self
-        from .model import Line
+        from .hand.model import Line
 
         changed = True
         while changed:  # collinear points: every line between two of them joins their class

@@ -8,9 +8,9 @@ subgroups, written over the hand's own names.
 
 from __future__ import annotations
 
-from ._catalog import contact_names, load_contacts
+from .hand.catalog import contact_names, load_contacts
+from .hand.model import Hand
 from .hand_terms import contact_equivalent, joint_subgroup
-from .model import Hand
 
 PALM, OBJECT = "palm", "object"
 

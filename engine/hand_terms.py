@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from ._catalog import contact_names, joint_kinds, load_contacts
-from .model import Contact, Finger, Joint, Line
+from .hand.catalog import contact_names, joint_kinds, load_contacts
+from .hand.model import Contact, Finger, Joint, Line
 from .terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, parse_term, product, sub
 
 

@@ -38,7 +38,7 @@ from itertools import combinations, permutations
 import numpy as np
 
 from . import lie
-from .model import Hand
+from .hand.model import Hand
 from .terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, product
 from .witness import Witness, make_witness
 

@@ -259,7 +259,7 @@ def import_model(path: str, opts: Options | None = None) -> Imported:
 
 
 def import_tree(tree: Tree, opts: Options) -> Imported:
-    from ._catalog import contact_names, load_contacts
+    from .hand.catalog import contact_names, load_contacts
 
     entry = contact_names(load_contacts()).get(opts.contact)
     if entry is None:
@@ -427,7 +427,7 @@ def axis_ref(fingers: list[Finger], joint: str) -> str:
 
 
 def _line_span(line: int):
-    from .model import Span
+    from .errors import Span
 
     return Span(line=line, column=1, end_line=line, end_column=2) if line else Span(line=0, column=0, end_line=0, end_column=0)
 

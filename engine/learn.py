@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from itertools import combinations
 from pathlib import Path
 
-from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, has_meet
+from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
 
 
 @dataclass
@@ -118,8 +118,8 @@ def _stated(points, dirs, pv, dv, ctx) -> list[str]:
     `parallel` and `perpendicular` between two directions, or between line(P, Q) and a direction,
     where the relations imply them (the forms the property check can draw), each only where the
     ones before do not already force it. What they do not state, `general` excludes."""
-    from .ruleset import Condition
     from .rulecheck import Uninstantiable
+    from .ruleset import Condition
 
     out: list = []
     pairs = [((Dir(a), Dir(dv[a])), (Dir(b), Dir(dv[b]))) for a, b in combinations(dirs, 2)]

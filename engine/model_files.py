@@ -21,8 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DexgroupError, unreadable
-from .model import Span
+from .errors import DexgroupError, Span, unreadable
 
 MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is refused
 

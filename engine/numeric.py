@@ -11,11 +11,12 @@ vector.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from . import lie
 from .terms import Meet, Product, Sub, Term, has_meet
-from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # annotations only: witness imports numeric
     from .witness import Witness

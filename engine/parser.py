@@ -9,16 +9,15 @@ from __future__ import annotations
 import gc
 import re
 from contextlib import contextmanager
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from lark import Lark, Token, Tree
-from lark.lark import PostLex
+from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.lark import PostLex
 
-from .errors import DexgroupError, Note, did_you_mean, source_lines, unreadable
-from .model import (
+from .errors import DexgroupError, Note, Span, did_you_mean, source_lines, unreadable
+from .hand.model import (
     Actuation,
     AxisRef,
     Contact,
@@ -30,7 +29,6 @@ from .model import (
     RawFinger,
     RawHand,
     Relation,
-    Span,
 )
 
 

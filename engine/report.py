@@ -6,8 +6,8 @@
 from __future__ import annotations
 
 from .certificate import Certificate, Comparison
-from ._mobility import mobility
-from .model import Hand
+from .hand.mobility import mobility
+from .hand.model import Hand
 
 
 def _claim_verdict(c: Comparison) -> list[str]:

@@ -24,9 +24,9 @@ import numpy as np
 
 from . import lie
 from .certificate import Comparison, compare_at
+from .conditions import CONDITIONS, EXACT
 from .errors import DexgroupError, Note
 from .numeric import NumericLimit, tangent_at_identity
-from .conditions import CONDITIONS, EXACT, MARGIN
 from .ruleset import Condition, Rule, _variables
 from .terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, parse_term
 from .witness import Valuation

@@ -18,9 +18,8 @@ from pathlib import Path
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
-from .errors import DexgroupError, did_you_mean, source_lines
-from .span import NOWHERE, Span
-from .resources import data_dir
+from .errors import NOWHERE, DexgroupError, Span, did_you_mean, source_lines
+from .resources import data_dir, read_cache, write_cache
 from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, map_args, note_names, parse_term
 
 FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
@@ -400,7 +399,7 @@ def _head(t: Term) -> str | None:
 # the file's path and text, the grammars, and the condition registry; any change to one of
 # them is a new key, and a cache that cannot be read or written is simply not used.
 
-CACHE_FORMAT = "dexgroup-rules-3"
+RULES_FORMAT = "dexgroup-rules-3"  # a change of how rules are kept is a new key
 
 
 def _term_data(t):
@@ -469,64 +468,11 @@ def _sources_key() -> str:
     """What a parse depends on besides the file: the grammars and the condition registry."""
     from .conditions import CONDITIONS
 
-    h = hashlib.sha256(CACHE_FORMAT.encode())
+    h = hashlib.sha256(RULES_FORMAT.encode())
     for g in ("rules.lark", "terms.lark", "conditions.lark"):
         h.update((data_dir("grammar") / g).read_bytes())
     h.update(repr(sorted((n, c.kinds, c.repeat) for n, c in CONDITIONS.items())).encode())
     return h.hexdigest()
-
-
-def cache_dir() -> Path | None:
-    """The user's private cache directory for dexgroup (DEXGROUP_CACHE_DIR, or the XDG
-    cache home), created if need be; None where there is none to use."""
-    import os
-
-    base = os.environ.get("DEXGROUP_CACHE_DIR")
-    if base == "":
-        return None  # an empty value turns the cache off
-    path = Path(base) if base else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "dexgroup"
-    try:
-        path.mkdir(parents=True, exist_ok=True, mode=0o700)
-    except OSError:
-        return None
-    return path
-
-
-def read_cache(kind: str, key: str):
-    """The data cached under `key` (any text: it is hashed), or None: none yet, or unreadable."""
-    import json
-
-    where = cache_dir()
-    if where is None:
-        return None
-    digest = hashlib.sha256(key.encode()).hexdigest()
-    try:
-        data = json.loads((where / f"{kind}-{digest[:32]}.json").read_text(encoding="utf-8"))
-        if data.get("format") == CACHE_FORMAT and data.get("key") == digest:
-            return data["data"]
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
-        pass
-    return None
-
-
-def write_cache(kind: str, key: str, data) -> None:
-    """Keep `data` (JSON: data, never code) under `key`, atomically; silently nothing where the
-    cache cannot be written."""
-    import json
-    import os
-
-    where = cache_dir()
-    if where is None:
-        return
-    digest = hashlib.sha256(key.encode()).hexdigest()
-    file = where / f"{kind}-{digest[:32]}.json"
-    try:
-        tmp = file.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps({"format": CACHE_FORMAT, "key": digest, "data": data}, ensure_ascii=False),
-                       encoding="utf-8")
-        os.replace(tmp, file)  # atomic: a concurrent reader sees the old file or the new one
-    except OSError:
-        pass
 
 
 def _cached_parse(text: str, path: str) -> list[Rule]:

@@ -34,7 +34,7 @@ import numpy as np
 
 from . import lie
 from .derive import Derivation, Engine
-from .model import Hand
+from .hand.model import Hand
 from .numeric import chain
 from .terms import IDENTITY, Meet, Term, meet
 from .threads import single_threaded
@@ -187,7 +187,8 @@ def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option
     w = make_witness(hand, seed)
     rng = np.random.default_rng(seed)
     f = hand.fingers[i]
-    from .coupling import actuable, excluded_twists
+    from .coupling import excluded_twists
+    from .hand.couplings import actuable
 
     names = actuable(hand, f)  # with couplings, an actuator drives its coupled group
     by_key: dict[bytes, _Option] = {}
@@ -583,7 +584,8 @@ class _Rules:
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
         """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
-        from .coupling import active_couplings, fixed_axes
+        from .coupling import fixed_axes
+        from .hand.couplings import active_couplings
 
         axes = {a.name for a in self.hand.fingers[i].axes()}
         return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
@@ -616,7 +618,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
     With `controlling_classes`, the schemes rigid at first order are also read
     back, as classes (`Survey.rigid_classes`): what `--minimal` lists. `memo`:
     the rules' memoised work, to share between surveys of one hand (`sizes`)."""
-    from .coupling import check_within_fingers
+    from .hand.couplings import check_within_fingers
 
     check_within_fingers(hand)
     result = Survey(hand, size, comb(len(actuable_axes(hand)), size))
@@ -725,7 +727,7 @@ def certify_failing(s: Survey, progress=None) -> None:
 
 def actuable_axes(hand: Hand) -> list[str]:
     """The axes an actuator can drive: with couplings, a follower moves with its leaders."""
-    from .coupling import actuable
+    from .hand.couplings import actuable
 
     return [a for f in hand.fingers for a in actuable(hand, f)]
 

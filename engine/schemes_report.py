@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 
-from .model import Hand
+from .hand.model import Hand
 
 LIMIT = 20  # classes printed by default (`--limit N`)
 

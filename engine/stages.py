@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 from .derive import Derivation
 from .graph import OBJECT, PALM, constraint_graph
+from .hand.model import Hand
 from .hand_terms import contact_term, joint_term
-from .model import Hand
 from .terms import Term, has_meet
 
 

@@ -21,8 +21,7 @@ from typing import Callable, Iterator, Union
 from lark import Lark, Transformer
 from lark.exceptions import UnexpectedInput, VisitError
 
-from .errors import DexgroupError
-from .span import Span
+from .errors import DexgroupError, Span
 
 
 class _Kept:

@@ -9,7 +9,7 @@ than the text is scaled down to fit (graphicx), so the document has no overfull 
 
 from __future__ import annotations
 
-from .model import Hand
+from .hand.model import Hand
 from .printers import LatexPrinter, tex_text
 from .stages import Stage, stages
 from .terms import Term

@@ -19,7 +19,7 @@ import numpy as np
 from . import lie
 from .errors import DexgroupError, Note
 from .geometry import PALM, Geometry
-from .model import DirectionName, Hand
+from .hand.model import DirectionName, Hand
 from .terms import Cross, Dir, LineDir, Pt
 from .validate import declared_names, geometry
 

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from dexgroup import contacts as bh
-from dexgroup._catalog import ContactType, load_contacts
+from dexgroup.hand.catalog import ContactType, load_contacts
 from dexgroup.certificate import compare_at
 from dexgroup.cli import main
 from dexgroup.errors import DexgroupError

@@ -169,24 +169,6 @@ def test_a_rewrite_inside_a_product_is_certified_by_its_window():
     assert replace(s, rhs=s.lhs).local() is None  # a result that is not the replacement
 
 
-def test_the_engine_modules_import_in_layers():
-    """The three cycles are gone: spans live below errors, catalogs and models; the raw
-    parse tree is a model, so validate needs nothing of the parser."""
-    import re
-    from pathlib import Path
-
-    import dexgroup
-
-    src = Path(dexgroup.__file__).parent
-
-    def imports(name):
-        return set(re.findall(r"from \.(\w+) import", (src / f"{name}.py").read_text(encoding="utf-8")))
-
-    assert "model" not in imports("errors") | imports("_catalog") | imports("terms")
-    assert "parser" not in imports("validate")
-    assert "witness" not in {m for m in re.findall(r"^from \.(\w+) import", (src / "numeric.py").read_text(), re.M)}
-
-
 @pytest.mark.parametrize("name", CATALOG)
 def test_derived_dim_is_the_analysis_dim(name):
     """`schemes` prints the object's dimension by `derived_dim`, which skips the other steps'

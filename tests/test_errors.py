@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 import dexgroup
-from dexgroup._catalog import load_contacts
+from dexgroup.hand.catalog import load_contacts
 from dexgroup.cli import main
 from support import HANDS_DIR, caret_columns, marked
 
@@ -394,7 +394,7 @@ def test_catalog_validation_is_cached_as_data_and_rechecked_when_the_file_change
 
     import importlib
 
-    catalog = importlib.import_module("dexgroup._catalog")
+    catalog = importlib.import_module("dexgroup.hand.catalog")
 
     monkeypatch.setenv("DEXGROUP_CACHE_DIR", str(tmp_path / "cache"))
     shipped = catalog.data_file("catalogs", "contacts.toml").read_text(encoding="utf-8")

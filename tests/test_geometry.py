@@ -7,7 +7,7 @@ import pytest
 import dexgroup
 from dexgroup.errors import Note
 from dexgroup.geometry import Contradiction, Geometry
-from dexgroup.model import DirectionName, Line
+from dexgroup.hand.model import DirectionName, Line
 from dexgroup.validate import geometry
 from support import catalog_hand
 

@@ -31,7 +31,7 @@ from dexgroup.certificate import certify
 from dexgroup.errors import DexgroupError
 from dexgroup.hand_terms import finger_term
 from dexgroup.importer import Options, import_model
-from dexgroup._mobility import mobility
+from dexgroup.hand.mobility import mobility
 from dexgroup.numeric import chain
 from dexgroup.schemes import survey
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import dexgroup
-from dexgroup.model import DirectionName, Line
+from dexgroup.hand.model import DirectionName, Line
 from dexgroup.validate import geometry, resolve_axis
 from support import CATALOG, HANDS_DIR, PAPER_HANDS, catalog_hand, marked
 

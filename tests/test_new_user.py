@@ -90,7 +90,7 @@ def test_a_robot_model_where_a_hand_file_is_expected_says_how_to_import_it(tmp_p
 
 
 def test_the_api_catalog_is_the_function_even_after_the_tables_are_read():
-    dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup._catalog)
+    dexgroup.load("2F-2RR")  # reads the contact and joint tables (module dexgroup.hand.catalog)
     hands = dexgroup.catalog()
     assert hands["2F-2RR"] == HANDS_DIR / "2F-2RR.hand" and set(hands) == {p.stem for p in HANDS_DIR.glob("*.hand")}
 

@@ -141,7 +141,7 @@ def test_outer_bound_in_every_format():
 
 
 def test_contact_derivations_end_with_their_rules():
-    from dexgroup._catalog import load_contacts
+    from dexgroup.hand.catalog import load_contacts
     from dexgroup.contacts import contact, text, to_json
 
     cited = 0

@@ -240,14 +240,14 @@ def test_parsed_tables_are_kept_as_json_and_read_back_the_same(tmp_path, monkeyp
     file is parsed again; a damaged cache file is ignored, not trusted."""
     import json
 
-    from dexgroup import ruleset
+    from dexgroup import resources, ruleset
 
     monkeypatch.setenv("DEXGROUP_CACHE_DIR", str(tmp_path / "cache"))
     path = tmp_path / "cross.rules"
     path.write_text(CROSS_RULE, encoding="utf-8")
     first = load_rules([path])
     [cached] = list((tmp_path / "cache").glob("rules-*.json"))
-    assert json.loads(cached.read_text(encoding="utf-8"))["format"] == ruleset.CACHE_FORMAT
+    assert json.loads(cached.read_text(encoding="utf-8"))["format"] == resources.CACHE_FORMAT
     again = load_rules([path])
     assert again == first and again.rules == first.rules
     assert [r.span("when") for r in again] == [r.span("when") for r in first]
@@ -256,7 +256,7 @@ def test_parsed_tables_are_kept_as_json_and_read_back_the_same(tmp_path, monkeyp
     path.write_text(CROSS_RULE.replace("aaa-P-TT", "bbb-P-TT"), encoding="utf-8")
     assert [r.id for r in load_rules([path])] == ["bbb-P-TT"]
     for f in (tmp_path / "cache").glob("rules-*.json"):
-        f.write_text("{\"format\": \"" + ruleset.CACHE_FORMAT + "\", \"rules\": [", encoding="utf-8")
+        f.write_text("{\"format\": \"" + resources.CACHE_FORMAT + "\", \"rules\": [", encoding="utf-8")
     assert [r.id for r in load_rules([path])] == ["bbb-P-TT"]
     monkeypatch.setenv("DEXGROUP_CACHE_DIR", "")  # off
     assert load_rules([path]) == ruleset.RuleSet(parse_rules(path.read_text(encoding="utf-8"), str(path)))

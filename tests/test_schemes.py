@@ -14,7 +14,7 @@ import pytest
 
 from dexgroup.analysis import analyze
 from dexgroup.certificate import certify, verify_claim
-from dexgroup._mobility import mobility
+from dexgroup.hand.mobility import mobility
 from dexgroup.schemes import certify_failing, minimal, sizes, survey
 from dexgroup.schemes_report import stream_failing
 from dexgroup.terms import parse_term

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ._catalog import contact_names, load_contacts
-from .model import Hand
-from .span import Frozen
+from .catalog import contact_names, load_contacts
+from .model import Frozen, Hand
 
 T_SPATIAL = 6  # motion type t_i of a spatial loop
 

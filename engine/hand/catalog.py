@@ -15,9 +15,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from .errors import DexgroupError
-from .span import Span
-from .resources import data_file
+from ..errors import DexgroupError, Span
+from ..resources import data_file
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -159,7 +158,7 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
         text = path.read_text(encoding="utf-8")
     except (UnicodeDecodeError, OSError) as exc:
         raise DexgroupError(f"cannot read catalog {path}: {exc}", path=str(path), label="bad-catalog") from None
-    from .ruleset import read_cache, write_cache
+    from ..resources import read_cache, write_cache
 
     key = "\0".join((CACHE_FORMAT, model.__name__, repr(sorted(_hints(model).items(), key=str)), text))
     cached = read_cache("catalog", key)

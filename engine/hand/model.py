@@ -7,12 +7,31 @@ actuation names but no joint has) can point at the line the user wrote.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Literal, Union
 
-from .span import NOWHERE, Frozen, Span  # noqa: F401  (re-exported: models carry spans)
+from ..errors import NOWHERE, Span
+from .catalog import joint_kinds
 
-# Every model is a frozen dataclass built by keywords (see span.Frozen).
+
+@dataclass(frozen=True)
+class Frozen:
+    """The base of the immutable models: frozen dataclasses, built by keywords, compared and
+    hashed by value.
+
+    Plain dataclasses rather than a validating library: every model is built by dexgroup's own
+    parser and checks from text already checked, and building the classes of such a library
+    cost a tenth of a second of every command's start-up. `model_dump` and `model_copy` are
+    kept for callers of the Python API."""
+
+    def model_dump(self) -> dict:
+        """The fields as plain data, models as dicts (recursively), tuples kept."""
+        return dataclasses.asdict(self)
+
+    def model_copy(self, update: dict | None = None):
+        """A copy with the fields of `update` replaced."""
+        return dataclasses.replace(self, **(update or {}))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -84,14 +103,10 @@ class Joint(Frozen):
 
     @property
     def dof(self) -> int:
-        from ._catalog import joint_kinds
-
         return joint_kinds()[self.kind].dof
 
     def axes(self) -> tuple[Axis, ...]:
         """The joint's actuable axes, named as the joint catalog says (`P:u`, …)."""
-        from ._catalog import joint_kinds
-
         out = []
         for spec in joint_kinds()[self.kind].axes:
             d = self.directions[0 if spec.direction == "u" else 1]
