@@ -124,7 +124,7 @@ def random_hand(seed: int, i: int) -> str:
 def run(seed: int, count: int, verbose: bool = False, refute: bool = False) -> list[dict]:
     from dexgroup.analysis import analyze
     from dexgroup.errors import DexgroupError
-    from dexgroup.parser import parse_text
+    from dexgroup.language.parser import parse_text
 
     out = []
     for i in range(count):

@@ -10,11 +10,11 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
+from .algebra.terms import Product, Sub, Term, factors
 from .derive import Derivation, Engine
 from .hand.mobility import Mobility, mobility
 from .hand.model import Hand
 from .ruleset import default_rules
-from .terms import Product, Sub, Term, factors
 from .threads import single_threaded
 
 if TYPE_CHECKING:
@@ -218,7 +218,7 @@ def analyze(
     `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
     progress = progress or (lambda stage: None)
     from .hand.model import AxisRef
-    from .validate import no_axis, resolve_axis
+    from .language.validate import no_axis, resolve_axis
 
     rules = rules if rules is not None else default_rules()
     locked = frozenset()

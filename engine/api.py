@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import parser
 from .hand.mobility import Mobility, mobility
 from .hand.model import Hand
 from .hand_terms import contact_equivalent, joint_subgroup
-from .parser import parse_text
+from .language import parser
+from .language.parser import parse_text
 
 __all__ = ["load", "loads", "parse_text", "catalog", "mobility", "Mobility", "verify", "summary_text", "summary_json"]
 
@@ -70,7 +70,7 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
     Returns (certificate, claim term or None, comparison or None). `progress(stage)`,
     if given, is called at each stage."""
     from .certificate import certify, compare, object_term
-    from .terms import parse_term
+    from .language.expressions import parse_term
 
     progress = progress or (lambda stage: None)
     term = None
@@ -95,9 +95,9 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
 def _check_claim_names(hand: Hand, term, text: str) -> None:
     """Every point, direction and named pitch a claim names must be the hand's, and a cross product's
     directions not parallel."""
+    from .algebra.terms import Cross, Dir, LineDir, Pt, args_of
     from .errors import DexgroupError, Span, did_you_mean
-    from .terms import Cross, Dir, LineDir, Pt, args_of
-    from .validate import declared_names
+    from .language.validate import declared_names
 
     points, directions = declared_names(hand)
     pitches = {j.pitch for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)}  # the named ones
@@ -131,7 +131,7 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
                                 label="degenerate-line")  # as in a .hand file
         if isinstance(a, Cross):  # u × v names a direction only where u ∦ v
             from .hand.model import DirectionName
-            from .validate import geometry
+            from .language.validate import geometry
 
             if geometry(hand).parallel(DirectionName(name=a.u), DirectionName(name=a.v)):
                 col = text.find("cross") + 1
@@ -159,7 +159,7 @@ def summary_text(hand: Hand) -> str:
 
 
 def summary_json(hand: Hand) -> dict:
-    from .validate import resolve_axis
+    from .language.validate import resolve_axis
 
     return {
         "hand": hand.name,

@@ -20,11 +20,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import lie
+from .algebra.terms import Meet, Sub, Term, has_meet, meet
 from .hand.model import Hand
 from .hand_terms import finger_term
 from .higher_order import Local, analyze_chains
 from .numeric import SURVEY_SCALE, ClosedChain, chain, contains, generic_dim, sample_path, tangent_at_identity
-from .terms import Meet, Sub, Term, has_meet, meet
 from .threads import single_threaded
 from .witness import Witness, make_witness
 

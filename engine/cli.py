@@ -47,27 +47,6 @@ def _emit(fmt: str, text: str, data: dict) -> None:
         click.echo(text)
 
 
-_WHOLE_PROCESS = False  # set by main() when the command is the program (no argv given)
-
-
-def _load(file: str):
-    """The hand of FILE (api.load), then set aside from the cyclic garbage collector (gc.freeze):
-    it lives until the command ends, and each of the collector's full passes would walk all its
-    models again, half a second per pass on a 1 MB file. When the program ends with the command
-    it stays frozen (unfrozen, the collection at exit would walk it once more); a caller in the
-    same process (the tests, `main([...])`) gets its collector back as it was when the command
-    ends. Left alone if someone else froze objects before."""
-    import gc
-
-    hand = api.load(file)
-    ctx = click.get_current_context(silent=True)
-    if ctx is not None and gc.get_freeze_count() == 0:
-        gc.freeze()
-        if not _WHOLE_PROCESS:
-            ctx.call_on_close(gc.unfreeze)
-    return hand
-
-
 FORCE = click.option("--force", is_flag=True, help="Replace an existing output file that differs from what is written.")
 
 
@@ -123,7 +102,7 @@ def cli() -> None:
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def check(file: str, fmt: str) -> None:
     """Parse and validate FILE; one line per finger, and the structural mobility."""
-    hand = _load(file)
+    hand = api.load(file)
     # Only the format asked for: on a 1 MB file each costs a fifth of a second or more.
     click.echo(json.dumps(api.summary_json(hand), indent=2, ensure_ascii=False) if fmt == "json"
                else api.summary_text(hand))
@@ -143,7 +122,7 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
 
     from . import graph as gr, stages as st
 
-    hand = _load(file)
+    hand = api.load(file)
     if stages:
         from .derive import derive
 
@@ -181,7 +160,7 @@ def _plain(text: str, ascii: bool) -> str:
     """`--ascii`: the whole text in plain ASCII, its prose (…, ←, –) as well as its terms."""
     if not ascii:
         return text
-    from .printers import ascii_text
+    from .algebra.terms import ascii_text
 
     return ascii_text(text)
 
@@ -218,7 +197,7 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
         imp = import_model(file, Options())
         hand, geometry, where = imp.hand, imp.witness, f"real geometry of {file} at its grasp configuration"
     else:
-        hand = _load(file)
+        hand = api.load(file)
     values = {}
     for item in at:
         name, _, value = item.partition("=")
@@ -257,7 +236,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     if figures and fmt != "latex":
         raise click.BadParameter("the figures are TikZ pictures in the LaTeX output: add --format latex",
                                  param_hint="--figures")
-    hand = _load(file)
+    hand = api.load(file)
     if suggest_file:
         _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
     rules = None
@@ -483,7 +462,7 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     from . import schemes_report as rep
     from .schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey
 
-    hand = _load(file)
+    hand = api.load(file)
     m = api.mobility(hand)
     n_axes = len(actuable_axes(hand))  # a coupled follower is driven by its leaders' actuator
     if plot and size != "all":
@@ -563,7 +542,7 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
     """
     from .report import verify_json, verify_text
 
-    hand = _load(file)
+    hand = api.load(file)
     seeds = (seed, seed + 1, seed + 2)
     with _stages("verify") as progress:
         result = api.verify(hand, claim, seeds, progress=progress)
@@ -680,8 +659,6 @@ def _leading_comment(path, width: int = 64) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    global _WHOLE_PROCESS
-    _WHOLE_PROCESS = argv is None
     args = list(argv if argv is not None else sys.argv[1:])
     # Errors come out as JSON too when the user asked for JSON output.
     fmt_json = any(a.lower() == "--format=json" or (a == "--format" and b.lower() == "json")

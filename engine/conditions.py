@@ -29,9 +29,9 @@ from functools import lru_cache
 from itertools import combinations
 from typing import Callable
 
-from .geometry import Geometry
+from .algebra.geometry import Geometry
+from .algebra.terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var, note_names
 from .hand.model import DirectionName, Line
-from .terms import Cross, Dir, LineDir, Meet, Phrase, Pitch, Product, Pt, Sub, Var, note_names
 
 MARGIN = 0.2  # generic conditions hold with at least this much room (unit-scale geometry)
 EXACT = 1e-9  # special positions hold to this

@@ -34,27 +34,15 @@ from pathlib import Path
 
 import numpy as np
 
+from .algebra.geometry import Geometry
+from .algebra.terms import IDENTITY, Cross, Dir, LineDir, Pt, Sub, Term, factors, has_meet, map_args, product
 from .conditions import Context
 from .derive import Engine, Step, normalize
 from .errors import DexgroupError, Note, did_you_mean
-from .geometry import Geometry
 from .hand.catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
 from .hand.model import DirectionName, Line
+from .language.expressions import parse_term
 from .resources import data_file
-from .terms import (
-    IDENTITY,
-    Cross,
-    Dir,
-    LineDir,
-    Pt,
-    Sub,
-    Term,
-    factors,
-    has_meet,
-    map_args,
-    parse_term,
-    product,
-)
 from .witness import Valuation
 
 FIRST_ORDER = "≃"  # the relation of a first-order step: same tangent space at the identity
@@ -451,7 +439,8 @@ def _why(s: Step) -> str:
 
 
 def text(d: ContactDerivation, ascii: bool = False) -> str:
-    from .printers import ASCII, TEXT, UNICODE, rules_footer, rules_used
+    from .algebra.terms import ASCII
+    from .printers import TEXT, UNICODE, rules_footer, rules_used
 
     e = d.entry
     aka = f" (also {', '.join(e.aliases)})" if e.aliases else ""

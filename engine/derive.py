@@ -17,12 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from itertools import combinations
 
-from .conditions import CONDITIONS, Context
-from .hand.catalog import contact_names, load_contacts
-from .hand.model import DirectionName, Hand, Line
-from .hand_terms import contact_term, finger_term, finite_contact_term
-from .ruleset import Rule, RuleSet
-from .terms import (
+from .algebra.terms import (
     Cross,
     Dir,
     LineDir,
@@ -38,7 +33,12 @@ from .terms import (
     meet,
     product,
 )
-from .validate import geometry
+from .conditions import CONDITIONS, Context
+from .hand.catalog import contact_names, load_contacts
+from .hand.model import DirectionName, Hand, Line
+from .hand_terms import contact_term, finger_term, finite_contact_term
+from .language.validate import geometry
+from .ruleset import Rule, RuleSet
 
 
 @dataclass(frozen=True)

@@ -29,9 +29,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import lie
+from .algebra.terms import Dir, LineDir, Sub, Term, factors, has_meet
 from .hand.model import Hand
 from .hand_terms import contact_term, joint_term
-from .terms import Dir, LineDir, Sub, Term, factors, has_meet
 
 FREE, UNCONTROLLED = "tab:blue", "tab:red"
 
@@ -225,7 +225,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     from .certificate import closed_chain
     from .errors import DexgroupError
     from .hand.model import AxisRef
-    from .validate import no_axis, resolve_axis
+    from .language.validate import no_axis, resolve_axis
 
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)

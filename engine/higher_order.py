@@ -446,8 +446,8 @@ def name_span(T: np.ndarray, w) -> tuple[list[str], int]:
     directions, rotations about named directions through named points, rotations about
     lines through two named points. Returns a spanning choice of names (as few and as
     simple as the greedy order finds) and how many dimensions stay unnamed."""
-    from .terms import Dir
-    from .validate import declared_names
+    from .algebra.terms import Dir
+    from .language.validate import declared_names
 
     if T.shape[1] == 0:
         return [], 0

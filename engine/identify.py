@@ -38,8 +38,8 @@ from itertools import combinations, permutations
 import numpy as np
 
 from . import lie
+from .algebra.terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, product
 from .hand.model import Hand
-from .terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, product
 from .witness import Witness, make_witness
 
 MAX_FACTORS = 3  # products of at most this many subgroups
@@ -70,7 +70,7 @@ def named_geometry(hand: Hand, w: Witness) -> Named:
 
 
 def _named_geometry(hand: Hand, w: Witness) -> Named:
-    from .validate import declared_names
+    from .language.validate import declared_names
 
     g = w.geometry
     points = {p: w.points[p] for p in declared_names(hand)[0] if p in w.points}
@@ -121,7 +121,7 @@ def subgroups_in(T: np.ndarray, hand: Hand, w: Witness, kinds: str | None = None
     """Hervé's subgroups over the named geometry whose Lie algebra lies in T, without repeats
     (two names of one subgroup, such as R(C1, line(C1,C3)) and R(C3, line(C1,C3)), count once;
     the first name, in the order below, is kept)."""
-    from .terms import sub
+    from .algebra.terms import sub
 
     Q = lie.span(T)
     named = named_geometry(hand, w)
@@ -485,7 +485,7 @@ def _largest_angle(A: np.ndarray, B: np.ndarray) -> float:
 
 def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budget: int = BUDGET) -> Identification:
     """Name the object's set (or, with `locked`, what escapes the actuators) where no rule did."""
-    from .terms import sub
+    from .algebra.terms import sub
 
     w = make_witness(hand, 0)
     T = object_tangent(hand, w, locked)

@@ -403,7 +403,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     report["notes"] = list(tree.notes)
 
     text = _write(tree, opts, report, fingers, relations, comments, couplings, palm)
-    from .parser import parse_text
+    from .language.parser import parse_text
 
     hand = parse_text(text, f"<import of {tree.path}>")
     hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm)
@@ -636,7 +636,7 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
 def _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm):
     """The relations must admit generic random geometry (the certificate's witness). Where
     the point relations defeat it, they are kept as comments instead, and the file says so."""
-    from .parser import parse_text
+    from .language.parser import parse_text
     from .witness import admits_witness
 
     if not any("line(" in r[0] for r in relations):
@@ -655,7 +655,7 @@ def _check_witness(hand, text, tree, opts, report, fingers, relations, comments,
 def real_witness(hand, geo, seed: int = 0):
     """A Witness holding the imported geometry at the grasp configuration: each parallel
     class takes the real direction of one member (a palm axis where it has one)."""
-    from .validate import declared_names, geometry
+    from .language.validate import declared_names, geometry
     from .witness import Witness
 
     pts, dirs = geo

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from itertools import combinations
 from pathlib import Path
 
-from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
+from .algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
 
 
 @dataclass

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import lie
-from .terms import Meet, Product, Sub, Term, has_meet
+from .algebra.terms import Meet, Product, Sub, Term, has_meet
 
 if TYPE_CHECKING:  # annotations only: witness imports numeric
     from .witness import Witness

@@ -1,12 +1,8 @@
 """Printers of an Analysis: plain text (ASCII), Unicode text, Markdown, LaTeX, and JSON.
 
-One printer class per format, by dispatch over classes as SymPy's `Printer` does:
-`printer.doprint(x)` calls `_print_<Class>` for the first class in `type(x).__mro__`
-that the printer defines. Terms (`Sub`, `Product`, `Meet`, their arguments `Pt`, `Dir`,
-`LineDir`, `Cross`, `Pitch`), prose (`str`), identifiers (`Code`) and sentences that mix
-them (`terms.Phrase`) are printed that way; a new term class is one `_print_<Class>` method on
-`UnicodePrinter` (and on `LatexPrinter` when its LaTeX differs). No format is made from
-another format's output.
+One printer class per format, each extending the printer of terms and prose of its notation
+(`algebra.terms`, `algebra.latex`: dispatch over classes as SymPy's `Printer` does) with the
+analysis's `Content`. No format is made from another format's output.
 
 Every format prints the same content, gathered once by `content(a)`: the steps with their
 justifications, the result and its status, the mobilities and the certificate, the step-5
@@ -17,27 +13,11 @@ and citation). The printers only read the Analysis.
 from __future__ import annotations
 
 import re
-import unicodedata
 from dataclasses import dataclass
 
-from .terms import Meet, Phrase, Product, Sub
-
-# Prose symbols in plain ASCII (the --ascii text and JSON).
-ASCII = str.maketrans({"·": "*", "∩": "&", "∦": "not||", "∥": "||", "≠": "!=", "⊆": "<=", "λ": "lambda",
-                       "ε": "eps", "−": "-", "×": "x", "–": "-", "—": "-", "⊥": "_|_", "⊂": "<", "≃": "~=",
-                       "§": "sec.", "←": "<-", "…": "..."})
-
-
-def ascii_text(s: str) -> str:
-    """Prose in plain ASCII: the symbols above, letters without their accents, any other
-    character by its code point."""
-    s = unicodedata.normalize("NFKD", s.translate(ASCII))
-    return "".join(c if c.isascii() else "" if unicodedata.combining(c) else f"<U+{ord(c):04X}>" for c in s)
-
-
-class Code(str):
-    """An identifier printed literally: a rule id, an axis (`A1:u1`), a hand or file name."""
-
+from .algebra import latex, terms
+from .algebra.latex import TEX_SYMBOL, tex_text
+from .algebra.terms import Code, Meet, Phrase, Product
 
 # -- statuses ------------------------------------------------------------------------------
 # How a status reads, by status: a phrase, or a function giving one of what has the status
@@ -215,76 +195,8 @@ def content(a) -> Content:
 # -- printers ------------------------------------------------------------------------------
 
 
-_METHODS: dict = {}  # (printer class, class printed) -> the method that prints it
-
-
-class Printer:
-    """Dispatch by class: `doprint(x)` calls `self._print_<Class>(x)` for the first class
-    of x's method resolution order that this printer defines."""
-
-    def doprint(self, x) -> str:
-        method = _METHODS.get((type(self), type(x)))
-        if method is None:
-            method = _METHODS[type(self), type(x)] = self._method(type(x))
-        return method(self, x)
-
-    @classmethod
-    def _method(cls, kind: type):
-        for c in kind.__mro__:
-            method = getattr(cls, "_print_" + c.__name__, None)
-            if method is not None:
-                return method
-        raise TypeError(f"{cls.__name__} cannot print a {kind.__name__}")
-
-    def _print_Phrase(self, p: Phrase) -> str:
-        return "".join(self.doprint(x) if isinstance(x, str) else self.term(x) for x in p.pieces)
-
-    def term(self, t) -> str:
-        """A term inside prose (Markdown puts it in code, LaTeX in math)."""
-        return self.doprint(t)
-
-
-class UnicodePrinter(Printer):
-    """The paper's notation: `{G(y)}·{R(C1, line(C1,C2))}`."""
-
-    dot, cap = "·", " ∩ "
-
-    def _print_str(self, s: str) -> str:
-        return s
-
-    def _print_Code(self, s: str) -> str:
-        return str(s)
-
-    def name(self, n: str) -> str:
-        return n
-
-    def _print_Pt(self, p) -> str:
-        return self.name(p.name)
-
-    def _print_Dir(self, d) -> str:
-        return self.name(d.name)
-
-    def _print_LineDir(self, d) -> str:
-        return f"line({self.name(d.p)},{self.name(d.q)})"
-
-    def _print_Cross(self, d) -> str:
-        return f"cross({self.name(d.u)},{self.name(d.v)})"
-
-    def _print_Pitch(self, h) -> str:
-        return f"{h.value:g}" if isinstance(h.value, float) else self.name(h.value)
-
-    def _print_Var(self, v) -> str:
-        return v.name
-
-    def _print_Sub(self, s: Sub) -> str:
-        inner = f"({', '.join(self.doprint(x) for x in s.args)})" if s.args else ""
-        return "{" + s.kind + inner + "}"
-
-    def _print_Product(self, t: Product) -> str:
-        return self.dot.join(f"({self.doprint(f)})" if isinstance(f, Meet) else self.doprint(f) for f in t.factors)
-
-    def _print_Meet(self, t: Meet) -> str:
-        return self.cap.join(self.doprint(p) for p in t.parts)
+class UnicodePrinter(terms.UnicodePrinter):
+    """The analysis in the paper's notation."""
 
     # -- the analysis --------------------------------------------------------------------
     def _print_Content(self, c: Content) -> str:
@@ -311,16 +223,8 @@ class UnicodePrinter(Printer):
         return "\n".join(out)
 
 
-class TextPrinter(UnicodePrinter):
-    """Plain ASCII, for terminals without Unicode: `{G(y)}*{R(C1, line(C1,C2))}`."""
-
-    dot, cap = "*", " & "
-
-    def _print_str(self, s: str) -> str:
-        return ascii_text(s)
-
-    def _print_Code(self, s: str) -> str:
-        return ascii_text(s)
+class TextPrinter(terms.TextPrinter, UnicodePrinter):
+    """The analysis in plain ASCII, for terminals without Unicode."""
 
 
 UNICODE, TEXT = UnicodePrinter(), TextPrinter()
@@ -364,133 +268,12 @@ class MarkdownPrinter(UnicodePrinter):
         return "\n".join(out) + "\n"
 
 
-# -- LaTeX ---------------------------------------------------------------------------------
+class LatexPrinter(latex.LatexPrinter, UnicodePrinter):
+    """The analysis in LaTeX: its steps as an align block, justifications, result and rules."""
 
-_TEX_SPECIAL = {"\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "%": r"\%", "#": r"\#",
-                "_": r"\_\allowbreak{}", "^": r"\^{}", "~": r"\~{}", "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}",
-                '"': "''"}
-_LIGATURE = "-'`!?<>,"  # a character TeX joins with the next one (-- ?` ,,): kept apart when doubled
-# Prose symbols, in math.
-_TEX_SYMBOL = {"·": r"\cdot", "∩": r"\cap", "∦": r"\nparallel", "∥": r"\parallel", "≠": r"\neq", "⊆": r"\subseteq",
-               "×": r"\times", "⊥": r"\perp", "−": "-", "≃": r"\simeq", "⊂": r"\subset", "λ": r"\lambda", "ε": r"\varepsilon"}
-_ACCENT = {"\u0300": "`", "\u0301": "'", "\u0302": "^", "\u0303": "~", "\u0308": '"', "\u0304": "=", "\u0306": "u",
-           "\u0307": ".", "\u030a": "r", "\u030b": "H", "\u030c": "v", "\u0327": "c"}
-_LETTER = {"ß": r"\ss{}", "æ": r"\ae{}", "Æ": r"\AE{}", "ø": r"\o{}", "Ø": r"\O{}", "œ": r"\oe{}", "Œ": r"\OE{}",
-           "å": r"\aa{}", "Å": r"\AA{}", "ł": r"\l{}", "Ł": r"\L{}", "ı": r"\i{}", "–": "--", "—": "---", "§": r"\S{}"}
-_GREEK_CAPITALS = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi", "Omega"}
-
-
-def _greek(c: str) -> str | None:
-    """The math command of a Greek letter (ω -> \\omega), or None."""
-    name = unicodedata.name(c, "")
-    m = re.fullmatch(r"GREEK (SMALL|CAPITAL) LETTER (\w+)", name)
-    if not m:
-        return None
-    word = m.group(2).capitalize() if m.group(1) == "CAPITAL" else m.group(2).lower()
-    word = {"lamda": "lambda", "Lamda": "Lambda", "Omicron": "O", "omicron": "o"}.get(word, word)
-    if m.group(1) == "CAPITAL" and word not in _GREEK_CAPITALS:
-        return None
-    return word if len(word) == 1 else "\\" + word
-
-
-def _tex_char(c: str) -> str:
-    """One non-ASCII character in text mode, with the commands of OT1 fonts."""
-    if c in _LETTER:
-        return _LETTER[c]
-    if c in _TEX_SYMBOL:
-        return f"${_TEX_SYMBOL[c]}$"
-    g = _greek(c)
-    if g is not None:
-        return f"${g}$"
-    base, *marks = unicodedata.normalize("NFD", c)
-    if base.isascii() and marks and all(m in _ACCENT for m in marks):
-        out = base if base not in "ij" else "\\" + base
-        for m in marks:
-            out = "\\" + _ACCENT[m] + "{" + out + "}"
-        return out
-    return r"\texttt{[U+%04X]}" % ord(c)  # no glyph in pdflatex's default fonts
-
-
-def tex_text(s: str) -> str:
-    """Prose in LaTeX text mode, every character as written."""
-    out = []
-    for k, c in enumerate(s):
-        out.append(_TEX_SPECIAL.get(c, c) if c.isascii() else _tex_char(c))
-        if c in _LIGATURE and s[k + 1 : k + 2] in _LIGATURE:
-            out.append("{}")
-    return "".join(out)
-
-
-def tex_code(s: str) -> str:
-    """An identifier in typewriter type: the OT1 typewriter font has a glyph for every
-    printable ASCII character, so `$ ^ _ % & # ~ { } \\` print as written."""
-    out = []
-    for c in s:
-        if c.isascii() and (c.isalnum() or c in ".,:;!?()[]@*+=-"):
-            out.append(c)
-        elif c == " ":
-            out.append(r"\ ")
-        elif c.isascii() and c.isprintable():
-            out.append("{\\char%d}" % {"'": 13, "`": 18}.get(c, ord(c)))
-            if c in "_/":  # a long identifier or path may break after these
-                out.append(r"\allowbreak{}")
-        else:
-            out.append(_tex_char(c))
-    return r"\texttt{" + "".join(out) + "}"
-
-
-def tex_name(n: str) -> str:
-    """A point's or direction's name in math: trailing digits as a subscript (A1 -> A_{1}),
-    one letter in italic, a longer name in \\mathit, other characters as written."""
-    m = re.fullmatch(r"(.*?)(\d+)", n)
-    base, digits = (m.group(1), m.group(2)) if m and m.group(1) else (n, "")
-    if len(base) == 1 and base.isascii() and base.isalpha():
-        out = base
-    elif len(base) == 1 and _greek(base):
-        out = _greek(base)
-    elif base.isascii() and re.fullmatch(r"[A-Za-z0-9_]+", base):
-        out = r"\mathit{" + base.replace("_", r"\_") + "}"
-    else:
-        out = r"\textit{" + tex_text(base) + "}"
-    return out + (f"_{{{digits}}}" if digits else "")
-
-
-def _kind(kind: str) -> str:
-    """A subgroup's letter in bold, its digit as a subscript: T3 -> \\mathbf{T}_3."""
-    m = re.fullmatch(r"([A-Z]+)(\d*)", kind)
-    return r"\mathbf{" + m.group(1) + "}" + (f"_{m.group(2)}" if m.group(2) else "")
-
-
-class LatexPrinter(UnicodePrinter):
-    """LaTeX math for terms (`\\{\\mathbf{G}(y)\\} \\cdot \\{\\mathbf{R}(C_{1}, \\mathrm{line}(C_{1}, C_{2}))\\}`),
-    text mode for prose, typewriter for identifiers."""
-
-    dot, cap = r" \cdot ", r" \cap "
     # Width of one line of an equation, labels included, in characters of the Unicode
     # rendering: longer products and intersections are broken over lines (article, 10 pt).
     width = 58
-
-    def name(self, n: str) -> str:
-        return tex_name(n)
-
-    def _print_str(self, s: str) -> str:
-        return tex_text(s)
-
-    def _print_Code(self, s: str) -> str:
-        return tex_code(s)
-
-    def term(self, t) -> str:
-        return f"${self.doprint(t)}$"
-
-    def _print_LineDir(self, d) -> str:
-        return rf"\mathrm{{line}}({self.name(d.p)}, {self.name(d.q)})"
-
-    def _print_Cross(self, d) -> str:
-        return rf"{self.name(d.u)} \times {self.name(d.v)}"
-
-    def _print_Sub(self, s: Sub) -> str:
-        inner = f"({', '.join(self.doprint(x) for x in s.args)})" if s.args else ""
-        return r"\{" + _kind(s.kind) + inner + r"\}"
 
     def label(self, label: str) -> str:
         """A step's label: S1 -> \\mathcal{S}_{\\text{1}}, the finger's name upright."""
@@ -546,7 +329,7 @@ class LatexPrinter(UnicodePrinter):
         budget = self.width - max((self.label_width(ln.label) for ln in c.lines if ln.label and not ln.contact), default=0)
         for ln in c.lines:
             head = (self.label(ln.label) + " ") if ln.label is not None else ""
-            rel = _TEX_SYMBOL.get(ln.relation, ln.relation)
+            rel = TEX_SYMBOL.get(ln.relation, ln.relation)
             if ln.contact:  # in the right column, so that the contact's name does not widen the left one
                 step = self.rows(rf"&{head}\colon ", self.pieces(ln.rhs), budget, 2 + len(ln.label))
             elif ln.lhs is not None:

@@ -23,12 +23,13 @@ from pathlib import Path
 import numpy as np
 
 from . import lie
+from .algebra.terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term
 from .certificate import Comparison, compare_at
 from .conditions import CONDITIONS, EXACT
 from .errors import DexgroupError, Note
+from .language.expressions import parse_term
 from .numeric import NumericLimit, tangent_at_identity
 from .ruleset import Condition, Rule, _variables
-from .terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, parse_term
 from .witness import Valuation
 
 ATTEMPTS = 50  # draws before the instantiator gives up

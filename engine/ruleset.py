@@ -18,9 +18,10 @@ from pathlib import Path
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
+from .algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, map_args, note_names
 from .errors import NOWHERE, DexgroupError, Span, did_you_mean, source_lines
+from .language.expressions import parse_term
 from .resources import data_dir, read_cache, write_cache
-from .terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, Var, map_args, note_names, parse_term
 
 FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
 
@@ -78,14 +79,14 @@ class Rule:
 
 @lru_cache(maxsize=None)
 def _parser() -> Lark:
-    from .grammars import parser
+    from .language.grammars import parser
 
     return parser("rules", propagate_positions=True)
 
 
 @lru_cache(maxsize=None)
 def _condition_parser() -> Lark:
-    from .grammars import parser
+    from .language.grammars import parser
 
     return parser("conditions", propagate_positions=True)
 
@@ -439,7 +440,7 @@ def _term_from(x):
         return Meet(tuple(_term_from(p) for p in x[1]))
     if tag == "v":
         return Var(x[1])
-    from .terms import Sub
+    from .algebra.terms import Sub
 
     return Sub(x[1], tuple(_ARGS[a[0]](*a[1:]) for a in x[2]))
 
@@ -493,7 +494,7 @@ def load_rules(paths: list[Path] | None = None) -> RuleSet:
     """Every rule of the shipped tables, or of the given files; ids are unique."""
     files = paths if paths is not None else sorted(data_dir("rules").glob("*.rules"))
     rules, seen = [], {}
-    from .parser import decode
+    from .language.parser import decode
 
     for f in files:
         text = decode(Path(f).read_bytes(), str(f))  # not UTF-8: an error at the byte, as for a .hand file

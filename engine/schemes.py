@@ -33,10 +33,10 @@ from math import comb, prod
 import numpy as np
 
 from . import lie
+from .algebra.terms import IDENTITY, Meet, Term, meet
 from .derive import Derivation, Engine
 from .hand.model import Hand
 from .numeric import chain
-from .terms import IDENTITY, Meet, Term, meet
 from .threads import single_threaded
 
 

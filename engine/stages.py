@@ -17,11 +17,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .algebra.terms import Term, has_meet
 from .derive import Derivation
 from .graph import OBJECT, PALM, constraint_graph
 from .hand.model import Hand
 from .hand_terms import contact_term, joint_term
-from .terms import Term, has_meet
 
 
 @dataclass(frozen=True)
@@ -141,7 +141,7 @@ def text(hand: Hand, staged: list[Stage], ascii: bool = False) -> str:
             out.append(f"  {num[e.source]:>3} – {num[e.target]:<3} {e.name:<{width}}  {e.subgroup.render(ascii)}{status}")
     result = "\n".join(out)
     if ascii:
-        from .printers import ASCII
+        from .algebra.terms import ASCII
 
         result = result.translate(ASCII)
     return result

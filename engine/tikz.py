@@ -9,10 +9,11 @@ than the text is scaled down to fit (graphicx), so the document has no overfull 
 
 from __future__ import annotations
 
+from .algebra.latex import tex_text
+from .algebra.terms import Term
 from .hand.model import Hand
-from .printers import LatexPrinter, tex_text
+from .printers import LatexPrinter
 from .stages import Stage, stages
-from .terms import Term
 
 PREAMBLE = (r"\usepackage{graphicx}", r"\usepackage{tikz}")
 

@@ -17,11 +17,11 @@ from functools import lru_cache
 import numpy as np
 
 from . import lie
+from .algebra.geometry import PALM, Geometry
+from .algebra.terms import Cross, Dir, LineDir, Pt
 from .errors import DexgroupError, Note
-from .geometry import PALM, Geometry
 from .hand.model import DirectionName, Hand
-from .terms import Cross, Dir, LineDir, Pt
-from .validate import declared_names, geometry
+from .language.validate import declared_names, geometry
 
 GENERIC_TOL = 1e-3  # a witness closer than this to an undeclared coincidence is redrawn
 SOLVE_TOL = 1e-10

@@ -107,7 +107,7 @@ def test_paper_eq20_fails_by_tangent_not_dimension():
 def test_witness_satisfies_relations_and_nothing_more():
     h = hand("4F-4RRR-level")
     w = make_witness(h, 5)
-    d = lambda n: w.direction(dexgroup.terms.Dir(n))
+    d = lambda n: w.direction(dexgroup.algebra.terms.Dir(n))
     c = w.points
     assert np.linalg.norm(np.cross(c["C3"] - c["C1"], d("u2"))) < 1e-9
     assert np.linalg.norm(np.cross(c["C4"] - c["C2"], d("u1"))) < 1e-9

@@ -17,8 +17,9 @@ from dexgroup.derive import derive, match_whole
 from dexgroup.numeric import (Linkage, NumericLimit, closed_chain, contains, generic_dim, sample_path,
                               tangent_at_identity)
 from dexgroup.ruleset import default_rules
-from dexgroup.terms import Meet, Product, Var, parse_term
-from dexgroup.validate import geometry
+from dexgroup.algebra.terms import Meet, Product, Var
+from dexgroup.language.expressions import parse_term
+from dexgroup.language.validate import geometry
 from dexgroup.witness import Valuation
 
 from support import catalog_hand

@@ -27,7 +27,8 @@ from dexgroup.lie import rank, same_space
 from dexgroup.numeric import chain
 from dexgroup.resources import data_file
 from dexgroup.ruleset import default_rules
-from dexgroup.terms import Dir, Pt, Sub, parse_term, product
+from dexgroup.algebra.terms import Dir, Pt, Sub, product
+from dexgroup.language.expressions import parse_term
 from dexgroup.witness import Valuation
 
 CATALOG = load_contacts()

@@ -13,7 +13,8 @@ import pytest
 from dexgroup.analysis import analyze, certify_derivation
 from dexgroup.derive import derive
 from dexgroup.ruleset import default_rules
-from dexgroup.terms import Meet, parse_term
+from dexgroup.algebra.terms import Meet
+from dexgroup.language.expressions import parse_term
 
 from support import CATALOG, catalog_hand
 

@@ -18,7 +18,7 @@ import dexgroup
 from dexgroup.analysis import analyze
 from dexgroup.cli import main
 from dexgroup.drawing import drawing
-from dexgroup.terms import Dir
+from dexgroup.algebra.terms import Dir
 from dexgroup.witness import make_witness
 from support import CATALOG, HANDS_DIR, catalog_hand
 

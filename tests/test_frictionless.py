@@ -41,7 +41,7 @@ def test_the_derivation_uses_the_finite_model_and_agrees():
 
 def test_a_planar_finger_with_a_frictionless_contact_is_d():
     """G(y)·S(C1)·P(n1) = D (rule gen-D-GSP), so the other finger's constraint is the set."""
-    from dexgroup.terms import parse_term
+    from dexgroup.language.expressions import parse_term
 
     hand = dexgroup.parse_text("""hand "r10" {
     finger 1 { revolute A1 along y  revolute B1 along v1  contact C1 point-without-friction normal n1 }

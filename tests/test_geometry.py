@@ -6,9 +6,9 @@ import pytest
 
 import dexgroup
 from dexgroup.errors import Note
-from dexgroup.geometry import Contradiction, Geometry
+from dexgroup.algebra.geometry import Contradiction, Geometry
 from dexgroup.hand.model import DirectionName, Line
-from dexgroup.validate import geometry
+from dexgroup.language.validate import geometry
 from support import catalog_hand
 
 

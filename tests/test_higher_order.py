@@ -17,7 +17,8 @@ from dexgroup.analysis import analyze
 from dexgroup.certificate import certify, closed_chain
 from dexgroup.higher_order import analyze_chains, name_span, velocity_series
 from dexgroup.numeric import generic_dim
-from dexgroup.terms import Dir, parse_term
+from dexgroup.algebra.terms import Dir
+from dexgroup.language.expressions import parse_term
 from dexgroup.witness import make_witness
 from support import catalog_hand
 

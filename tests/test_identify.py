@@ -21,7 +21,7 @@ from dexgroup import lie
 from dexgroup.analysis import analyze
 from dexgroup.certificate import compare, object_term
 from dexgroup.identify import algebra, first_order_picture
-from dexgroup.terms import parse_term
+from dexgroup.language.expressions import parse_term
 from dexgroup.witness import make_witness
 
 from support import catalog_hand

@@ -6,7 +6,7 @@ import pytest
 
 import dexgroup
 from dexgroup.hand.model import DirectionName, Line
-from dexgroup.validate import geometry, resolve_axis
+from dexgroup.language.validate import geometry, resolve_axis
 from support import CATALOG, HANDS_DIR, PAPER_HANDS, catalog_hand, marked
 
 

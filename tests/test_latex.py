@@ -12,8 +12,9 @@ import pytest
 
 from dexgroup import api
 from dexgroup.analysis import analyze
-from dexgroup.printers import LatexPrinter, latex, tex_name
-from dexgroup.terms import parse_term
+from dexgroup.printers import LatexPrinter, latex
+from dexgroup.algebra.latex import tex_name
+from dexgroup.language.expressions import parse_term
 from support import CATALOG, catalog_hand
 
 needs_pdflatex = pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex is not installed (.ci/run installs it)")

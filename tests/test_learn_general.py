@@ -30,7 +30,7 @@ from dexgroup.conditions import Context, incidences
 from dexgroup.derive import conditions_hold, hand_context
 from dexgroup.rulecheck import check_rule, compare_rule, sound
 from dexgroup.ruleset import Condition, default_rules, parse_rules
-from dexgroup.terms import Dir, LineDir, Pt
+from dexgroup.algebra.terms import Dir, LineDir, Pt
 from dexgroup.witness import make_witness
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from dexgroup import lie
 from dexgroup.numeric import MEMBER_TOL, follows_path, least_squares
-from dexgroup.terms import parse_term
+from dexgroup.language.expressions import parse_term
 from dexgroup.witness import make_witness
 
 from support import catalog_hand

@@ -5,8 +5,10 @@ from dataclasses import dataclass
 import pytest
 
 from dexgroup.analysis import analyze
-from dexgroup.printers import STATUS, Code, LatexPrinter, MarkdownPrinter, TextPrinter, UnicodePrinter, rules_used
-from dexgroup.terms import Dir, LineDir, Phrase, Product, Sub, parse_term
+from dexgroup.printers import STATUS, LatexPrinter, MarkdownPrinter, TextPrinter, UnicodePrinter, rules_used
+from dexgroup.algebra.terms import Code
+from dexgroup.algebra.terms import Dir, LineDir, Phrase, Product, Sub
+from dexgroup.language.expressions import parse_term
 from support import CATALOG, catalog_hand
 
 

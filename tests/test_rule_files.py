@@ -175,7 +175,7 @@ def test_a_condition_on_cross_u_v_is_decided(tmp_path):
     import dexgroup
     from dexgroup.derive import derive
     from dexgroup.ruleset import default_rules
-    from dexgroup.terms import Cross, Dir
+    from dexgroup.algebra.terms import Cross, Dir
 
     path = tmp_path / "cross.rules"
     path.write_text(CROSS_RULE, encoding="utf-8")

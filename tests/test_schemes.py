@@ -17,7 +17,7 @@ from dexgroup.certificate import certify, verify_claim
 from dexgroup.hand.mobility import mobility
 from dexgroup.schemes import certify_failing, minimal, sizes, survey
 from dexgroup.schemes_report import stream_failing
-from dexgroup.terms import parse_term
+from dexgroup.language.expressions import parse_term
 from support import HANDS_DIR, catalog_hand
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))

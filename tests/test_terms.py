@@ -3,7 +3,8 @@
 import pytest
 
 from dexgroup.errors import DexgroupError
-from dexgroup.terms import IDENTITY, Meet, Product, Sub, meet, parse_term, product, sub
+from dexgroup.algebra.terms import IDENTITY, Meet, Product, Sub, meet, product, sub
+from dexgroup.language.expressions import parse_term
 
 
 @pytest.mark.parametrize(
@@ -98,7 +99,7 @@ def test_a_rule_author_may_ask_for_a_nonzero_pitch(tmp_path):
     from dexgroup.conditions import decide
     from dexgroup.rulecheck import check_rule, holds
     from dexgroup.ruleset import load_rules
-    from dexgroup.terms import Pitch
+    from dexgroup.algebra.terms import Pitch
     from dexgroup.witness import Valuation
 
     path = tmp_path / "screw.rules"

@@ -9,7 +9,7 @@ import pytest
 
 from dexgroup.errors import DexgroupError
 from dexgroup.importer import _angle, _angles
-from dexgroup.parser import parse_text
+from dexgroup.language.parser import parse_text
 from dexgroup.witness import _blocks, _gauss_newton, _min_norm_step, admits_witness, make_witness
 from support import catalog_hand
 
@@ -69,7 +69,7 @@ def test_blocks_take_their_own_steps():
 
 def test_blocks_of_a_hand_are_its_fingers():
     """Each finger's directions and points form one block; the palm's axes join none."""
-    from dexgroup.validate import geometry
+    from dexgroup.language.validate import geometry
 
     text = "hand \"h\" {\n" + "".join(
         f"    finger {k} {{\n        spherical P{k}\n        revolute A{k} along u{k}\n"

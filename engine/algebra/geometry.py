@@ -27,8 +27,8 @@ import re
 from dataclasses import dataclass, field
 from itertools import combinations
 
-from .errors import Note
-from .hand.model import Direction, DirectionName
+from ..errors import Note
+from ..hand.model import Direction, DirectionName, Line
 
 PALM = ("x", "y", "z")
 PALM_FRAME = Note("the palm directions x, y, z are orthonormal")
@@ -233,8 +233,6 @@ class Geometry:
         """Close the base once and for all (see the module's docstring); returns it."""
         if self._frozen:
             return self
-        from .hand.model import Line
-
         changed = True
         while changed:  # collinear points: every line between two of them joins their class
             changed = False

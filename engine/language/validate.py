@@ -13,7 +13,10 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-from .hand.catalog import contact_names, load_contacts
+from ..algebra.geometry import PALM, Contradiction, Geometry
+from ..errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
+from ..hand.catalog import contact_names, load_contacts
+from ..hand.model import Actuation, AxisRef, Contact, Coupling, DirectionName, Finger, Hand, Joint, RawFinger, Relation
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
 # screw's translation part |p| times its rotation part; a coupling ratio r makes one axis turn |r|
@@ -23,9 +26,6 @@ from .hand.catalog import contact_names, load_contacts
 # warnings, and a traceback for a ratio. 1e6 keeps a decade spare. (Tiny values, down to 1e-300,
 # are analysed alike: nothing to refuse there.)
 MAX_NUMBER = 1e6
-from .errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
-from .geometry import PALM, Contradiction, Geometry
-from .hand.model import Actuation, AxisRef, Contact, Coupling, DirectionName, Finger, Hand, Joint, RawFinger, Relation
 
 
 class _Checker:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import gc
 import re
+import unicodedata
 from contextlib import contextmanager
 from functools import lru_cache
 from pathlib import Path
@@ -16,8 +17,8 @@ from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from lark.lark import PostLex
 
-from .errors import DexgroupError, Note, Span, did_you_mean, source_lines, unreadable
-from .hand.model import (
+from ..errors import DexgroupError, Note, Span, did_you_mean, source_lines, unreadable
+from ..hand.model import (
     Actuation,
     AxisRef,
     Contact,
@@ -30,6 +31,8 @@ from .hand.model import (
     RawHand,
     Relation,
 )
+from .grammars import parser
+from .validate import validate
 
 
 class _WholeWords(PostLex):
@@ -51,14 +54,7 @@ class _WholeWords(PostLex):
 @lru_cache(maxsize=None)
 def hand_parser() -> Lark:
     """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
-    from .grammars import parser
-
-    try:
-        from .lark_loops import plugins  # Lark's loops made tighter (long files)
-        PLUGINS = plugins()
-    except ImportError:  # another Lark's internals: its own loops, slower
-        PLUGINS = {}
-    return parser("hand", postlex=_WholeWords(), transformer=_ToModel(), _plugins=PLUGINS)
+    return parser("hand", postlex=_WholeWords(), transformer=_ToModel())
 
 
 def _span(first: Token, last=None) -> Span:
@@ -313,10 +309,6 @@ def parse_text(text: str, path: str = "<string>") -> Hand:
 
     A byte-order mark at the start is skipped, and the text is read in Unicode's composed
     form (NFC), so that a name is one name however its accents were typed."""
-    import unicodedata
-
-    from .validate import validate
-
     text = unicodedata.normalize("NFC", text.removeprefix("\ufeff"))
     with _collector_paused():
         try:

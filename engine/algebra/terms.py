@@ -14,14 +14,9 @@ step or by the numeric certificate, never assumed here.
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Callable, Iterator, Union
-
-from lark import Lark, Transformer
-from lark.exceptions import UnexpectedInput, VisitError
-
-from .errors import DexgroupError, Span
 
 
 class _Kept:
@@ -142,7 +137,6 @@ SIGNATURES: dict[str, tuple[str, int]] = {
     "D": ("", 6),
     "S2": ("p", 2),
 }
-SUBGROUPS = tuple(k for k in SIGNATURES if k != "S2")
 
 
 @dataclass(frozen=True, order=True)
@@ -245,10 +239,10 @@ class Phrase(str):
 
 def render(t, ascii: bool = False) -> str:
     """The paper's notation (`{G(y)}·{S(C1)}`), or plain ASCII (`{G(y)}*{S(C1)}`): the
-    printers of engine/printers.py, which dispatch on the term's class."""
-    from .printers import TEXT, UNICODE
-
+    printers at the end of this module, which dispatch on the term's class."""
     return (TEXT if ascii else UNICODE).doprint(t)
+
+
 IDENTITY = Sub("I")
 
 
@@ -333,92 +327,113 @@ def sub(kind: str, *args) -> Sub:
     return Sub(kind, tuple(out))
 
 
-# -- parsing -----------------------------------------------------------------
+# -- notation: the printers of terms and prose ---------------------------------------------
+# One printer class per notation, by dispatch over classes as SymPy's `Printer` does:
+# `printer.doprint(x)` calls `_print_<Class>` for the first class in `type(x).__mro__` that the
+# printer defines. Terms, their arguments, prose (`str`), identifiers (`Code`) and sentences
+# that mix them (`Phrase`) are printed that way; a new term class is one `_print_<Class>` method
+# on `UnicodePrinter` (and on `latex.LatexPrinter` where its LaTeX differs). The printers of an
+# analysis (dexgroup.present) extend these.
+
+# Prose symbols in plain ASCII (the --ascii text and JSON).
+ASCII = str.maketrans({"·": "*", "∩": "&", "∦": "not||", "∥": "||", "≠": "!=", "⊆": "<=", "λ": "lambda",
+                       "ε": "eps", "−": "-", "×": "x", "–": "-", "—": "-", "⊥": "_|_", "⊂": "<", "≃": "~=",
+                       "§": "sec.", "←": "<-", "…": "..."})
 
 
-@lru_cache(maxsize=None)
-def _parser() -> Lark:
-    from .grammars import parser
-
-    return parser("terms", propagate_positions=True)
-
-
-class _ToTerm(Transformer):
-    def __init__(self, fail):
-        super().__init__()
-        self.fail = fail
-
-    def start(self, c):
-        return c[0]
-
-    def meet(self, c):
-        return meet(*c)
-
-    def product(self, c):
-        return product(*[x for x in c if not isinstance(x, str) or not x in "·*."])
-
-    def subgroup(self, c):
-        name, *args = c
-        args = [a for a in args if a is not None]
-        if str(name).startswith("_") and not args:
-            return Var(str(name))
-        if name not in SIGNATURES:
-            self.fail(f"unknown subgroup '{name}' (known: {', '.join(SIGNATURES)})", name)
-        sig, _ = SIGNATURES[name]
-        if len(args) != len(sig):
-            self.fail(f"{name} takes {len(sig)} argument{'s' if len(sig) != 1 else ''}, not {len(args)}", name)
-        out = []
-        for want, a in zip(sig, args):
-            kind, value = a
-            if want == "p" and kind == "name":
-                out.append(Pt(value))
-            elif want == "d" and kind in ("name", "line", "cross"):
-                out.append(Dir(value) if kind == "name" else LineDir(*value) if kind == "line" else Cross(*value))
-            elif want == "h" and kind in ("name", "number"):
-                out.append(Pitch(value))
-            else:
-                what = {"p": "a point", "d": "a direction", "h": "a pitch"}[want]
-                self.fail(f"argument of {name} should be {what}", name)
-        return Sub(str(name), tuple(out))
-
-    def name_arg(self, c):
-        return ("name", str(c[0]))
-
-    def line_arg(self, c):
-        return ("line", (str(c[0]), str(c[1])))
-
-    def cross_arg(self, c):
-        return ("cross", (str(c[0]), str(c[1])))
-
-    def number_arg(self, c):
-        return ("number", float(c[0]))
+def ascii_text(s: str) -> str:
+    """Prose in plain ASCII: the symbols above, letters without their accents, any other
+    character by its code point."""
+    s = unicodedata.normalize("NFKD", s.translate(ASCII))
+    return "".join(c if c.isascii() else "" if unicodedata.combining(c) else f"<U+{ord(c):04X}>" for c in s)
 
 
-def parse_term(text: str, path: str = "<expression>", line: int = 1, column: int = 1) -> Term:
-    """Parse an expression such as `{G(y)}·{S(C1)}`; errors point into `text`."""
+class Code(str):
+    """An identifier printed literally: a rule id, an axis (`A1:u1`), a hand or file name."""
 
-    def fail(message, token=None, col=None):
-        col = token.column if token is not None and getattr(token, "column", None) else (col or 1)
-        raise DexgroupError(
-            message,
-            path=path,
-            span=Span(line=line, column=column + col - 1, end_line=line, end_column=column + col - 1 + (len(str(token)) if token else 1)),
-            text="\n" * (line - 1) + " " * (column - 1) + text,
-            label="bad-expression",
-        )
 
-    try:
-        tree = _parser().parse(text)
-    except UnexpectedInput as exc:
-        fail("cannot read the expression here", col=exc.column)
-    try:
-        return _ToTerm(fail).transform(tree)
-    except VisitError as exc:  # Lark wraps what a Transformer raises
-        raise exc.orig_exc from None
-    except RecursionError:  # the tree is walked recursively: thousands of nested brackets
-        depth = deepest = at = 0
-        for i, ch in enumerate(text):
-            depth += (ch in "({") - (ch in ")}")
-            if depth > deepest:
-                deepest, at = depth, i + 1
-        fail(f"the expression nests {deepest} brackets deep, too deep to read: write it with fewer", col=at)
+_METHODS: dict = {}  # (printer class, class printed) -> the method that prints it
+
+
+class Printer:
+    """Dispatch by class: `doprint(x)` calls `self._print_<Class>(x)` for the first class
+    of x's method resolution order that this printer defines."""
+
+    def doprint(self, x) -> str:
+        method = _METHODS.get((type(self), type(x)))
+        if method is None:
+            method = _METHODS[type(self), type(x)] = self._method(type(x))
+        return method(self, x)
+
+    @classmethod
+    def _method(cls, kind: type):
+        for c in kind.__mro__:
+            method = getattr(cls, "_print_" + c.__name__, None)
+            if method is not None:
+                return method
+        raise TypeError(f"{cls.__name__} cannot print a {kind.__name__}")
+
+    def _print_Phrase(self, p: Phrase) -> str:
+        return "".join(self.doprint(x) if isinstance(x, str) else self.term(x) for x in p.pieces)
+
+    def term(self, t) -> str:
+        """A term inside prose (Markdown puts it in code, LaTeX in math)."""
+        return self.doprint(t)
+
+
+class UnicodePrinter(Printer):
+    """The paper's notation: `{G(y)}·{R(C1, line(C1,C2))}`."""
+
+    dot, cap = "·", " ∩ "
+
+    def _print_str(self, s: str) -> str:
+        return s
+
+    def _print_Code(self, s: str) -> str:
+        return str(s)
+
+    def name(self, n: str) -> str:
+        return n
+
+    def _print_Pt(self, p) -> str:
+        return self.name(p.name)
+
+    def _print_Dir(self, d) -> str:
+        return self.name(d.name)
+
+    def _print_LineDir(self, d) -> str:
+        return f"line({self.name(d.p)},{self.name(d.q)})"
+
+    def _print_Cross(self, d) -> str:
+        return f"cross({self.name(d.u)},{self.name(d.v)})"
+
+    def _print_Pitch(self, h) -> str:
+        return f"{h.value:g}" if isinstance(h.value, float) else self.name(h.value)
+
+    def _print_Var(self, v) -> str:
+        return v.name
+
+    def _print_Sub(self, s: Sub) -> str:
+        inner = f"({', '.join(self.doprint(x) for x in s.args)})" if s.args else ""
+        return "{" + s.kind + inner + "}"
+
+    def _print_Product(self, t: Product) -> str:
+        return self.dot.join(f"({self.doprint(f)})" if isinstance(f, Meet) else self.doprint(f) for f in t.factors)
+
+    def _print_Meet(self, t: Meet) -> str:
+        return self.cap.join(self.doprint(p) for p in t.parts)
+
+
+class TextPrinter(UnicodePrinter):
+    """Plain ASCII, for terminals without Unicode: `{G(y)}*{R(C1, line(C1,C2))}`."""
+
+    dot, cap = "*", " & "
+
+    def _print_str(self, s: str) -> str:
+        return ascii_text(s)
+
+    def _print_Code(self, s: str) -> str:
+        return ascii_text(s)
+
+
+UNICODE, TEXT = UnicodePrinter(), TextPrinter()
