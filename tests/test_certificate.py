@@ -1,7 +1,7 @@
 """The numeric certificate, on the catalog hands.
 
 Expected values come from reasoning written here, not from the paper. The
-invariant description of ENGINE.md §3 does most of it: a finger whose joints
+invariant description (docs: Mathematics, point invariants) does most of it: a finger whose joints
 generate G(u) and whose contact at C is a point with friction (or a soft finger)
 constrains the object exactly by `u·(g(C) − C) = 0`, one scalar condition, so its
 constraint is 5-dimensional, and n such independent conditions leave 6 − n.

@@ -1,4 +1,4 @@
-"""The common-factor rule (ENGINE.md §3): (H·A) ∩ (H·B) = H·((H·A) ∩ B) for a subgroup H.
+"""The common-factor rule (docs: Mathematics, common factor): (H·A) ∩ (H·B) = H·((H·A) ∩ B) for a subgroup H.
 
 The engine takes it where two finger constraints share their first factor and no
 intersection rule reduces the pair, then tries the rules on the inner

@@ -1,6 +1,6 @@
 """The rule engine on the catalog hands.
 
-Expected results come from the reasoning of ENGINE.md §3 (point invariants:
+Expected results come from the reasoning of the docs' Mathematics page (point invariants:
 G(u)·S(N) = {g : u·(g(N) − N) = 0}), checked by the certificate here too.
 """
 

@@ -6,7 +6,7 @@ Expected values come from reasoning, which the tests then check against the cert
 - two fingers with enough joints each reach every displacement: {D};
 - T(z)·R(A1, y)·S(C1) lies in G(y)·S(C1) (z ⊥ y) and has its dimension 5, so it equals it
   near the identity, and G(y)·S(C4) ∩ G(y)·S(C1) is G(y)·R(C1, line(C1,C4)) (rule int-GS-GS);
-- the paper's eq. (20) hand: its set is 2-dimensional and not a subgroup (ENGINE.md §7).
+- the paper's eq. (20) hand: its set is 2-dimensional and not a subgroup (docs: Mathematics, not a subgroup).
 """
 
 from __future__ import annotations

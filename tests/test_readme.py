@@ -1,12 +1,13 @@
-"""The README's quoted sessions stay true: each fenced block marked `<!-- readme-check -->` on
-the line before it is run, command by command, and its output compared with the quote.
+"""The README's and the docs pages' quoted sessions stay true: each fenced block marked
+`<!-- readme-check -->` on the line before it is run, command by command, and its output
+compared with the quote.
 
 In a quote, a line that begins with `…` stands for any lines (none too), a `…` inside a line for
 any text, and the numbers the witness decides are masked on both sides as the golden files'
 comparison masks them (`test_derive.masked`). Commands are `dexgroup …` (run in-process) and
-`cat FILE`, in a scratch folder; `catalogs/hands/` and `tests/models/real/` are the catalog
-and the real hands beside the repository (a block that needs them is skipped without them).
-Lines of the Python API block show what they return, in the comment after them."""
+`cat FILE`, in a scratch folder; `catalogs/hands/` and `tests/models/` are the catalog and the
+test models of the repository. Lines of the README's Python API block show what they return, in
+the comment after them."""
 
 from __future__ import annotations
 
@@ -22,16 +23,17 @@ from test_derive import masked
 
 REPO = Path(__file__).resolve().parent.parent
 README = REPO / "README.md"
+PAGES = sorted(p for p in (REPO / "docs").rglob("*.md"))  # the docs site's hand-written pages
 MARK = "<!-- readme-check -->"
-REAL = REPO / "tests" / "models" / "real"  # the real hands' URDFs, with their licences (MANIFEST.md)
+MODELS = REPO / "tests" / "models"  # test models, and the real hands' URDFs with their licences (real/MANIFEST.md)
 
 
-def checked_blocks(text: str) -> list[tuple[int, list[str]]]:
+def checked_blocks(text: str, name: str = "README.md") -> list[tuple[int, list[str]]]:
     """(line number of the fence, the block's lines) for every marked fenced block."""
     lines, blocks = text.split("\n"), []
     for i, line in enumerate(lines):
         if line.strip() == MARK:
-            assert lines[i + 1].startswith("```"), f"README.md:{i + 1}: {MARK} must stand right before a fence"
+            assert lines[i + 1].startswith("```"), f"{name}:{i + 1}: {MARK} must stand right before a fence"
             end = next(j for j in range(i + 2, len(lines)) if lines[j].startswith("```"))
             blocks.append((i + 2, lines[i + 2:end]))
     return blocks
@@ -71,8 +73,8 @@ def matches(quoted: list[str], actual: list[str]) -> bool:
 def _arg(word: str) -> str:
     if word.startswith("catalogs/hands/"):
         return str(HANDS_DIR / word.removeprefix("catalogs/hands/"))
-    if word.startswith("tests/models/real/"):
-        return str(REAL / word.removeprefix("tests/models/real/"))
+    if word.startswith("tests/models/"):
+        return str(MODELS / word.removeprefix("tests/models/"))
     return word
 
 
@@ -89,19 +91,30 @@ def run(command: str, capsys) -> list[str]:
     return (out.out + out.err).rstrip("\n").split("\n")
 
 
-BLOCKS = checked_blocks(README.read_text(encoding="utf-8"))
+def _name(path: Path) -> str:
+    return path.relative_to(REPO).as_posix()
 
 
-def test_the_readme_has_checked_sessions():
-    assert len(BLOCKS) >= 5 and all(sessions(block) for _, block in BLOCKS)
+FILES = [README, *PAGES]
+BLOCKS = {_name(p): checked_blocks(p.read_text(encoding="utf-8"), _name(p)) for p in FILES}
 
 
-@pytest.mark.parametrize("line, block", BLOCKS, ids=[f"README.md:{n}" for n, _ in BLOCKS])
-def test_a_quoted_session_is_what_the_commands_print(line, block, tmp_path, monkeypatch, capsys):
+def test_the_readme_and_the_docs_have_checked_sessions():
+    assert all(sessions(block) for blocks in BLOCKS.values() for _, block in blocks)
+    assert len(BLOCKS["README.md"]) >= 3
+    assert all(BLOCKS[f"docs/{page}.md"] for page in ("tutorial", "results", "schemes", "hand-language"))
+
+
+@pytest.mark.parametrize("name", [n if n == "README.md" else pytest.param(n, marks=pytest.mark.slow)
+                                  for n, blocks in BLOCKS.items() if blocks])
+def test_a_quoted_session_is_what_the_commands_print(name, tmp_path, monkeypatch, capsys):
+    """A file's blocks run in order in one scratch folder, as a reader would type them (the
+    tutorial's later sessions read the file its first one writes)."""
     monkeypatch.chdir(tmp_path)
-    for command, quoted in sessions(block):
-        actual = run(command, capsys)
-        assert matches(quoted, actual), (f"README.md:{line}: `{command}` prints\n" + "\n".join(actual))
+    for line, block in BLOCKS[name]:
+        for command, quoted in sessions(block):
+            actual = run(command, capsys)
+            assert matches(quoted, actual), (f"{name}:{line}: `{command}` prints\n" + "\n".join(actual))
 
 
 def test_the_matcher_skips_only_where_the_quote_says_so():
@@ -153,20 +166,32 @@ def test_the_readme_python_api_lines_show_what_they_return():
         assert _shows(comments[code], shown), f"README: `{code}  # {comments[code]}`, but it is {shown}"
 
 
-def _first_block_after(heading: str) -> str:
-    text = README.read_text(encoding="utf-8")
-    block = text[text.index(heading):]
-    block = block[block.index("```\n") + 4:]
+def _first_block(page: str) -> str:
+    text = (REPO / "docs" / page).read_text(encoding="utf-8")
+    block = text[text.index("```\n") + 4:]
     return block[:block.index("```")]
 
 
-def test_the_readme_s_hand_and_rule_examples_are_the_shipped_ones():
+def test_the_docs_hand_and_rule_examples_are_the_shipped_ones():
     from dexgroup.resources import data_dir
 
-    assert _first_block_after("## The `.hand` language") == (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
-    rule = _first_block_after("## Rules, and how to add them")
+    assert _first_block("hand-language.md") == (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
+    rule = _first_block("rules.md")
     assert rule.startswith("rule gen-G-3R ")
     assert rule in data_dir("rules").joinpath("generation.rules").read_text(encoding="utf-8")
+
+
+def test_the_readme_is_short_and_its_links_lead_somewhere():
+    text = README.read_text(encoding="utf-8")
+    assert len(text.split("\n")) <= 400
+    links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
+    assert any(link.startswith("docs/") for link in links)
+    for link in links:
+        if "://" in link:
+            continue
+        target = REPO / link
+        generated = {"docs/reference/cli.md", "docs/reference/api.md", "docs/reference/rules.md"}
+        assert target.exists() or link in generated, f"README links to {link}, which is not in the repository"
 
 
 def test_the_command_table_names_every_option_and_no_other():

@@ -1,4 +1,4 @@
-"""A numeric property test for every rule of the shipped tables (ENGINE.md §3).
+"""A numeric property test for every rule of the shipped tables (docs: Mathematics, rules are theorems).
 
 Each rule is a theorem: for every geometry meeting its side conditions, both
 sides agree near the grasp. The engine's property check (`dexgroup.rulecheck`,
@@ -242,7 +242,7 @@ def test_common_factor_at_two_parallel_rotations(result, holds_):
 
 
 def test_the_papers_form_happens_to_hold_for_2f_2rr():
-    """At eq. (7)'s own instance both forms give G(u)·R(A, line(A, B)): ENGINE.md §3."""
+    """At eq. (7)'s own instance both forms give G(u)·R(A, line(A, B)) (docs: Mathematics, common factor)."""
     rule = _cf("paper-eq7-2F", "G(u) · S(A) ∩ G(u) · S(B)", "G(u) · (S(A) ∩ S(B))",
                "distinct(A, B), nonparallel(line(A, B), u)")
     assert rulecheck.check_rule(rule).holds
