@@ -50,6 +50,7 @@ class Element:
     role: str = ""  # for motions: free or uncontrolled
     checked: bool | None = None  # for motions: in the certificate's twist space at this configuration
     term: str = ""  # the factor it draws, in the paper's notation
+    finger: str = ""  # the finger it belongs to (joints, links, contacts, normals)
 
     def point(self, k: int = 0) -> np.ndarray:
         return np.array(self.points[k])
@@ -65,6 +66,8 @@ class Drawing:
     uncontrolled: str = ""
     notes: list[str] = field(default_factory=list)
     scale: float = 1.0  # the length of a drawn joint axis, from the hand's size
+    witness: object = field(default=None, repr=False)  # the geometry drawn (a Witness, or an imported one)
+    locked: frozenset = frozenset()  # the axes the actuators hold, for the uncontrolled motions
 
     def find(self, kind: str | None = None, name: str | None = None, role: str | None = None) -> list[Element]:
         return [e for e in self.elements if (kind is None or e.kind == kind) and (name is None or e.name == name)
@@ -89,6 +92,7 @@ class Drawing:
                  **({"motion": e.motion} if e.motion else {}),
                  **({"direction": rounded(e.direction)} if e.direction is not None else {}),
                  **({"pitch": e.pitch} if e.pitch is not None else {}),
+                 **({"finger": e.finger} if e.finger else {}),
                  **({"role": e.role, "checked": e.checked, "term": e.term} if e.kind == "motion" else {})}
                 for e in self.elements
             ],
@@ -393,30 +397,11 @@ def _exact(a) -> bool:
     return not has_meet(a.result) and a.derivation.relation == "="
 
 
-def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: dict[str, float] | None = None,
-            geometry=None, analysis=None, where: str | None = None) -> Drawing:
-    """The picture's data: the hand at the grasp (or at `at`), its free motions, and
-    with `actuate` what those actuators leave uncontrolled. `geometry` replaces the
-    witness (e.g. an imported model's real geometry, `Imported.witness`), and `where`
-    says what it is."""
-    from .analysis import analyze
-    from .witness import make_witness
-
-    w = geometry if geometry is not None else make_witness(hand, 0)
-    where = where or ("witness geometry (seed 0): generic numbers satisfying the relations" if geometry is None
-                      else "the geometry given")
-    Theta = configuration(hand, w, at) if at else None
-    pose = Pose(hand, w, Theta)
-    # the free motions: those of the given analysis, unless it is of an actuation (then its result is what escapes)
-    a = analysis if analysis is not None and not analysis.actuated else analyze(hand, certificate=False)
+def hand_elements(pose: Pose, L: float) -> list[Element]:
+    """The hand's drawn elements at a pose: the palm frame (axes of length L), the palm, each
+    finger's joint axes, link, contact and normal, and the object (its contact points)."""
     elements: list[Element] = []
-
-    contacts = np.array([pose.point(f.contact.name) for f in hand.fingers])
-    spread = np.concatenate([contacts] + [np.array([pose.point(j.point)]) for f in hand.fingers for j in f.joints
-                                          if j.point is not None] + [np.zeros((1, 3))])
-    L = 0.25 * max(np.ptp(spread, axis=0).max(), 1e-9)  # the length of a drawn axis: a quarter of the hand
-    center = contacts.mean(axis=0)
-
+    contacts = np.array([pose.point(f.contact.name) for f in pose.hand.fingers])
     for name, e in zip("xyz", np.eye(3)):
         elements.append(Element("frame", name, (_t(np.zeros(3)), _t(L * e)), name, direction=_t(e)))
     elements.append(Element("palm", "palm", (_t(np.zeros(3)),), "palm"))
@@ -442,29 +427,59 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
                 label = (names[i] if j.kind == "universal" else f"{j.label} (pitch {j.pitch})" if j.kind == "helical"
                          else j.label if i == 0 else "")
                 elements.append(Element("joint", names[i], pts, label, motion, _t(u),
-                                        float(pitch) if pitch is not None else None, term=str(joint_term(j))))
+                                        float(pitch) if pitch is not None else None, term=str(joint_term(j)),
+                                        finger=f.name))
             if j.kind in ("universal", "spherical"):
                 elements.append(Element("joint", j.label, (_t(p),), j.label, j.kind,
-                                        term=str(joint_term(j))))
+                                        term=str(joint_term(j)), finger=f.name))
         c = pose.point(f.contact.name)
         chain_pts = [np.zeros(3), *anchors, c]
-        elements.append(Element("link", f"finger {f.name}", tuple(_t(q) for q in chain_pts), ""))
-        elements.append(Element("contact", f.contact.name, (_t(c),), f.contact.name, term=f.contact.type))
+        elements.append(Element("link", f"finger {f.name}", tuple(_t(q) for q in chain_pts), "", finger=f.name))
+        elements.append(Element("contact", f.contact.name, (_t(c),), f.contact.name, term=f.contact.type,
+                                finger=f.name))
         n = pose.normals[f.contact.name]
         named = f.contact.normal.name if f.contact.normal is not None else ""
         elements.append(Element("normal", named or f"normal at {f.contact.name}", (_t(c), _t(c + 0.6 * L * n)),
-                                named, direction=_t(n)))
+                                named, direction=_t(n), finger=f.name))
     elements.append(Element("object", "object", tuple(_t(q) for q in contacts), "object"))
+    return elements
+
+
+def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: dict[str, float] | None = None,
+            geometry=None, analysis=None, where: str | None = None) -> Drawing:
+    """The picture's data: the hand at the grasp (or at `at`), its free motions, and
+    with `actuate` what those actuators leave uncontrolled. `geometry` replaces the
+    witness (e.g. an imported model's real geometry, `Imported.witness`), and `where`
+    says what it is."""
+    from .analysis import analyze
+    from .witness import make_witness
+
+    w = geometry if geometry is not None else make_witness(hand, 0)
+    where = where or ("witness geometry (seed 0): generic numbers satisfying the relations" if geometry is None
+                      else "the geometry given")
+    Theta = configuration(hand, w, at) if at else None
+    pose = Pose(hand, w, Theta)
+    # the free motions: those of the given analysis, unless it is of an actuation (then its result is what escapes)
+    a = analysis if analysis is not None and not analysis.actuated else analyze(hand, certificate=False)
+    elements: list[Element] = []
+
+    contacts = np.array([pose.point(f.contact.name) for f in hand.fingers])
+    spread = np.concatenate([contacts] + [np.array([pose.point(j.point)]) for f in hand.fingers for j in f.joints
+                                          if j.point is not None] + [np.zeros((1, 3))])
+    L = 0.25 * max(np.ptp(spread, axis=0).max(), 1e-9)  # the length of a drawn axis: a quarter of the hand
+    center = contacts.mean(axis=0)
+
+    elements += hand_elements(pose, L)
 
     free_basis = object_twists(hand, w, pose.Theta)
     if not _exact(a):
         elements += _numeric_motions(free_basis, center, "free", a.result.render(), contacts, L)
     else:
         elements += _motions(a.result, pose, center, "free", free_basis, contacts, L)
-    d = Drawing(hand, elements, f'hand "{hand.name}"', where, a.result.render(), scale=L)
+    d = Drawing(hand, elements, f'hand "{hand.name}"', where, a.result.render(), scale=L, witness=w)
     if actuate:
         u = analyze(hand, actuate=list(actuate), certificate=False)
-        locked = u.derivation.locked
+        locked = d.locked = u.derivation.locked
         basis = object_twists(hand, w, pose.Theta, locked)
         if not _exact(u):
             d.elements += _numeric_motions(basis, center, "uncontrolled", u.result.render(), contacts, L)
