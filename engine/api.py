@@ -185,3 +185,46 @@ def summary_json(hand: Hand) -> dict:
         **({"couplings": [{"axis": c.axis.text, "terms": [{"ratio": r, "axis": ref.text} for r, ref in c.terms]}
                           for c in hand.couplings]} if hand.couplings else {}),
     }
+
+
+MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
+
+
+def report(source, actuate: list[str] | None = None, options=None, analysis=None):
+    """The report page of a hand (a `Hand`, a `.hand` file or catalog name, or a URDF or MJCF
+    model, imported with `options`, an `importer.Options`, and drawn at its real geometry):
+    the 3-D view with its screws and sliders, the derivation, the staged graphs, the
+    actuation schemes. Returns a `render.page.Page` (`.html`, `.save(path)`; Jupyter shows it)."""
+    from . import schemes_report as rep
+    from .analysis import analyze
+    from .drawing import drawing
+    from .present.html import report_parts
+    from .render.page import Page, page
+    from .render.scene import scene
+    from .schemes import minimal, survey
+
+    geometry = where = None
+    if isinstance(source, Hand):
+        hand = source
+    elif Path(source).suffix.lower() in MODEL_SUFFIXES:  # a robot model: drawn at its real geometry
+        from .importer import Options, import_model
+
+        imp = import_model(str(source), options or Options())
+        hand, geometry = imp.hand, imp.witness
+        where = f"the real geometry of {source} at its grasp configuration"
+    else:
+        hand = load(source)
+    a = analysis if analysis is not None and not analysis.actuated else analyze(hand)
+    u = analyze(hand, actuate=actuate) if actuate else None
+    d = drawing(hand, actuate=actuate, geometry=geometry, analysis=a, where=where)
+    m = mobility(hand)
+    fewest = minimal(hand)
+    header, sections = report_parts(a, u, d.geometry, d.notes, rep.schemes_text(hand, survey(hand, m.M), m, a.dim,
+                                                                              limit=10),
+                                    rep.minimal_text(hand, fewest, m, a.dim, limit=10))
+    from importlib.metadata import version
+
+    footer = (f"Written by dexgroup {version('dexgroup')}. The page fetches nothing: three.js r187 (MIT licence, in "
+              "its script's first comment) and the page's own script and style are inlined, the mathematics is MathML.")
+    title = f"dexgroup report: {hand.name}"
+    return Page(page(title, header, sections, scene(d), footer), title)

@@ -1,0 +1,99 @@
+"""The staged graphs of kinematic constraints as inline SVG, for the report page.
+
+The same pictures as the LaTeX figures (`tikz`): the palm at the top, the object at the
+bottom, the fingers left to right in file order; the written graph's edges carry their
+subgroups (in the paper's notation, as SVG text holds no MathML), a reduced graph's edges
+their names (S1, P1), whose subgroups the page lists below in MathML. Every label is
+escaped text: an SVG holds no markup from the hand.
+"""
+
+from __future__ import annotations
+
+from .html import MATHML, esc, math
+from ..stages import Stage, stages
+
+UNIT = 62.0  # pixels per unit of the layout
+R = 13.0  # a body's radius
+
+
+def _layout(stage: Stage) -> dict[str, tuple[float, float]]:
+    """Positions in layout units: the written graph finger by finger, a reduced one palm over object."""
+    if stage.letter != "a":
+        return {"palm": (0.0, 0.0), "object": (0.0, 3.2)}
+    fingers: list[str] = []
+    for e in stage.edges:
+        if e.finger not in fingers:
+            fingers.append(e.finger)
+    depth = {f: 0 for f in fingers}
+    at = {"palm": (0.0, 0.0)}
+    for e in stage.edges:
+        if e.kind == "joint":
+            depth[e.finger] += 1
+            at[e.target] = ((fingers.index(e.finger) - (len(fingers) - 1) / 2) * 3.0, 1.6 * depth[e.finger])
+    at["object"] = (0.0, 1.6 * (max(depth.values(), default=0) + 1))
+    return at
+
+
+def svg(stage: Stage) -> str:
+    at = _layout(stage)
+    xs = [x for x, _ in at.values()]
+    x0, width = min(xs) - 1.6, max(xs) - min(xs) + 3.2
+    height = max(y for _, y in at.values()) + 1.2
+    px = {k: ((x - x0) * UNIT, (y + 0.6) * UNIT) for k, (x, y) in at.items()}
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" class="graph" width="{width * UNIT:.0f}" '
+           f'height="{height * UNIT:.0f}" viewBox="0 0 {width * UNIT:.0f} {height * UNIT:.0f}" role="img">']
+    n = len(stage.edges)
+    for k, e in enumerate(stage.edges):
+        (x1, y1), (x2, y2) = px[e.source], px[e.target]
+        color = "#c0392b" if e.status == "unresolved" else "#333"
+        if stage.letter == "a":
+            dash = ' stroke-dasharray="5 4"' if e.kind == "contact" else ""
+            out.append(f'<line x1="{x1:.1f}" y1="{y1:.1f}" x2="{x2:.1f}" y2="{y2:.1f}" stroke="{color}"{dash}/>')
+            t = 0.35 if e.kind == "contact" else 0.7 if e.source == "palm" else 0.5
+            text, lx, ly = e.subgroup.render(), x1 + t * (x2 - x1), y1 + t * (y2 - y1)
+        else:
+            dx = (k - (n - 1) / 2) * 1.6 * UNIT
+            cx = x1 + dx
+            out.append(f'<path d="M{x1:.1f},{y1:.1f} C{cx:.1f},{y1 + 1.0 * UNIT:.1f} {cx:.1f},{y1 + 2.2 * UNIT:.1f} '
+                       f'{x2:.1f},{y2:.1f}" fill="none" stroke="{color}"/>')
+            text, lx, ly = e.name, x1 + 0.75 * dx, (y1 + y2) / 2
+        out.append(f'<text x="{lx:.1f}" y="{ly + 4:.1f}" text-anchor="middle" fill="{color}" stroke="#fff" '
+                   f'stroke-width="4" paint-order="stroke">{esc(text)}</text>')
+    for node in stage.nodes:
+        x, y = px[node.id]
+        ring = ' stroke-width="3"' if node.kind != "link" else ""
+        out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="{R}" fill="#fff" stroke="#333"{ring}/>')
+        out.append(f'<text x="{x:.1f}" y="{y + 4:.1f}" text-anchor="middle">{node.number}</text>')
+        if node.kind in ("palm", "object"):
+            dy = -R - 6 if node.kind == "palm" else R + 16
+            out.append(f'<text x="{x:.1f}" y="{y + dy:.1f}" text-anchor="middle" fill="#555">{node.kind}</text>')
+    out.append("</svg>")
+    return "".join(out)
+
+
+def caption(st: Stage) -> str:
+    if not st.made:
+        return esc(st.caption)
+    lead = "no rule reduces" if st.made[-1].kind == "unreduced" else "after parallel reduction"
+    what = ", ".join(math(MATHML.label(e.name) + MATHML.mo("=") + MATHML.mo("∩").join(MATHML.label(o) for o in e.operands))
+                     for e in st.made)
+    return f"{lead} {what}"
+
+
+def figures(hand, derivation) -> str:
+    """Each stage as a figure: its picture, its caption, and (reduced stages) its edges' subgroups."""
+    out = ['<div class="graphs">']
+    for st in stages(hand, derivation):
+        items = ""
+        if st.letter != "a":
+            lis = []
+            for e in st.edges:
+                rel = "⊆" if e.relation == "⊆" else "="
+                what = " (no rule reduces it)" if e.status == "unresolved" else ""
+                what += " (an outer bound: coupled joints)" if e.relation == "⊆" else ""
+                lis.append(f"<li>{math(MATHML.label(e.name) + MATHML.mo(rel) + MATHML.doprint(e.subgroup))}{esc(what)}</li>")
+            items = '<ul class="edges">' + "".join(lis) + "</ul>"
+        out.append(f"<figure>{svg(st)}<figcaption>({st.letter}) {caption(st)}{items}</figcaption></figure>")
+    out.append("</div>")
+    return "\n".join(out)
+
