@@ -102,6 +102,7 @@ def test_a_page_over_the_limit_is_refused(monkeypatch):
         pg.page("t", "", [], {"elements": [], "fingers": [], "screws": [], "analyses": [], "scale": 1})
 
 
+@pytest.mark.slow
 def test_the_allegro_mjcf_page_is_under_the_limit():
     text = api.report(str(MODELS / "allegro_like.xml")).html
     assert 0.5 * 2**20 < len(text.encode()) < 8 * 2**20
