@@ -35,7 +35,8 @@ def why_no_browser() -> str | None:
     except ImportError:
         return "Playwright is not installed (pip install -e '.[test]'); the report page is not tested in a browser"
     if chromium_path() is None:
-        return "no Chromium found (Debian's `chromium`; .ci/run installs it); the report page is not tested in a browser"
+        return ("no Chromium found (Debian's `chromium`; .ci/run installs it); the report page is not tested in a"
+                " browser")
     return None
 
 
@@ -80,8 +81,8 @@ def chromium():
             context.close()
 
 
-@pytest.fixture(scope="module")
-def browser():
+def browser_or_skip():
+    """For a fixture: the browser, or the test skipped, saying what is missing."""
     why = why_no_browser()
     if why:
         pytest.skip(why)

@@ -11,12 +11,17 @@ import numpy as np
 import pytest
 
 import dexgroup.api as api
-from browser import browser  # noqa: F401  (the fixture)
+from browser import browser_or_skip
 
 MODELS = Path(__file__).parent / "models"
 pytestmark = pytest.mark.slow  # each page takes a few seconds to make and to load
 
 BLUE, RED = (0x1F, 0x77, 0xB4), (0xD6, 0x27, 0x28)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    yield from browser_or_skip()
 
 
 @pytest.fixture(scope="module")
@@ -122,7 +127,8 @@ def test_a_slider_moves_the_object_and_the_fingers_follow(browser, pages):
     loaded = browser.open(pages["2f"])
     page = loaded.page
     data = scene(loaded)
-    screw = next(s for s in data["screws"] if s["mode"] == "finite" and "rotation about any parallel to y" in s["title"])
+    screw = next(s for s in data["screws"]
+                 if s["mode"] == "finite" and "rotation about any parallel to y" in s["title"])
     contact = next(e["id"] for e in data["elements"] if e["kind"] == "contact" and e["name"] == "C2")
     link = next(e["id"] for e in data["elements"] if e["kind"] == "link" and e["name"] == "finger 2")
     at_grasp = np.array(page.evaluate(f"window.dexgroupView.position({contact})"))
@@ -186,7 +192,8 @@ def test_the_policy_blocks_any_other_script(browser, pages, tmp_path):
     """The Content-Security-Policy allows the page's own two scripts only: a script or an event
     handler put into the page some other way does not run (and the browser says it blocked it)."""
     text = pages["2f"].read_text(encoding="utf-8")
-    injected = text.replace("<header>", '<header><script>window.__ran = 1</script><img src="data:," onerror="window.__ran = 2">')
+    injected = text.replace("<header>", '<header><script>window.__ran = 1</script>'
+                                        '<img src="data:," onerror="window.__ran = 2">')
     path = tmp_path / "injected.html"
     path.write_text(injected, encoding="utf-8")
     loaded = browser.open(path)

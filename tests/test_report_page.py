@@ -47,7 +47,8 @@ class _Page(HTMLParser):
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
-        self.sources += [v for k, v in attrs if k in ("src", "href", "action", "srcset", "poster", "data", "xlink:href")]
+        fetched = ("src", "href", "action", "srcset", "poster", "data", "xlink:href")
+        self.sources += [v for k, v in attrs if k in fetched]
         if tag == "meta" and a.get("http-equiv", "").lower() == "content-security-policy":
             self.policy = a["content"]
         self._in = (tag, a.get("type"))

@@ -9,8 +9,8 @@ escaped text: an SVG holds no markup from the hand.
 
 from __future__ import annotations
 
-from .html import MATHML, esc, math
 from ..stages import Stage, stages
+from .html import MATHML, esc, math
 
 UNIT = 62.0  # pixels per unit of the layout
 R = 13.0  # a body's radius
@@ -75,7 +75,7 @@ def caption(st: Stage) -> str:
     if not st.made:
         return esc(st.caption)
     lead = "no rule reduces" if st.made[-1].kind == "unreduced" else "after parallel reduction"
-    what = ", ".join(math(MATHML.label(e.name) + MATHML.mo("=") + MATHML.mo("∩").join(MATHML.label(o) for o in e.operands))
+    what = ", ".join(math(MATHML.label(e.name) + MATHML.mo("=") + MATHML.mo("∩").join(map(MATHML.label, e.operands)))
                      for e in st.made)
     return f"{lead} {what}"
 
@@ -91,7 +91,8 @@ def figures(hand, derivation) -> str:
                 rel = "⊆" if e.relation == "⊆" else "="
                 what = " (no rule reduces it)" if e.status == "unresolved" else ""
                 what += " (an outer bound: coupled joints)" if e.relation == "⊆" else ""
-                lis.append(f"<li>{math(MATHML.label(e.name) + MATHML.mo(rel) + MATHML.doprint(e.subgroup))}{esc(what)}</li>")
+                equation = MATHML.label(e.name) + MATHML.mo(rel) + MATHML.doprint(e.subgroup)
+                lis.append(f"<li>{math(equation)}{esc(what)}</li>")
             items = '<ul class="edges">' + "".join(lis) + "</ul>"
         out.append(f"<figure>{svg(st)}<figcaption>({st.letter}) {caption(st)}{items}</figcaption></figure>")
     out.append("</div>")

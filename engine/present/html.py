@@ -13,8 +13,8 @@ from __future__ import annotations
 import html
 import re
 
+from ..algebra.terms import Meet, Product, Sub
 from ..printers import Code, Content, UnicodePrinter
-from ..terms import Meet, Product, Sub
 
 
 def esc(s: str) -> str:

@@ -34,7 +34,7 @@ TOL = 1e-10  # residual of a frame's equations
 ITERATIONS = 25
 HALVINGS = 8  # of a Gauss–Newton step that does not reduce the residual
 SPLITS = 4  # halvings of a slider step the chain cannot take at once
-JUMP = 8.0  # a frame farther from the last than this many times the first step is a jump (to another branch, or through a singularity)
+JUMP = 8.0  # joints moving this many times faster per unit of s than at the first frame: a jump, not the branch
 
 
 @dataclass

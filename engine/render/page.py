@@ -13,14 +13,14 @@ import base64
 import hashlib
 import html
 import json
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 LIMIT = 8 * 1024 * 1024  # the largest page written, in bytes
 THREE = "three.min.js"
 
 
-@lru_cache(maxsize=None)
+@cache
 def asset(name: str) -> str:
     return resources.files(__package__).joinpath("assets", name).read_text(encoding="utf-8")
 
@@ -46,7 +46,8 @@ def _inline_script(code: str) -> str:
 
 
 VIEWER = """<div class="viewer">
-<div id="view3d" aria-label="3-D view of the hand: drag to turn, scroll to zoom, right-drag to pan"><div id="tip" class="tip" hidden></div></div>
+<div id="view3d" aria-label="3-D view of the hand: drag to turn, scroll to zoom, right-drag to pan">
+<div id="tip" class="tip" hidden></div></div>
 <div class="controls">
 <fieldset><legend>fingers</legend><div id="finger-toggles"></div></fieldset>
 <fieldset><legend>screws</legend><div id="screw-controls"></div></fieldset>
