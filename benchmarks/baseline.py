@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from dexgroup import lie
-from dexgroup.hand_terms import finger_term
+from dexgroup.certificate import lie
+from dexgroup.derivation.hand_terms import finger_term
 from dexgroup.hand.model import Hand
-from dexgroup.numeric import chain
+from dexgroup.certificate.chains import chain
 from dexgroup.schemes import EIG_TOL
 from dexgroup.threads import single_threaded
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 
 
 def scheme_masks(n_axes: int, size: int) -> np.ndarray:

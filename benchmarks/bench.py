@@ -28,8 +28,8 @@ from pathlib import Path
 
 import dexgroup
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify
-from dexgroup.derive import derive
+from dexgroup.certificate.certify import certify
+from dexgroup.derivation.engine import derive
 
 HANDS = sorted(Path(str(resources.files("dexgroup.catalogs.hands"))).glob("*.hand"))
 
@@ -111,10 +111,11 @@ def bench_certified() -> None:
 def _split(path: str) -> None:
     """One hand's analyze with its certificate, split: the certificate, the identification, the
     two-way membership by sampling (the identification's, identify._membership, which is part of
-    `identify`, and a proved set's, analysis.check_membership, which is not), and the rest
+    `identify`, and a proved set's, certificate.membership.check_membership, which is not), and the rest
     (derivation, step dimensions, actuation lines)."""
-    from dexgroup import analysis, certificate, cli, higher_order, identify, learn, numeric  # noqa: F401  (lazy in analyze)
-    from dexgroup.ruleset import default_rules
+    from dexgroup import cli, identify, learn  # noqa: F401  (lazy in analyze)
+    from dexgroup.certificate import certify as certificate, membership
+    from dexgroup.rulebook.files import default_rules
 
     default_rules()
     start = time.process_time()  # the process's CPU time so far: interpreter, imports, rule tables
@@ -135,7 +136,7 @@ def _split(path: str) -> None:
     timed(certificate, "certify", "certify")
     timed(identify, "identify", "identify")
     timed(identify, "_membership", "membership")
-    timed(analysis, "check_membership", "proved membership")
+    timed(membership, "check_membership", "proved membership")
     h = dexgroup.load(path)
     t = time.process_time()
     analyze(h)

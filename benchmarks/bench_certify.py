@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 
 import dexgroup
-from dexgroup.certificate import SURVEY_POINTS, closed_chain
-from dexgroup.higher_order import analyze_chains
-from dexgroup.numeric import SURVEY_SCALE
+from dexgroup.certificate.certify import SURVEY_POINTS, closed_chain
+from dexgroup.certificate.higher_order import analyze_chains
+from dexgroup.certificate.numeric import SURVEY_SCALE
 from dexgroup.schemes import certify_failing, survey
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 
 HAND = Path(str(resources.files("dexgroup.catalogs.hands"))) / "4F-4RRR-level.hand"
 REPEAT = 3

@@ -57,7 +57,8 @@ def _best(run, clear, clock=time.process_time) -> tuple[float, object]:
 
 def _clear() -> None:
     """Forget every per-hand result the survey memoises, but not the witness or the rules."""
-    from dexgroup import hand_terms, schemes
+    from dexgroup.derivation import hand_terms
+    from dexgroup import schemes
 
     for f in (schemes._options, schemes._complement, hand_terms.joint_term, hand_terms.contact_term):
         f.cache_clear()
@@ -121,8 +122,8 @@ def scale(up_to: int = 9) -> None:
 
 
 def main() -> None:
-    from dexgroup.ruleset import default_rules
-    from dexgroup.witness import make_witness
+    from dexgroup.rulebook.files import default_rules
+    from dexgroup.certificate.witness import make_witness
 
     h = dexgroup.load(HAND)
     k = dexgroup.mobility(h).M

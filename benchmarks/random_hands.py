@@ -147,7 +147,8 @@ def run(seed: int, count: int, verbose: bool = False, refute: bool = False) -> l
                 row["suggested"] = ident.suggestion.verdict
             if refute and ident.status == "identified":
                 # A finer finite check than the identification's: other seeds, more samples.
-                from dexgroup.certificate import compare, object_term
+                from dexgroup.certificate.compare import compare
+                from dexgroup.certificate.certify import object_term
 
                 c = compare(object_term(hand), ident.name, hand, seeds=(5, 6), samples=5)
                 row["finer_check"] = c.verdict

@@ -7,18 +7,20 @@ printers here only read the Analysis.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import TYPE_CHECKING
 
-from .algebra.terms import Product, Sub, Term, factors
-from .derive import Derivation, Engine
+from .algebra.terms import Term
+from .certificate.conditions import general_position
+from .certificate.dims import term_dim
+from .derivation.engine import Engine
+from .derivation.steps import Derivation
 from .hand.mobility import Mobility, mobility
 from .hand.model import Hand
-from .ruleset import default_rules
+from .rulebook.files import default_rules
 from .threads import single_threaded
 
 if TYPE_CHECKING:
-    from .certificate import Certificate
+    from .certificate.certify import Certificate
 
 # numpy and the certificate are imported where they are used: a derivation whose steps'
 # dimensions all follow from the rules, or a `check`, should not pay for them at start-up.
@@ -163,36 +165,13 @@ class Analysis:
         return latex_body(self)
 
 
-def term_dim(t: Term, hand: Hand, engine: Engine) -> tuple[int, str]:
-    """A term's dimension and how it is known: by definition, by a rule, or numerically."""
-    if isinstance(t, Sub):
-        return t.dim, "definition"
-    fs = factors(t)
-    if isinstance(t, Product) and len(fs) == 2 and all(isinstance(f, Sub) and f.is_subgroup for f in fs):
-        hit = engine.intersect_pair(fs[0], fs[1])
-        if hit is not None and isinstance(hit[1], Sub):
-            d = fs[0].dim + fs[1].dim - hit[1].dim
-            return d, f"dim A·B = dim A + dim B − dim(A ∩ B), A ∩ B = {hit[1]} by {hit[0].id}"
-    return _numeric_dim(t, hand), "numeric (certificate)"
-
-
-@lru_cache(maxsize=4096)
-def _numeric_dim(t: Term, hand: Hand) -> int:
-    import numpy as np
-
-    from .numeric import generic_dim
-    from .witness import make_witness
-
-    return generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))
-
-
 @single_threaded()
 def derived_dim(hand: Hand, rules=None) -> int:
     """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
     without the other steps' dimensions and the analyses of the file's `actuate` lines."""
-    from .coupling import fixed_axes
+    from .certificate.coupling import fixed_axes
 
-    engine = Engine(hand, rules if rules is not None else default_rules())
+    engine = Engine(hand, rules if rules is not None else default_rules(), general=general_position)
     d = engine.derive(fixed_axes(hand, frozenset()))
     return term_dim(d.steps[-1].rhs, hand, engine)[0]
 
@@ -235,10 +214,10 @@ def analyze(
                     path="<actuate>", label="unknown-axis")
             names.append(axis.name)
         locked = frozenset(names)
-    from .coupling import fixed_axes
+    from .certificate.coupling import fixed_axes
 
     progress("deriving")
-    engine = Engine(hand, rules)
+    engine = Engine(hand, rules, general=general_position)
     d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
     dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
     a = Analysis(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
@@ -254,7 +233,8 @@ def analyze(
                                        sub.derivation.relation, sub.identification, sub.contradicted_at,
                                        sub.agrees, sub))
     if certificate:
-        from .certificate import certify
+        from .certificate.certify import certify
+        from .certificate.membership import check_membership
 
         progress("certificate")
         a.certificate = certify(hand, locked=locked)
@@ -263,6 +243,9 @@ def analyze(
         elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:
             progress("membership")
             a.membership = check_membership(a.result, hand, locked)
+    if certify_steps or a.agrees is False or (a.membership is not None and a.membership[0] != "holds"):
+        from .certificate.steps import certify_derivation, step_verdicts
+
     if certify_steps:
         a.step_certificates = certify_derivation(d, progress=progress)
         a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"), None)
@@ -280,56 +263,10 @@ def analyze(
     return a
 
 
-MEMBERSHIP_SEEDS = (0, 1, 2)  # a witness, and the next ones where least squares lost their way
-MEMBERSHIP_SAMPLES = 2  # sampled elements each way
-
-
-def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) -> tuple[str, str]:
-    """Is the proved set t the hand's, beyond its dimension? Two sets of one dimension can differ
-    (a rule with too weak conditions can rewrite to a wrong one), so: the tangent spaces at the
-    identity (ranks: firm, 'fails'), then, as dexgroup.identify checks a candidate, sampled
-    finite motions of the hand's closure must lie in t and sampled elements of t must keep
-    every contact, both compared as germs at the identity (`certificate.germ`). A sampled
-    element not found is asked again at the next witness, another generic geometry, not a
-    looser test ('inconclusive' where none settles it). Returns (verdict, detail)."""
-    import numpy as np
-
-    from . import lie
-    from .certificate import germ, object_term
-    from .identify import object_tangent
-    from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, sample_path, tangent_at_identity
-    from .witness import make_witness
-
-    obj = object_term(hand, locked)
-    try:
-        w = make_witness(hand, MEMBERSHIP_SEEDS[0])
-        if not lie.same_space(object_tangent(hand, w, locked), tangent_at_identity(t, w)):
-            return "fails", f"another tangent space at the identity than the hand's, at seed {MEMBERSHIP_SEEDS[0]}"
-        for seed in MEMBERSHIP_SEEDS:
-            w = make_witness(hand, seed)
-            rng = np.random.default_rng(seed + 2000)
-            mine, hands = germ(t, w), germ(obj, w)
-            why = None
-            for _ in range(MEMBERSHIP_SAMPLES):
-                path = sample_path(mine, w, rng)
-                if path is not None and not contains(hands, path, w, rng):
-                    why = f"a sampled element breaks a contact at seed {seed}"
-                    break
-                path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
-                if path is not None and not contains(mine, path, w, rng):
-                    why = f"a finite motion of the hand is not in it at seed {seed}"
-                    break
-            if why is None:
-                return "holds", f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
-    except (NumericLimit, np.linalg.LinAlgError) as exc:
-        return "inconclusive", f"the numbers cannot decide: {exc}"
-    return "inconclusive", f"{why} (and at the seeds before it)"
-
-
 def _identify(a: Analysis, suggest: bool = True) -> None:
     """Where no rule proved the set: name it from the certificate, or say why not; with
     `suggest`, propose the rule that would prove an identified set."""
-    from .certificate import certify
+    from .certificate.certify import certify
     from .identify import identify
 
     if a.certificate is None:
@@ -341,62 +278,3 @@ def _identify(a: Analysis, suggest: bool = True) -> None:
         a.identification.suggestion = propose(a)  # the rule that would prove it, property-checked
 
 
-RETRIES = 2  # further witnesses for a step whose membership solve was inconclusive
-
-
-def _same_chain(lhs: Term, rhs: Term, hand: Hand, seeds) -> bool:
-    """Do both sides have the same generators, factor by factor (each up to its sign), at
-    every witness? Then they are the same set exactly; e.g. a `relations` step, which
-    writes a direction by a parallel one that the witness gives the same vector."""
-    import numpy as np
-
-    from .numeric import chain
-    from .witness import make_witness
-
-    try:
-        for seed in seeds:
-            w = make_witness(hand, seed)
-            a, b = chain(lhs, w), chain(rhs, w)
-            if a.shape != b.shape or any(min(np.linalg.norm(x - y), np.linalg.norm(x + y)) > 1e-12
-                                         for x, y in zip(a, b)):
-                return False
-        return True
-    except (TypeError, KeyError):  # an intersection inside, or a name the witness does not know
-        return False
-
-
-def step_verdicts(d: Derivation, seeds=(0,), samples: int = 2, progress=None):
-    """Each step's lhs against its rhs at the witness, in order: (number, 'holds', 'fails'
-    or 'inconclusive'), the last also where the numbers cannot decide (e.g. an
-    intersection inside a product whose part is singular at the grasp)."""
-    from .certificate import compare
-    from .numeric import NumericLimit
-
-    for s in d.steps:
-        if progress is not None:
-            progress(f"checking step {s.number} of {len(d.steps)}")
-        if s.lhs == s.rhs:
-            yield s.number, "holds"
-            continue
-        # A rewrite inside a product holds where its window does: compare the few factors
-        # the rule replaced, not the whole word (the same statement, far fewer parameters).
-        lhs, rhs = s.local() or (s.lhs, s.rhs)
-        if _same_chain(lhs, rhs, d.hand, seeds):
-            yield s.number, "holds"  # the very same one-parameter subgroups, in the same order
-            continue
-        try:
-            verdict = compare(lhs, rhs, d.hand, seeds, samples).verdict
-            # Where only a membership solve lost its way (same dimension and tangent space),
-            # ask again at the next witnesses: another generic geometry, not a looser test.
-            for retry in range(1, RETRIES + 1):
-                if verdict != "inconclusive":
-                    break
-                verdict = compare(lhs, rhs, d.hand, tuple(x + retry for x in seeds), samples).verdict
-            yield s.number, verdict
-        except NumericLimit:
-            yield s.number, "inconclusive"
-
-
-def certify_derivation(d: Derivation, seeds=(0,), samples: int = 2, progress=None) -> dict[int, str]:
-    """Every step's verdict at the witness (see `step_verdicts`)."""
-    return dict(step_verdicts(d, seeds, samples, progress))

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .derivation.hand_terms import contact_equivalent, joint_subgroup
 from .hand.mobility import Mobility, mobility
 from .hand.model import Hand
-from .hand_terms import contact_equivalent, joint_subgroup
 from .language import parser
 from .language.parser import parse_text
 
@@ -69,7 +69,8 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
     paper's notation), how the claim compares with the object's displacement set.
     Returns (certificate, claim term or None, comparison or None). `progress(stage)`,
     if given, is called at each stage."""
-    from .certificate import certify, compare, object_term
+    from .certificate.certify import certify, object_term
+    from .certificate.compare import compare
     from .language.expressions import parse_term
 
     progress = progress or (lambda stage: None)
@@ -77,8 +78,8 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
     if claim is not None:
         term = parse_term(claim, path="<claim>")
         _check_claim_names(hand, term, claim)
+    from .certificate.numeric import NumericLimit
     from .errors import DexgroupError
-    from .numeric import NumericLimit
 
     progress("certificate")
     cert = certify(hand, seeds)

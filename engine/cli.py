@@ -120,16 +120,17 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
     """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4)."""
     from pathlib import Path
 
-    from . import graph as gr, stages as st
+    from .derivation.engine import derive
+    from .derivation.graph import constraint_graph
+    from .derivation.stages import stages as reductions
+    from .present import graph as gr, stages as st
 
     hand = api.load(file)
     if stages:
-        from .derive import derive
-
-        staged = st.stages(hand, derive(hand))
+        staged = reductions(hand, derive(hand))
         dot, data, text = st.to_dot(hand, staged), st.to_json(hand, staged, ascii), st.text(hand, staged, ascii)
     else:
-        g = gr.constraint_graph(hand)
+        g = constraint_graph(hand)
         dot, data, text = gr.to_dot(g), gr.to_json(g), _plain(gr.text(g), ascii)
     if output and fmt is None:  # the file's suffix says what to write
         suffix = Path(output).suffix.lower().lstrip(".")
@@ -241,7 +242,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
         _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
     rules = None
     if rule_files:
-        from .rulecheck import trusted_rules
+        from .certificate.rulecheck import trusted_rules
 
         _rule_files_exist(rule_files)
         rules = trusted_rules(rule_files)  # a user's rule is property-checked before it is used
@@ -251,7 +252,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
                 progress=progress)
     explained = None
     if explain_rules:
-        from .ruleset import RuleSet
+        from .rulebook.ruleset import RuleSet
 
         table = RuleSet.of(rules)
         mine = {r.id for r in table if rule_files and r.path in {str(f) for f in rule_files}}
@@ -303,7 +304,7 @@ def _contradictions(a) -> list[str]:
 
 
 def api_certify(hand):
-    from .certificate import certify
+    from .certificate.certify import certify
 
     return certify(hand)
 
@@ -328,7 +329,7 @@ def _rule_file_to_append(path: str) -> None:
     """`--suggest-rules FILE` appends to a rule file: refuse a folder that does not exist, and a file
     that does not read as rules (a .hand file given by mistake), before anything is written."""
     from .errors import Note
-    from .ruleset import load_rules
+    from .rulebook.files import load_rules
 
     target = _output_target(path, "a rule file to append to")
     if target.exists():
@@ -360,8 +361,8 @@ def check_rules(files: tuple[str, ...], fmt: str) -> None:
     rule that does not (2 when a file cannot be read or parsed)."""
     from pathlib import Path
 
-    from .rulecheck import check_rule, refusal
-    from .ruleset import load_rules
+    from .certificate.rulecheck import check_rule, refusal
+    from .rulebook.files import load_rules
 
     _rule_files_exist(files)
     rules = load_rules([Path(f) for f in files])
@@ -623,12 +624,14 @@ def _assignment(text: str):
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
 def contacts(name: str | None, fmt: str, ascii: bool) -> None:
     """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
-    from . import contacts as bh
+    from .certificate.contacts import contact
     from .hand.catalog import load_contacts
+    from .present import contacts as printed
 
     names = [name] if name else list(load_contacts())
-    found = [bh.contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)
-    _emit(fmt, "\n\n".join(bh.text(d, ascii) for d in found), {"contacts": [bh.to_json(d, ascii) for d in found]})
+    found = [contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)
+    _emit(fmt, "\n\n".join(printed.text(d, ascii) for d in found),
+          {"contacts": [printed.to_json(d, ascii) for d in found]})
 
 
 @cli.command()

@@ -28,10 +28,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import lie
 from .algebra.terms import Dir, LineDir, Sub, Term, factors, has_meet
+from .certificate import lie
+from .derivation.hand_terms import contact_term, joint_term
 from .hand.model import Hand
-from .hand_terms import contact_term, joint_term
 
 FREE, UNCONTROLLED = "tab:blue", "tab:red"
 
@@ -126,8 +126,8 @@ class Pose:
     links before them, contact points and frames by the fingertips."""
 
     def __init__(self, hand: Hand, w, Theta: np.ndarray | None = None):
-        from .certificate import closed_chain
-        from .numeric import chain
+        from .certificate.certify import closed_chain
+        from .certificate.chains import chain
 
         self.hand, self.w = hand, w
         self.cc = closed_chain(hand, w)
@@ -190,7 +190,7 @@ def _twist_direction(xi: np.ndarray) -> np.ndarray:
 def axis_index(hand: Hand, w) -> dict[str, int]:
     """Where each named axis's parameter sits in the closed chain's Θ (fingers in order,
     each joint's generators in its axes' order, then the contact's)."""
-    from .numeric import chain
+    from .certificate.chains import chain
 
     index, k = {}, 0
     for f in hand.fingers:
@@ -212,7 +212,7 @@ def object_twists(hand: Hand, w, Theta: np.ndarray, locked=frozenset()) -> np.nd
     """A basis of the object's twists at configuration Θ with the `locked` axes held: the
     first finger's twists over the velocities that keep the chain closed and the locked
     axes still (coupled joints move together through the chain's parameter map)."""
-    from .certificate import closed_chain
+    from .certificate.certify import closed_chain
 
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)
@@ -226,7 +226,7 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     """Θ with the named axes at the given values (radians, or lengths for slides) and
     the rest of the closed chain following, as near the grasp as the closure allows
     (least-norm Gauss–Newton). A value the chain cannot reach is an error."""
-    from .certificate import closed_chain
+    from .certificate.certify import closed_chain
     from .errors import DexgroupError
     from .hand.model import AxisRef
     from .language.validate import no_axis, resolve_axis
@@ -294,7 +294,7 @@ def _motions(t: Term, pose: Pose, center: np.ndarray, role: str, basis: np.ndarr
              near: np.ndarray, L: float) -> list[Element]:
     """The screws that draw a term's factors at the pose, each checked against the
     certificate's twist space `basis` (None: not checked)."""
-    from .numeric import generators
+    from .certificate.chains import generators
 
     def checked(xi) -> bool | None:
         if basis is None:
@@ -452,7 +452,7 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
     witness (e.g. an imported model's real geometry, `Imported.witness`), and `where`
     says what it is."""
     from .analysis import analyze
-    from .witness import make_witness
+    from .certificate.witness import make_witness
 
     w = geometry if geometry is not None else make_witness(hand, 0)
     where = where or ("witness geometry (seed 0): generic numbers satisfying the relations" if geometry is None

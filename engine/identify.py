@@ -37,10 +37,11 @@ from itertools import combinations, permutations
 
 import numpy as np
 
-from . import lie
 from .algebra.terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, product
+from .certificate import lie
+from .certificate.certify import object_tangent
+from .certificate.witness import Witness, make_witness
 from .hand.model import Hand
-from .witness import Witness, make_witness
 
 MAX_FACTORS = 3  # products of at most this many subgroups
 BUDGET = 24  # candidates decided by finite membership, at most
@@ -111,7 +112,7 @@ def _contained(basis: np.ndarray, Q: np.ndarray) -> bool:
 
 
 def algebra(s: Term, w) -> np.ndarray:
-    from .numeric import chain
+    from .certificate.chains import chain
 
     C = chain(s, w)
     return lie.span(C.T) if C.size else np.zeros((6, 0))
@@ -137,7 +138,7 @@ def subgroups_in(T: np.ndarray, hand: Hand, w: Witness, kinds: str | None = None
         for d, _ in named.directions:
             cands += [Sub("C", (Pt(p), d)), Sub("R", (Pt(p), d))]
             cands += [Sub("H", (Pt(p), d, h)) for h, _ in named.pitches]
-    from .numeric import generators
+    from .certificate.chains import generators
 
     if kinds is not None:
         cands = [c for c in cands if c.kind in kinds]
@@ -334,18 +335,11 @@ class Identification:
                    if self.suggestion is not None else {})}
 
 
-def object_tangent(hand: Hand, w: Witness, locked: frozenset[str]) -> np.ndarray:
-    from .certificate import closed_chain
-
-    cc = closed_chain(hand, w, locked)
-    return cc.object_tangent(np.zeros(sum(cc.sizes)))
-
-
 def candidates(T: np.ndarray, dim: int, hand: Hand, w: Witness, rng):
     """Products of subgroups in T whose tangent space at the identity is T and whose generic
     dimension is `dim`: by number of factors, then by parameters, all orders of each set of
     factors. Yields (term, how many sets of factors were looked at)."""
-    from .numeric import generic_dim
+    from .certificate.numeric import generic_dim
 
     subs = subgroups_in(T, hand, w)
     alg = {s: algebra(s, w) for s in subs}
@@ -390,8 +384,17 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
     neighbourhood of the identity, however small where it is nearly singular, and constrains
     nothing near it). A membership that fails is 'inconclusive' (least squares can lose their
     way), one that holds everywhere is 'holds'."""
-    from .certificate import germ, object_term
-    from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, generic_dim, sample_path, tangent_at_identity
+    from .certificate.certify import object_term
+    from .certificate.compare import germ
+    from .certificate.numeric import (
+        PATH_STEPS,
+        NumericLimit,
+        contains,
+        follows_path,
+        generic_dim,
+        sample_path,
+        tangent_at_identity,
+    )
 
     obj = object_term(hand, locked)
     try:
@@ -425,7 +428,7 @@ def _finite_motions(hand: Hand, locked: frozenset[str], seed: int):
     """The tangent space at the grasp, and sampled finite motions g of the hand with the tangent
     space T_g there (where it has the grasp's dimension: a generic point of the set); shared by
     `drift` and `moved_picture`, which look at the same motions."""
-    from .certificate import closed_chain
+    from .certificate.certify import closed_chain
 
     w = make_witness(hand, seed)
     cc = closed_chain(hand, w, locked)

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import lie
+from .certificate import lie
 from .errors import DexgroupError, did_you_mean
 from .model_files import Body, JointSpec, Tree, read
 
@@ -636,8 +636,8 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
 def _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm):
     """The relations must admit generic random geometry (the certificate's witness). Where
     the point relations defeat it, they are kept as comments instead, and the file says so."""
+    from .certificate.witness import admits_witness
     from .language.parser import parse_text
-    from .witness import admits_witness
 
     if not any("line(" in r[0] for r in relations):
         return hand, text  # directions alone: the witness's solve handles them (and is the analysis's cost)
@@ -655,8 +655,8 @@ def _check_witness(hand, text, tree, opts, report, fingers, relations, comments,
 def real_witness(hand, geo, seed: int = 0):
     """A Witness holding the imported geometry at the grasp configuration: each parallel
     class takes the real direction of one member (a palm axis where it has one)."""
+    from .certificate.witness import Witness
     from .language.validate import declared_names, geometry
-    from .witness import Witness
 
     pts, dirs = geo
     g = geometry(hand)

@@ -85,7 +85,8 @@ def _rename(t: Term, pv: dict, dv: dict) -> str:
 def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     """The rule text generalising `lhs = name`, or None when it cannot be written (an
     intersection inside a part or inside the name) or its conditions do not hold at the hand."""
-    from .derive import hand_context as context
+    from .certificate.conditions import general_position
+    from .derivation.matching import hand_context as context
 
     if not isinstance(lhs, Meet) or any(has_meet(p) for p in lhs.parts) or has_meet(name):
         return None
@@ -94,7 +95,7 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
         _names(t, points, dirs)
     pv = {p: f"N{k + 1}" for k, p in enumerate(points)}
     dv = {d: f"d{k + 1}" for k, d in enumerate(dirs)}
-    ctx = context(hand)
+    ctx = context(hand, general_position)
     when = _stated(points, dirs, pv, dv, ctx)
     when.append(f"general({', '.join([*(pv[p] for p in points), *(dv[d] for d in dirs)])})")
     match = " ∩ ".join(_rename(p, pv, dv) for p in lhs.parts)
@@ -118,8 +119,8 @@ def _stated(points, dirs, pv, dv, ctx) -> list[str]:
     `parallel` and `perpendicular` between two directions, or between line(P, Q) and a direction,
     where the relations imply them (the forms the property check can draw), each only where the
     ones before do not already force it. What they do not state, `general` excludes."""
-    from .rulecheck import Uninstantiable
-    from .ruleset import Condition
+    from .certificate.conditions import Uninstantiable
+    from .rulebook.ruleset import Condition
 
     out: list = []
     pairs = [((Dir(a), Dir(dv[a])), (Dir(b), Dir(dv[b]))) for a, b in combinations(dirs, 2)]
@@ -141,7 +142,7 @@ def _forced_by(stated: list, c) -> bool:
     """Does the condition c hold at every random geometry meeting `stated` (two, seeded)?"""
     import numpy as np
 
-    from .rulecheck import Instance, holds, valuation
+    from .certificate.conditions import Instance, holds, valuation
 
     kinds = {}
     for x in (*stated, c):
@@ -158,8 +159,8 @@ def _forced_by(stated: list, c) -> bool:
 def _applies_to_source(text: str, pv: dict, dv: dict, ctx) -> bool:
     """Do the rule's conditions hold at the hand it was learned from? Where they do not, the hand
     has a special relation among the names that they do not state, and the rule is not proposed."""
-    from .derive import conditions_hold
-    from .ruleset import parse_rules
+    from .derivation.matching import conditions_hold
+    from .rulebook.files import parse_rules
 
     (rule,) = parse_rules(text, "<learned>")
     binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()}
@@ -181,8 +182,8 @@ def _last_pair(d) -> Term | None:
 def suggest(analysis) -> Suggestion | None:
     """Propose and property-check the rule for an identified set whose last step is an
     unreduced intersection (of two parts or more); None where there is nothing to propose."""
-    from .rulecheck import check_rule
-    from .ruleset import parse_rules
+    from .certificate.rulecheck import check_rule
+    from .rulebook.files import parse_rules
 
     ident = analysis.identification
     if ident is None or ident.status != "identified" or ident.name is None:

@@ -5,7 +5,8 @@
 
 from __future__ import annotations
 
-from .certificate import Certificate, Comparison
+from .certificate.certify import Certificate
+from .certificate.compare import Comparison
 from .hand.mobility import mobility
 from .hand.model import Hand
 

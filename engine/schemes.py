@@ -32,11 +32,13 @@ from math import comb, prod
 
 import numpy as np
 
-from . import lie
 from .algebra.terms import IDENTITY, Meet, Term, meet
-from .derive import Derivation, Engine
+from .certificate import lie
+from .certificate.chains import chain
+from .certificate.conditions import general_position
+from .derivation.engine import Engine
+from .derivation.steps import Derivation
 from .hand.model import Hand
-from .numeric import chain
 from .threads import single_threaded
 
 
@@ -133,7 +135,7 @@ class _Scratch(Derivation):
     """A derivation whose steps are not kept: schemes need only results."""
 
     def add(self, **kw):
-        from .derive import Step
+        from .derivation.steps import Step
 
         return Step(number=0, **kw)
 
@@ -181,13 +183,13 @@ class _Option:
 
 @lru_cache(maxsize=64)
 def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option]]:
-    from .hand_terms import finger_term
-    from .witness import make_witness
+    from .certificate.witness import make_witness
+    from .derivation.hand_terms import finger_term
 
     w = make_witness(hand, seed)
     rng = np.random.default_rng(seed)
     f = hand.fingers[i]
-    from .coupling import excluded_twists
+    from .certificate.coupling import excluded_twists
     from .hand.couplings import actuable
 
     names = actuable(hand, f)  # with couplings, an actuator drives its coupled group
@@ -547,7 +549,7 @@ class _Rules:
 
     def __init__(self, hand: Hand, rules=None):
         self.hand = hand
-        self.engine = Engine(hand, rules)
+        self.engine = Engine(hand, rules, general=general_position)
         self.finger = lru_cache(maxsize=None)(self._finger)
         self.add = lru_cache(maxsize=None)(self._add)
         self.outcome = lru_cache(maxsize=None)(self._outcome)
@@ -558,7 +560,7 @@ class _Rules:
             lambda t: self.engine.simplify(_Scratch(hand=hand), "P", t, None)[0])
 
     def _finger(self, i: int, mask: int) -> Term:
-        from .coupling import fixed_axes
+        from .certificate.coupling import fixed_axes
 
         locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
         return self.engine.serial_reduce(_Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
@@ -584,7 +586,7 @@ class _Rules:
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
         """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
-        from .coupling import fixed_axes
+        from .certificate.coupling import fixed_axes
         from .hand.couplings import active_couplings
 
         axes = {a.name for a in self.hand.fingers[i].axes()}
@@ -696,7 +698,7 @@ def certify_failing(s: Survey, progress=None) -> None:
     "unresolved", as `analyze` reports a set no rule reduces. A coupled class (an outer bound,
     ⊆) is not named, as in `analyze`: it is "certified" where the analysis decides. Classes
     with the same parts have the same set: one certificate and one identification for them."""
-    from .certificate import certify
+    from .certificate.certify import certify
     from .identify import identify
 
     todo = [c for c in s.classes if c.outcome.status in ("unresolved", "bound") and not c.outcome.controls]
@@ -734,7 +736,7 @@ def actuable_axes(hand: Hand) -> list[str]:
 
 def _proved_dim(t: Term, engine: Engine) -> int:
     """The dimension by the survey's own rules (the engine's), or numerically."""
-    from .analysis import term_dim
+    from .certificate.dims import term_dim
 
     return term_dim(t, engine.hand, engine)[0]
 
@@ -744,7 +746,7 @@ def _complement(hand: Hand, part: Term) -> np.ndarray:
     """Rows spanning the twists that a part's tangent space at the grasp excludes
     (none claimed where the part is singular at the grasp, or is a product with
     an intersection inside, whose tangent cone the spans do not bound)."""
-    from .witness import make_witness
+    from .certificate.witness import make_witness
 
     if _has_meet(part):
         return np.zeros((0, 6))

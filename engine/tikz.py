@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from .algebra.latex import tex_text
 from .algebra.terms import Term
+from .derivation.stages import Stage, stages
 from .hand.model import Hand
 from .printers import LatexPrinter
-from .stages import Stage, stages
 
 PREAMBLE = (r"\usepackage{graphicx}", r"\usepackage{tikz}")
 

@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup import lie
+from dexgroup.certificate import lie
 from dexgroup.api import verify
-from dexgroup.certificate import certify, grasp_classes
-from dexgroup.witness import make_witness
+from dexgroup.certificate.certify import certify, grasp_classes
+from dexgroup.certificate.witness import make_witness
 
 HANDS = Path(__file__).resolve().parents[1] / "catalogs" / "hands"
 

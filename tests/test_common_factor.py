@@ -10,17 +10,19 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup import lie
-from dexgroup.analysis import analyze, certify_derivation
-from dexgroup.conditions import Context
-from dexgroup.derive import derive, match_whole
-from dexgroup.numeric import (Linkage, NumericLimit, closed_chain, contains, generic_dim, sample_path,
-                              tangent_at_identity)
-from dexgroup.ruleset import default_rules
+from dexgroup.certificate import lie
+from dexgroup.analysis import analyze
+from dexgroup.certificate.steps import certify_derivation
+from dexgroup.rulebook.conditions import Context
+from dexgroup.derivation.engine import derive
+from dexgroup.derivation.matching import match_whole
+from dexgroup.certificate.chains import Linkage, closed_chain
+from dexgroup.certificate.numeric import NumericLimit, contains, generic_dim, sample_path, tangent_at_identity
+from dexgroup.rulebook.files import default_rules
 from dexgroup.algebra.terms import Meet, Product, Var
 from dexgroup.language.expressions import parse_term
 from dexgroup.language.validate import geometry
-from dexgroup.witness import Valuation
+from dexgroup.certificate.witness import Valuation
 
 from support import catalog_hand
 
@@ -55,7 +57,7 @@ def test_a_trailing_term_variable_takes_the_rest_of_the_word():
 def test_the_rule_needs_a_subgroup():
     """Only H·H = H makes the rule true: S2(N)·S2(N) = S(N), so the soft-finger factor S2(N),
     or a product, is no common factor."""
-    from dexgroup.conditions import decide
+    from dexgroup.rulebook.conditions import decide
 
     ctx = Context(geometry=geometry(catalog_hand("2F-2RR")), normals={})
     assert decide("subgroup", [parse_term("G(y)")], ctx) == (True, None)

@@ -18,18 +18,19 @@ import json
 import numpy as np
 import pytest
 
-from dexgroup import contacts as bh
+from dexgroup.derivation import contacts as bh
 from dexgroup.hand.catalog import ContactType, load_contacts
-from dexgroup.certificate import compare_at
+from dexgroup.certificate.compare import compare_at
+from dexgroup.certificate.contacts import check_contact
 from dexgroup.cli import main
 from dexgroup.errors import DexgroupError
-from dexgroup.lie import rank, same_space
-from dexgroup.numeric import chain
+from dexgroup.certificate.lie import rank, same_space
+from dexgroup.certificate.chains import chain
 from dexgroup.resources import data_file
-from dexgroup.ruleset import default_rules
+from dexgroup.rulebook.files import default_rules
 from dexgroup.algebra.terms import Dir, Pt, Sub, product
 from dexgroup.language.expressions import parse_term
-from dexgroup.witness import Valuation
+from dexgroup.certificate.witness import Valuation
 
 CATALOG = load_contacts()
 ENTRIES = [pytest.param(e, id=e.name) for e in CATALOG.values()]
@@ -97,7 +98,7 @@ def equivalent_of(entry: ContactType):
 
 @pytest.mark.parametrize("entry", ENTRIES)
 def test_the_derivation_reaches_the_catalog_equivalent(entry):
-    d = bh.check_contact(bh.derive_contact(entry))
+    d = check_contact(bh.derive_contact(entry))
     rules = {r.id for r in default_rules()}
     assert all(s.rule in PRESET_STEPS or s.rule in rules for s in d.steps), [s.rule for s in d.steps]
     assert d.dim == entry.dof
@@ -229,10 +230,10 @@ def test_a_catalog_entry_the_chain_contradicts_is_an_error(tmp_path, name, field
     path, entry = _catalog(tmp_path, name, field, value)
     d = bh.derive_contact(entry)
     if words is None:  # more modest than true is not false: accepted, and found exact
-        assert bh.check_contact(d, path).relation == "="
+        assert check_contact(d, path).relation == "="
         return
     with pytest.raises(DexgroupError) as exc:
-        bh.check_contact(d, path)
+        check_contact(d, path)
     err = exc.value
     assert err.label == "catalog-mismatch" and all(w in err.message for w in words), err.message
     line = err.line_text(err.span.line)

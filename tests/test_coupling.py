@@ -15,10 +15,10 @@ import pytest
 
 import dexgroup
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify, closed_chain
-from dexgroup.coupling import fixed_axes
+from dexgroup.certificate.certify import certify, closed_chain
+from dexgroup.certificate.coupling import fixed_axes
 from dexgroup.errors import DexgroupError
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 from support import marked
 
 BASE = """hand "c" {

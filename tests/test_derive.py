@@ -10,9 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from dexgroup.analysis import analyze, certify_derivation
-from dexgroup.derive import derive
-from dexgroup.ruleset import default_rules
+from dexgroup.analysis import analyze
+from dexgroup.certificate.steps import certify_derivation
+from dexgroup.derivation.engine import derive
+from dexgroup.rulebook.files import default_rules
 from dexgroup.algebra.terms import Meet
 from dexgroup.language.expressions import parse_term
 

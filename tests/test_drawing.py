@@ -19,7 +19,7 @@ from dexgroup.analysis import analyze
 from dexgroup.cli import main
 from dexgroup.drawing import drawing
 from dexgroup.algebra.terms import Dir
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -71,8 +71,8 @@ def test_drawn_motions_are_the_objects(name):
         assert free and all(e.checked is True for e in free)
     else:
         assert all(e.checked is None for e in free)
-        from dexgroup import lie
-        from dexgroup.certificate import closed_chain
+        from dexgroup.certificate import lie
+        from dexgroup.certificate.certify import closed_chain
 
         cc = closed_chain(hand, make_witness(hand, 0))
         drawn = np.array([_twist(e) for e in free]).T
@@ -82,7 +82,7 @@ def test_drawn_motions_are_the_objects(name):
 
 def _twist(e) -> np.ndarray:
     """The twist a drawn motion stands for, from its coordinates."""
-    from dexgroup import lie
+    from dexgroup.certificate import lie
 
     if e.motion == "translation":
         return lie.translation_twist(e.direction)

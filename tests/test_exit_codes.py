@@ -17,7 +17,7 @@ import pytest
 import dexgroup
 from dexgroup.cli import main
 from dexgroup.resources import data_dir
-from dexgroup.ruleset import load_rules
+from dexgroup.rulebook.files import load_rules
 from support import HANDS_DIR
 
 # A false intersection rule: the two point conditions also leave the rotation about

@@ -10,8 +10,8 @@ import pytest
 
 from dexgroup.analysis import analyze
 from dexgroup.cli import main
-from dexgroup.derive import derive
-from dexgroup.stages import stages
+from dexgroup.derivation.engine import derive
+from dexgroup.derivation.stages import stages
 from dexgroup.tikz import PREAMBLE, figures
 from support import CATALOG, HANDS_DIR, catalog_hand
 

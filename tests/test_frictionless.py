@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dexgroup
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify
+from dexgroup.certificate.certify import certify
 
 
 def _hand(joint: str, relation: str = "") -> dexgroup.Hand:

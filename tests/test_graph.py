@@ -12,7 +12,7 @@ import pytest
 
 import dexgroup
 from dexgroup.cli import main
-from dexgroup.graph import OBJECT, PALM, constraint_graph
+from dexgroup.derivation.graph import OBJECT, PALM, constraint_graph
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 

@@ -12,10 +12,10 @@ from __future__ import annotations
 import pytest
 
 import dexgroup
-from dexgroup.analysis import certify_derivation
+from dexgroup.certificate.steps import certify_derivation
 from dexgroup.resources import data_dir
-from dexgroup.rulecheck import check_rule
-from dexgroup.ruleset import load_rules, parse_rules
+from dexgroup.certificate.rulecheck import check_rule
+from dexgroup.rulebook.files import load_rules, parse_rules
 from support import HANDS_DIR
 
 PROXIMAL = ["A1", "A2", "A3"]  # the file's `actuate proximal: A1 A2 A3`

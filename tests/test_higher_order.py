@@ -1,4 +1,4 @@
-"""The higher-order local analysis at singular grasps (`dexgroup.higher_order`).
+"""The higher-order local analysis at singular grasps (`dexgroup.certificate.higher_order`).
 
 Expected values come from reasoning, and an independent computation confirms
 them: a continuation that holds the object's displacement, projected on its
@@ -12,14 +12,14 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from dexgroup import lie
+from dexgroup.certificate import lie
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify, closed_chain
-from dexgroup.higher_order import analyze_chains, name_span, velocity_series
-from dexgroup.numeric import generic_dim
+from dexgroup.certificate.certify import certify, closed_chain
+from dexgroup.certificate.higher_order import analyze_chains, name_span, velocity_series
+from dexgroup.certificate.numeric import generic_dim
 from dexgroup.algebra.terms import Dir
 from dexgroup.language.expressions import parse_term
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 from support import catalog_hand
 
 LEVEL = "4F-4RRR-level"
@@ -137,7 +137,7 @@ def test_a_finite_motion_behind_a_redundant_constraint():
     h = catalog_hand("2F-2RR")
     w = make_witness(h, 0)
     t = parse_term("{S(C1)} ∩ {S(C2)}")
-    from dexgroup.numeric import closed_chain as term_chain
+    from dexgroup.certificate.chains import closed_chain as term_chain
 
     local = analyze_chains(term_chain(t, w).chains)
     assert (local.verdict, local.dim, local.kernel, local.cokernel) == ("finite", 1, 1, 1)
@@ -200,7 +200,7 @@ class _Stub:
     ],
 )
 def test_one_self_stress_is_classified_by_its_form(eigenvalues, verdict, dim):
-    from dexgroup.higher_order import _one_form
+    from dexgroup.certificate.higher_order import _one_form
 
     local = _one_form(_Stub, np.diag(eigenvalues), {}, dict(tangent_dim=3, kernel=3, cokernel=1))
     assert (local.verdict, local.dim) == (verdict, dim)
@@ -287,7 +287,7 @@ def test_a_singular_finger_on_a_chain_that_is_not_a_manifold_stays_undecided():
     """Negative control: the image argument needs the chain's set to be a manifold. Given the
     chain of the first test as if its verdict were a cone (one branch, not smooth), the object's
     set stays undecided, and says why; the same chain as `finite` is imaged."""
-    from dexgroup.higher_order import Branch, Local, _Loops, _object_image, reduce_fingers
+    from dexgroup.certificate.higher_order import Branch, Local, _Loops, _object_image, reduce_fingers
 
     chains, idle, singular = reduce_fingers([SPATIAL, _stretched_arm([(0, 0), (1, 0), (2, 0)])])
     loops = _Loops(chains)

@@ -17,12 +17,13 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup import lie
+from dexgroup.certificate import lie
 from dexgroup.analysis import analyze
-from dexgroup.certificate import compare, object_term
+from dexgroup.certificate.compare import compare
+from dexgroup.certificate.certify import object_term
 from dexgroup.identify import algebra, first_order_picture
 from dexgroup.language.expressions import parse_term
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 
 from support import catalog_hand
 
@@ -64,7 +65,7 @@ def test_dimension_six_is_d():
 
 
 def _without_the_lifted_rule():
-    from dexgroup.ruleset import default_rules
+    from dexgroup.rulebook.files import default_rules
 
     return tuple(r for r in default_rules() if r.id != "gen-GS-TRS")
 
@@ -89,7 +90,7 @@ def test_a_lifted_finger_is_identified_and_the_name_survives_a_finer_check():
     # The learned rule: property-checked, in the rule language; with it the rules prove the set.
     sug = a.identification.suggestion
     assert sug is not None and sug.holds and "suggested rule" in text and "not proved" in sug.text
-    from dexgroup.ruleset import parse_rules
+    from dexgroup.rulebook.files import parse_rules
 
     learned = parse_rules(sug.text, "learned.rules")
     b = analyze(hand, rules=_without_the_lifted_rule() + tuple(learned), certificate=False)
@@ -181,7 +182,7 @@ def test_the_pictures_screws_are_a_basis_of_the_tangent_space_and_read_back():
     """What the golden files print in coordinates, as properties: each screw of the soft hand's
     picture (at the grasp and moved back) lies in its tangent space, together they span it,
     and the printed pitch, point and direction give back the twist."""
-    from dexgroup.identify import object_tangent
+    from dexgroup.certificate.certify import object_tangent
 
     a = analyze(catalog_hand("3F-2RRR1RR-soft"))
     ident = a.identification
@@ -229,8 +230,8 @@ def test_a_nearly_singular_finger_does_not_refute_the_set_near_the_identity(monk
     import dataclasses
 
     import dexgroup.identify as identify_module
-    from dexgroup.hand_terms import finger_term
-    from dexgroup.numeric import chain
+    from dexgroup.derivation.hand_terms import finger_term
+    from dexgroup.certificate.chains import chain
 
     hand = dexgroup.parse_text(NEARLY_SINGULAR)
     first, second = hand.fingers

@@ -25,14 +25,14 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup import lie
+from dexgroup.certificate import lie
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify
+from dexgroup.certificate.certify import certify
 from dexgroup.errors import DexgroupError
-from dexgroup.hand_terms import finger_term
+from dexgroup.derivation.hand_terms import finger_term
 from dexgroup.importer import Options, import_model
 from dexgroup.hand.mobility import mobility
-from dexgroup.numeric import chain
+from dexgroup.certificate.chains import chain
 from dexgroup.schemes import survey
 
 REPO = Path(__file__).resolve().parents[1]

@@ -25,13 +25,16 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup.analysis import analyze, certify_derivation
-from dexgroup.conditions import Context, incidences
-from dexgroup.derive import conditions_hold, hand_context
-from dexgroup.rulecheck import check_rule, compare_rule, sound
-from dexgroup.ruleset import Condition, default_rules, parse_rules
+from dexgroup.analysis import analyze
+from dexgroup.certificate.steps import certify_derivation
+from dexgroup.rulebook.conditions import Context
+from dexgroup.certificate.conditions import general_position, incidences
+from dexgroup.derivation.matching import conditions_hold, hand_context
+from dexgroup.certificate.rulecheck import check_rule, compare_rule, sound
+from dexgroup.rulebook.ruleset import Condition
+from dexgroup.rulebook.files import default_rules, parse_rules
 from dexgroup.algebra.terms import Dir, LineDir, Pt
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 
 
 def hand(relation: str = "", names=("A1", "C1", "A2", "C2", "z", "y"), extra: str = "") -> dexgroup.Hand:
@@ -206,7 +209,7 @@ BINDING = {"A": Pt("A1"), "B": Pt("C1"), "C": Pt("A2"), "E": Pt("C2"), "u": Dir(
 ])
 def test_general_fails_at_any_incidence_the_rule_does_not_state(relations, stated, holds):
     (rule,) = parse_rules(RULE % (stated + "general(A, B, C, E, u, v)"), "<test>")
-    got = conditions_hold(rule, BINDING, hand_context(dexgroup.loads(TWO % relations)))
+    got = conditions_hold(rule, BINDING, hand_context(dexgroup.loads(TWO % relations), general_position))
     assert (got is not None) == holds
 
 
@@ -227,17 +230,21 @@ SOFT = '''rule s "general position with a soft contact" {
 ])
 def test_general_sees_the_tangent_axes_of_a_soft_contact(contact, relation, holds):
     """S2(N) is two rotations about tangent axes at N: they are geometry the rule names too."""
-    ctx = hand_context(dexgroup.loads(TWO.replace("C1 point-with-friction", f"C1 {contact}") % relation))
+    ctx = hand_context(dexgroup.loads(TWO.replace("C1 point-with-friction", f"C1 {contact}") % relation),
+                       general_position)
     (soft,) = parse_rules(SOFT, "<test>")
     assert (conditions_hold(soft, BINDING, ctx) is not None) == holds
     (hard,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")  # S(B): no axes at B to be special
     assert conditions_hold(hard, BINDING, ctx) is not None
 
 
-def test_general_fails_without_a_hand():
+def test_general_fails_without_a_hand_or_the_certificate_s_decision():
+    """The derivation does not decide general position itself: its caller gives the decision."""
     (rule,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")
-    ctx = hand_context(dexgroup.loads(TWO % ""))
-    assert conditions_hold(rule, BINDING, Context(ctx.geometry, ctx.normals)) is None
+    ctx = hand_context(dexgroup.loads(TWO % ""), general_position)
+    assert conditions_hold(rule, BINDING, ctx) is not None
+    assert conditions_hold(rule, BINDING, Context(ctx.geometry, ctx.normals, general=general_position)) is None
+    assert conditions_hold(rule, BINDING, hand_context(ctx.hand)) is None
 
 
 def test_incidences_are_zero_exactly_where_they_hold():

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from dexgroup import lie
-from dexgroup.numeric import MEMBER_TOL, follows_path, least_squares
+from dexgroup.certificate import lie
+from dexgroup.certificate.numeric import MEMBER_TOL, follows_path
+from dexgroup.certificate.solve import least_squares
 from dexgroup.language.expressions import parse_term
-from dexgroup.witness import make_witness
+from dexgroup.certificate.witness import make_witness
 
 from support import catalog_hand
 

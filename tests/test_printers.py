@@ -144,7 +144,8 @@ def test_outer_bound_in_every_format():
 
 def test_contact_derivations_end_with_their_rules():
     from dexgroup.hand.catalog import load_contacts
-    from dexgroup.contacts import contact, text, to_json
+    from dexgroup.certificate.contacts import contact
+    from dexgroup.present.contacts import text, to_json
 
     cited = 0
     for name in load_contacts():

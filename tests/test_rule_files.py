@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from dexgroup.errors import DexgroupError
-from dexgroup.ruleset import load_rules, parse_rules
+from dexgroup.rulebook.files import load_rules, parse_rules
 from support import caret_columns, marked
 
 CLAUSES = {
@@ -173,8 +173,8 @@ def test_a_condition_on_cross_u_v_is_decided(tmp_path):
     on the text 'cross(u, v)'). The condition is typed now: cross(u, v) ⊥ u is known, so it
     holds without an assumption, and the rule is taken."""
     import dexgroup
-    from dexgroup.derive import derive
-    from dexgroup.ruleset import default_rules
+    from dexgroup.derivation.engine import derive
+    from dexgroup.rulebook.files import default_rules
     from dexgroup.algebra.terms import Cross, Dir
 
     path = tmp_path / "cross.rules"
@@ -240,7 +240,8 @@ def test_parsed_tables_are_kept_as_json_and_read_back_the_same(tmp_path, monkeyp
     file is parsed again; a damaged cache file is ignored, not trusted."""
     import json
 
-    from dexgroup import resources, ruleset
+    from dexgroup import resources
+    from dexgroup.rulebook import ruleset
 
     monkeypatch.setenv("DEXGROUP_CACHE_DIR", str(tmp_path / "cache"))
     path = tmp_path / "cross.rules"
@@ -263,7 +264,7 @@ def test_parsed_tables_are_kept_as_json_and_read_back_the_same(tmp_path, monkeyp
 
 
 def test_the_shipped_tables_read_from_the_cache_equal_a_fresh_parse(tmp_path, monkeypatch):
-    from dexgroup import ruleset
+    from dexgroup.rulebook import ruleset
     from dexgroup.resources import data_dir
 
     monkeypatch.setenv("DEXGROUP_CACHE_DIR", str(tmp_path))

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from dexgroup.errors import DexgroupError
-from dexgroup.rulecheck import check_rule, refusal, trusted_rules
+from dexgroup.certificate.rulecheck import check_rule, refusal, trusted_rules
 
 from support import HANDS_DIR, caret_columns
 
@@ -125,7 +125,7 @@ def test_analyze_refuses_a_rule_that_does_not_hold(tmp_path, text):
 
 def test_the_shipped_rules_are_not_checked_again(monkeypatch, tmp_path):
     """analyze --rules checks only the user's file; the test-suite checks rules/."""
-    import dexgroup.rulecheck as rc
+    import dexgroup.certificate.rulecheck as rc
 
     seen = []
     monkeypatch.setattr(rc, "check_rule", lambda r: seen.append(r.id) or rc.RuleCheck(r, "holds", "", 0.0))
@@ -147,7 +147,7 @@ def test_refusal_is_a_located_error():
 
 
 def load_rules_text(text, path="<test>"):
-    from dexgroup.ruleset import parse_rules
+    from dexgroup.rulebook.files import parse_rules
 
     return parse_rules(text, path)
 
@@ -173,7 +173,7 @@ LEARNED_244 = """rule {id} "learned from hand random-2026-244" {{
 
 @pytest.mark.parametrize("rule_id", ["learned-511232", "probe-0", "probe-1", "probe-5", "probe-12"])
 def test_a_true_rule_with_a_nearly_singular_part_holds_at_every_seed(rule_id):
-    from dexgroup.ruleset import parse_rules
+    from dexgroup.rulebook.files import parse_rules
 
     (rule,) = parse_rules(LEARNED_244.format(id=rule_id), "<learned>")
     check = check_rule(rule)
@@ -186,9 +186,9 @@ def test_a_part_with_every_twist_at_the_identity_leaves_the_germ():
     intersection none of whose parts is a neighbourhood."""
     import numpy as np
 
-    from dexgroup.certificate import germ
-    from dexgroup.rulecheck import instance, valuation
-    from dexgroup.ruleset import parse_rules
+    from dexgroup.certificate.compare import germ
+    from dexgroup.certificate.conditions import instance, valuation
+    from dexgroup.rulebook.files import parse_rules
 
     (rule,) = parse_rules(LEARNED_244.format(id="probe-0"), "<learned>")
     rng = np.random.default_rng(0)

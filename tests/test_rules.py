@@ -1,7 +1,7 @@
 """A numeric property test for every rule of the shipped tables (docs: Mathematics, rules are theorems).
 
 Each rule is a theorem: for every geometry meeting its side conditions, both
-sides agree near the grasp. The engine's property check (`dexgroup.rulecheck`,
+sides agree near the grasp. The engine's property check (`dexgroup.certificate.rulecheck`,
 also behind `dexgroup check-rules` and `analyze --rules`) instantiates the
 rule's variables with random numbers that meet the conditions (the special
 positions exactly, the generic ones with a margin), and compares the two sides
@@ -23,11 +23,12 @@ import re
 import numpy as np
 import pytest
 
-from dexgroup import rulecheck
+from dexgroup.certificate import rulecheck
 from dexgroup.resources import data_dir
-from dexgroup.rulecheck import compare_rule, holds, sound
-from dexgroup.conditions import CONDITIONS, ConditionKind
-from dexgroup.ruleset import default_rules, parse_rules
+from dexgroup.certificate.rulecheck import compare_rule, sound
+from dexgroup.certificate.conditions import holds
+from dexgroup.rulebook.conditions import CONDITIONS, ConditionKind
+from dexgroup.rulebook.files import default_rules, parse_rules
 
 RULES = default_rules()
 BY_ID = {r.id: r for r in RULES}
@@ -38,7 +39,7 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def check_rule(rule) -> None:
-    """The engine's property check (dexgroup.rulecheck), as a test: a rule that cannot be
+    """The engine's property check (dexgroup.certificate.rulecheck), as a test: a rule that cannot be
     checked fails, it does not skip."""
     result = rulecheck.check_rule(rule)
     if result.verdict == "cannot-check":
@@ -201,7 +202,7 @@ def test_rules_outside_the_tables(relation, match, result, when, holds_):
 def test_a_rule_the_instantiator_cannot_handle_fails(monkeypatch, match, result, when, new):
     if new:  # registered for the engine (a decision) but with no numeric measure
         monkeypatch.setitem(CONDITIONS, new, ConditionKind(new, ("point", "point", "direction"),
-                                                           lambda ctx, *a: (True, None), None, "test"))
+                                                           lambda ctx, *a: (True, None), "test"))
     rule = _rule(match, result, when)
     with pytest.raises(pytest.fail.Exception, match="has no property test"):
         check_rule(rule)

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from dexgroup.analysis import analyze
-from dexgroup.certificate import certify, verify_claim
+from dexgroup.certificate.certify import certify
+from dexgroup.certificate.compare import verify_claim
 from dexgroup.hand.mobility import mobility
 from dexgroup.schemes import certify_failing, minimal, sizes, survey
 from dexgroup.schemes_report import stream_failing
@@ -152,7 +153,7 @@ LIFTED = """hand "lifted" {
 @pytest.mark.slow
 def test_certify_identifies_what_escapes_when_no_rule_reduces_it():
     import dexgroup
-    from dexgroup.ruleset import default_rules
+    from dexgroup.rulebook.files import default_rules
     from dexgroup.schemes_report import schemes_json, schemes_text
 
     h = dexgroup.parse_text(LIFTED, "lifted.hand")

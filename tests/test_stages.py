@@ -15,8 +15,9 @@ import pytest
 
 from dexgroup.analysis import analyze
 from dexgroup.cli import main
-from dexgroup.derive import derive
-from dexgroup.stages import stages, to_dot
+from dexgroup.derivation.engine import derive
+from dexgroup.derivation.stages import stages
+from dexgroup.present.stages import to_dot
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 

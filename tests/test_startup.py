@@ -25,7 +25,8 @@ NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
 # `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
 # dexgroup's own modules that only the certificate, the identification and `--rules` need.
-CERTIFICATE = ("certificate", "identify", "learn", "rulecheck")
+CERTIFICATE = ("certificate.certify", "certificate.compare", "certificate.membership", "certificate.steps",
+               "certificate.rulecheck", "identify", "learn")
 
 # Runs each command in this one process, as `dexgroup ARGS` would, then prints the names of
 # every module imported.

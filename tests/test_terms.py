@@ -70,8 +70,8 @@ def test_a_pitch_variable_never_matches_a_zero_pitch(tmp_path):
     pitches), but a joint of pitch 0 is the rotation R(N, u), and R(N, u)·G(u) = G(u): the rule
     must not fire there. With pitch 0.5 it does, so this test can fail."""
     import dexgroup
-    from dexgroup.derive import derive
-    from dexgroup.ruleset import default_rules, load_rules
+    from dexgroup.derivation.engine import derive
+    from dexgroup.rulebook.files import default_rules, load_rules
 
     rules = tmp_path / "screw.rules"
     rules.write_text('rule my-HG "a screw and a planar gliding" {\n    family generation\n'
@@ -96,11 +96,12 @@ def test_a_rule_author_may_ask_for_a_nonzero_pitch(tmp_path):
     """`nonzero(p)`: a number decides it (a zero pitch never reaches a rule: H(N, u, 0) is
     R(N, u)), a named pitch holds generically and the step records `h ≠ 0`; the property
     check meets it by its measure, and the rule then holds."""
-    from dexgroup.conditions import decide
-    from dexgroup.rulecheck import check_rule, holds
-    from dexgroup.ruleset import load_rules
+    from dexgroup.rulebook.conditions import decide
+    from dexgroup.certificate.rulecheck import check_rule
+    from dexgroup.certificate.conditions import holds
+    from dexgroup.rulebook.files import load_rules
     from dexgroup.algebra.terms import Pitch
-    from dexgroup.witness import Valuation
+    from dexgroup.certificate.witness import Valuation
 
     path = tmp_path / "screw.rules"
     path.write_text('rule my-HG "a screw and a planar gliding" {\n    family generation\n'

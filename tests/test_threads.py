@@ -3,7 +3,8 @@
 import scipy.linalg  # noqa: F401  (loaded first, so that the user's limit below covers its BLAS too)
 import threadpoolctl
 
-from dexgroup import certificate, schemes
+from dexgroup.certificate import certify as certificate
+from dexgroup import schemes
 from support import catalog_hand
 
 

@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup.analysis import analyze, certify_derivation
+from dexgroup.analysis import analyze
+from dexgroup.certificate.steps import certify_derivation
 
 FINGER = {
     "TSS": "prismatic along z\n        spherical A1",

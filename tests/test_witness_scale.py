@@ -10,7 +10,8 @@ import pytest
 from dexgroup.errors import DexgroupError
 from dexgroup.importer import _angle, _angles
 from dexgroup.language.parser import parse_text
-from dexgroup.witness import _blocks, _gauss_newton, _min_norm_step, admits_witness, make_witness
+from dexgroup.certificate.witness import _blocks, admits_witness, make_witness
+from dexgroup.certificate.solve import gauss_newton, min_norm_step
 from support import catalog_hand
 
 
@@ -35,7 +36,7 @@ def test_block_step_is_the_whole_systems_minimum_norm_step(seed):
         i, j = i + a, j + b
     r = rng.normal(size=m)
     expected = np.linalg.lstsq(J, r, rcond=1e-9)[0]
-    got = _min_norm_step(J, r, blocks)
+    got = min_norm_step(J, r, blocks)
     assert np.allclose(got, expected, atol=1e-10)
     assert np.allclose(got[blocks[2][1]], 0.0)
 
@@ -60,10 +61,10 @@ def test_blocks_take_their_own_steps():
         return J
 
     blocks = [(np.array([2 * b, 2 * b + 1]), np.arange(3 * b, 3 * b + 3)) for b in range(k)]
-    whole = _gauss_newton(f, x0, jac, blocks)
+    whole = gauss_newton(f, x0, jac, blocks)
     assert np.max(np.abs(f(whole))) < 1e-10
     for b in range(k):
-        alone = _gauss_newton(f, x0[3 * b:3 * b + 3], jac, [(np.arange(2), np.arange(3))])
+        alone = gauss_newton(f, x0[3 * b:3 * b + 3], jac, [(np.arange(2), np.arange(3))])
         assert np.allclose(whole[3 * b:3 * b + 3], alone, atol=1e-9)
 
 

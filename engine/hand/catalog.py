@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Literal
 
 from ..errors import DexgroupError, Span
-from ..resources import data_file
+from ..resources import data_file, read_cache, write_cache
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -158,8 +158,6 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
         text = path.read_text(encoding="utf-8")
     except (UnicodeDecodeError, OSError) as exc:
         raise DexgroupError(f"cannot read catalog {path}: {exc}", path=str(path), label="bad-catalog") from None
-    from ..resources import read_cache, write_cache
-
     key = "\0".join((CACHE_FORMAT, model.__name__, repr(sorted(_hints(model).items(), key=str)), text))
     cached = read_cache("catalog", key)
     if cached is not None:

@@ -9,7 +9,7 @@ escaped text: an SVG holds no markup from the hand.
 
 from __future__ import annotations
 
-from ..stages import Stage, stages
+from ..derivation.stages import Stage, stages
 from .html import MATHML, esc, math
 
 UNIT = 62.0  # pixels per unit of the layout

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import lie
+from ..certificate import lie
 
 STEPS = 10  # frames on either side of the grasp
 ROTATION_RANGE = 0.5  # radians, either way, for rotations and screws

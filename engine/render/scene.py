@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import lie
+from ..certificate import lie
 from ..drawing import Drawing, Element, Pose, _axis_rows, hand_elements, object_twists
 from . import motion as mo
 
@@ -48,7 +48,7 @@ def hover(e: Element) -> list[str]:
 
 def _follower(d: Drawing, locked: frozenset) -> tuple[mo.Follower, object]:
     """The chain that follows a screw with `locked` held, and the local analysis at the drawn geometry."""
-    from ..certificate import certify_seed, closed_chain
+    from ..certificate.certify import certify_seed, closed_chain
 
     hand, w = d.hand, d.witness
     cc = closed_chain(hand, w)

@@ -16,12 +16,15 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..algebra.geometry import PALM, Geometry
+from ..algebra.terms import Cross, Dir, LineDir, Pt
+from ..derivation.hand_terms import finger_term
+from ..errors import DexgroupError, Note
+from ..hand.model import DirectionName, Hand
+from ..language.validate import declared_names, geometry
 from . import lie
-from .algebra.geometry import PALM, Geometry
-from .algebra.terms import Cross, Dir, LineDir, Pt
-from .errors import DexgroupError, Note
-from .hand.model import DirectionName, Hand
-from .language.validate import declared_names, geometry
+from .chains import chain
+from .solve import gauss_newton
 
 GENERIC_TOL = 1e-3  # a witness closer than this to an undeclared coincidence is redrawn
 SOLVE_TOL = 1e-10
@@ -187,7 +190,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
 
     x0 = rng.normal(size=n_dir + n_pt)
     if n_dir + n_pt:
-        x = _gauss_newton(residuals, x0, jacobian, _blocks(free_roots, perps, lines, g, index, at))
+        x = gauss_newton(residuals, x0, jacobian, _blocks(free_roots, perps, lines, g, index, at))
         r = residuals(x)
         if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > SOLVE_TOL:
             return None, "the least-squares solve did not reach zero residual", 0.0
@@ -268,56 +271,6 @@ def _blocks(free_roots, perps, lines, g: Geometry, index, at) -> list[tuple[np.n
     return [(np.array(members.get(b, []), dtype=int), np.array(c)) for b, c in cols.items()]
 
 
-def _min_norm_step(J: np.ndarray, r: np.ndarray, blocks, rcond: float = 1e-9) -> np.ndarray:
-    """`lstsq(J, r, rcond)`, one independent block at a time. J is block diagonal up to
-    the order of rows and columns, so its singular values are those of its blocks, and the
-    minimum-norm solution is the blocks' own with one cutoff (rcond times the largest
-    singular value of all). The same step, at the cost of the blocks' sizes cubed instead of
-    the whole system's: for a hand of many fingers, linear instead of cubic."""
-    if blocks is None:
-        return np.linalg.lstsq(J, r, rcond=rcond)[0]
-    parts = [np.linalg.svd(J[np.ix_(rows, cols)], full_matrices=False) for rows, cols in blocks]
-    cut = rcond * max((s[0] for _, s, _ in parts if s.size), default=0.0)
-    step = np.zeros(J.shape[1])
-    for (rows, cols), (U, s, Vt) in zip(blocks, parts):
-        k = s > cut
-        step[cols] = Vt[k].T @ ((U[:, k].T @ r[rows]) / s[k])
-    return step
-
-
-def _gauss_newton(f, x: np.ndarray, jacobian=None, blocks=None, iterations: int = 50) -> np.ndarray:
-    """Minimum-norm Gauss–Newton steps: the relations leave gauge freedoms (a direction
-    free to turn about z), where least-norm steps converge and trust regions crawl.
-    `blocks`, when given, are the system's independent parts (`_blocks`), each of which
-    takes its own steps."""
-    h = 1e-7
-    for _ in range(iterations):
-        r = f(x)
-        if not np.all(np.isfinite(r)) or np.max(np.abs(r)) < SOLVE_TOL / 10:
-            break
-        if jacobian is not None:
-            J = jacobian(x)
-        else:
-            J = np.empty((r.size, x.size))
-            for i in range(x.size):
-                e = np.zeros(x.size)
-                e[i] = h
-                J[:, i] = (f(x + e) - f(x - e)) / (2 * h)
-        if not np.all(np.isfinite(J)):
-            break
-        try:
-            step = _min_norm_step(J, r, blocks)
-        except np.linalg.LinAlgError:
-            break
-        # At most a unit step in each block: stay near the start. (One cap on the whole
-        # step shrank every block's by the square root of their number: a 128-finger
-        # witness took 32 steps instead of 11.)
-        for cols in [c for _, c in blocks] if blocks else [slice(None)]:
-            step[cols] /= max(1.0, np.linalg.norm(step[cols]))
-        x = x - step
-    return x
-
-
 CONDITION = 0.02  # smallest / largest nonzero singular value of each finger's twists
 
 
@@ -326,9 +279,6 @@ def _finger_conditioning(f, w: Witness) -> float:
     its contact has a Jacobian so ill-conditioned that the least squares deciding
     membership lose their way. Such a draw is generic but unlucky. Returns the
     finger's smallest / largest nonzero singular value."""
-    from .hand_terms import finger_term
-    from .numeric import chain
-
     s = np.linalg.svd(chain(finger_term(f), w), compute_uv=False)
     s = s[s > 1e-8 * max(s[0], 1.0)] if s.size else s
     return s[-1] / s[0] if s.size else 1.0

@@ -14,283 +14,29 @@ dimension from the numeric certificate: never a guess.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from itertools import combinations
+from dataclasses import dataclass
+from itertools import combinations, permutations
 
-from .algebra.terms import (
-    Cross,
-    Dir,
-    LineDir,
-    Meet,
-    Pitch,
-    Pt,
-    Sub,
-    Term,
-    Var,
-    factors,
-    has_meet,
-    map_args,
-    meet,
-    product,
-)
-from .conditions import CONDITIONS, Context
-from .hand.catalog import contact_names, load_contacts
-from .hand.model import DirectionName, Hand, Line
+from ..algebra.terms import Meet, Sub, Term, factors, has_meet, meet, product
+from ..hand.catalog import contact_names, load_contacts
+from ..hand.couplings import active_couplings
+from ..hand.model import Hand
+from ..rulebook.conditions import Context, GeneralPosition
+from ..rulebook.files import rule_set
+from ..rulebook.ruleset import Rule
 from .hand_terms import contact_term, finger_term, finite_contact_term
-from .language.validate import geometry
-from .ruleset import Rule, RuleSet
-
-
-@dataclass(frozen=True)
-class Schedule:
-    """The search policy, as data: which rule families are tried where, in what order.
-
-    - `simplify`: a word is rewritten with these families while that makes it simpler
-      (`cost`), the simplest result first, ties by rule id;
-    - `lookahead`: these make a word longer (insertion, eq. 5 of the paper); one is taken
-      only where a `simplify` rule then makes the word simpler than it was;
-    - `intersect`: for two constraints, the families in order; a later family only where
-      no rule of an earlier one applies (common-factor after the intersection rules);
-    - `present`: one rewrite of the final result, the first rule that applies;
-    - `budget`: at most this many rewrites of one word."""
-
-    simplify: tuple[str, ...] = ("relation", "absorption", "generation")
-    lookahead: tuple[str, ...] = ("insertion",)
-    intersect: tuple[tuple[str, ...], ...] = (("intersection",), ("common-factor",))
-    present: tuple[str, ...] = ("presentation",)
-    budget: int = 200
-
-
-SCHEDULE = Schedule()
-
-
-@dataclass(frozen=True)
-class Step:
-    number: int
-    label: str  # what the step is about: "S1", "P1", "contact C1" …
-    lhs: Term
-    rhs: Term
-    relation: str  # "=" or "⊆"
-    rule: str  # rule id, or "contact", "relations", "serial", "unreduced"
-    premises: tuple[int, ...] = ()
-    assumptions: tuple[str, ...] = ()
-    dim: int | None = None  # where a step knows it (a contact's first-order step)
-    dim_how: str = ""
-    note: str = ""
-    # A rewrite inside a product: the factors `window` the rule replaced by `replaced`.
-    window: Term | None = None
-    replaced: Term | None = None
-
-    def local(self) -> tuple[Term, Term] | None:
-        """(window, replaced) when the step is a rewrite of consecutive factors of its lhs and
-        its rhs is exactly the lhs with them replaced (checked here, by the terms): then the
-        step holds wherever window = replaced holds, since A·W·B = A·W'·B when W = W'."""
-        if self.window is None or self.replaced is None:
-            return None
-        fs, ws = factors(self.lhs), factors(self.window)
-        k = len(ws)
-        for i in range(len(fs) - k + 1):
-            if fs[i : i + k] == ws and product(*fs[:i], self.replaced, *fs[i + k :]) == self.rhs:
-                return self.window, self.replaced
-        return None
-
-
-@dataclass
-class RuleCount:
-    """How often a rule was tried (its pattern put against a word or a pair), matched
-    (the pattern fitted) and failed a condition (matched, but a side condition failed)."""
-
-    tried: int = 0
-    matched: int = 0
-    failed: int = 0
-    failed_on: dict = field(default_factory=dict)  # condition -> how often it was the one that failed
-
-    def to_json(self) -> dict:
-        return {"tried": self.tried, "matched": self.matched, "failed_condition": self.failed,
-                "failed_on": dict(sorted(self.failed_on.items()))}
-
-
-@dataclass
-class Derivation:
-    hand: Hand
-    steps: list[Step] = field(default_factory=list)
-    fingers: dict[str, Term] = field(default_factory=dict)  # finger -> its reduced constraint
-    result: Term | None = None
-    status: str = "proved"  # or "unresolved"
-    locked: frozenset[str] = frozenset()
-    # "⊆" when a finger has coupled joints: its uncoupled chain, derived here, is only an
-    # outer bound of its set (a coupled pair of rotations is not a subgroup)
-    relation: str = "="
-    rule_counts: dict[str, RuleCount] = field(default_factory=dict)  # rule id -> counts, this derivation's work
-
-    def add(self, **kw) -> Step:
-        s = Step(number=len(self.steps) + 1, **kw)
-        self.steps.append(s)
-        return s
-
-    def explain_rules(self, rules, always=()) -> list[dict]:
-        """Per rule of `rules`, in table order, what this derivation did with it: those it
-        tried, and those of `always` (a user's rules) even if never tried."""
-        used = {s.rule for s in self.steps}
-        out = []
-        for r in rules:
-            c = self.rule_counts.get(r.id)
-            if (c is None or not c.tried) and r.id not in always:
-                continue
-            c = c or RuleCount()
-            out.append({"id": r.id, "file": r.path, "line": r.line, "used": r.id in used, **c.to_json()})
-        return out
-
-
-# -- matching --------------------------------------------------------------
-
-
-def _bind_dir(pat, arg, b: dict, ctx: Context) -> dict | None:
-    if isinstance(pat, Dir):
-        if pat.name in b:
-            return b if ctx.parallel(b[pat.name], arg) else None
-        return {**b, pat.name: arg}
-    if isinstance(pat, LineDir) and isinstance(arg, LineDir):
-        for p, q in ((arg.p, arg.q), (arg.q, arg.p)):
-            nb = _bind_pt(Pt(pat.p), Pt(p), b)
-            nb = nb and _bind_pt(Pt(pat.q), Pt(q), nb)
-            if nb is not None:
-                return nb
-    return None
-
-
-def _bind_pt(pat: Pt, arg, b: dict) -> dict | None:
-    if not isinstance(arg, Pt):
-        return None
-    if pat.name in b:
-        return b if b[pat.name] == arg else None
-    return {**b, pat.name: arg}
-
-
-def match_sub(pat, t, b: dict, ctx: Context) -> dict | None:
-    if isinstance(pat, Var):
-        if pat.name in b:
-            return b if b[pat.name] == t else None
-        return {**b, pat.name: t}
-    if not isinstance(t, Sub) or pat.kind != t.kind:
-        return None
-    for pa, ta in zip(pat.args, t.args):
-        if isinstance(pa, Pt):
-            b = _bind_pt(pa, ta, b)
-        elif isinstance(pa, Pitch):
-            if isinstance(pa.value, str):  # a pitch variable never matches a zero pitch
-                b = b if b.get(pa.value, ta) == ta and not ta.zero else None
-                b = b and {**b, pa.value: ta}
-            else:
-                b = b if pa == ta else None
-        else:
-            b = _bind_dir(pa, ta, b, ctx)
-        if b is None:
-            return None
-    return b
-
-
-def match_word(pats, ts, b: dict, ctx: Context) -> dict | None:
-    for p, t in zip(pats, ts):
-        b = match_sub(p, t, b, ctx)
-        if b is None:
-            return None
-    return b
-
-
-def match_whole(pat: Term, t: Term, b: dict, ctx: Context) -> dict | None:
-    """Match a pattern against a whole term: a term variable, or a word of the same length.
-    A term variable that ends a product pattern stands for the rest of the word (one
-    factor or more), so `_H · _A` matches any word of two factors or more."""
-    if isinstance(pat, Var):
-        return match_sub(pat, t, b, ctx)
-    pats, fs = factors(pat), factors(t)
-    if len(pats) > 1 and isinstance(pats[-1], Var) and len(fs) >= len(pats):
-        k = len(pats) - 1
-        b = match_word(pats[:k], fs[:k], b, ctx)
-        return b if b is None else match_sub(pats[-1], product(*fs[k:]), b, ctx)
-    if len(pats) != len(fs):
-        return None
-    return match_word(pats, fs, b, ctx)
-
-
-class _NotApplicable(Exception):
-    pass
-
-
-def bind(a, b: dict):
-    """A rule's argument (in a result or a condition) under the bindings b."""
-    if isinstance(a, (Pt, Dir, Var)):
-        return b[a.name]
-    if isinstance(a, LineDir):
-        return LineDir(b[a.p].name, b[a.q].name)
-    if isinstance(a, Cross):
-        u, v = b[a.u], b[a.v]
-        if not (isinstance(u, Dir) and isinstance(v, Dir)):
-            raise _NotApplicable  # cross(…) of a bound line(P, Q): not written
-        return Cross(u.name, v.name)
-    if isinstance(a, Pitch) and isinstance(a.value, str):
-        return b[a.value]
-    return a
-
-
-def instantiate(t: Term, b: dict) -> Term:
-    return map_args(t, lambda a: bind(a, b), lambda v: b[v.name])
-
-
-def conditions_hold(rule: Rule, b: dict, ctx: Context, count: RuleCount | None = None) -> tuple[str, ...] | None:
-    """The assumptions the rule needs under bindings b, or None if a condition fails."""
-    out = []
-    for c in rule.conditions:
-        spec = CONDITIONS[c.name]
-        whole = {"condition": c, "rule": rule} if spec.whole else {}
-        try:
-            ok, assumption = spec.decide(ctx, *(bind(a, b) for a in c.args), **whole)
-        except _NotApplicable:
-            ok, assumption = False, None
-        if not ok:
-            if count is not None:
-                count.failed += 1
-                count.failed_on[str(c)] = count.failed_on.get(str(c), 0) + 1
-            return None
-        if assumption:
-            out.append(assumption)
-    return tuple(out)
-
-
-# -- normal form of directions ---------------------------------------------
-
-
-def normalize(t: Term, ctx: Context) -> Term:
-    """Write every direction as its parallel class's representative (a palm
-    direction where there is one), as the paper writes R(A1, y) for u1 ∥ y;
-    cross(u, v) becomes a direction known to be perpendicular to both."""
-    g = ctx.geometry
-
-    def arg(a):
-        if isinstance(a, Dir):
-            r = g.representative(DirectionName(name=a.name))
-            return Dir(r.name) if hasattr(r, "name") else LineDir(r.p, r.q)
-        if isinstance(a, LineDir):
-            r = g.representative(Line(p=a.p, q=a.q))
-            return Dir(r.name) if hasattr(r, "name") else a
-        if isinstance(a, Cross):
-            for probe in ctx.directions():
-                if ctx.perpendicular(probe, Dir(a.u)) and ctx.perpendicular(probe, Dir(a.v)):
-                    return arg(probe)
-            return a
-        return a
-
-    return map_args(t, arg)
-
-
-def cost(t: Term) -> tuple:
-    """Lower is simpler: fewer non-subgroup factors, fewer factors, fewer parameters."""
-    fs = factors(t)
-    return (sum(1 for f in fs if isinstance(f, Sub) and not f.is_subgroup), len(fs), sum(f.dim for f in fs if isinstance(f, Sub)))
-
-
-# -- rewriting ---------------------------------------------------------------
+from .matching import (
+    _NotApplicable,
+    conditions_hold,
+    cost,
+    hand_context,
+    instantiate,
+    match_whole,
+    match_word,
+    normalize,
+)
+from .schedule import SCHEDULE, Schedule
+from .steps import Derivation, RuleCount
 
 
 @dataclass(frozen=True)
@@ -312,21 +58,19 @@ class PairStep:
     note: str = ""
 
 
-def hand_context(hand: Hand) -> Context:
-    normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
-    return Context(geometry=geometry(hand), normals=normals, hand=hand)
-
-
 class Engine:
     """One run of the rules over one hand: its knowledge base, its rule set and schedule,
     its memo of reduced pairs (step 5 asks the same pairs many times), and the counts of
-    what each rule was tried on. Nothing is shared between engines."""
+    what each rule was tried on. Nothing is shared between engines. `general` decides the
+    condition of learned rules (`rulebook.conditions`): the certificate's, given by the analysis;
+    without it, such a rule does not apply."""
 
-    def __init__(self, hand: Hand | None, rules=None, schedule: Schedule = SCHEDULE, ctx: Context | None = None):
+    def __init__(self, hand: Hand | None, rules=None, schedule: Schedule = SCHEDULE, ctx: Context | None = None,
+                 general: GeneralPosition | None = None):
         self.hand = hand
-        self.rules = RuleSet.of(rules)
+        self.rules = rule_set(rules)
         self.schedule = schedule
-        self.ctx = ctx if ctx is not None else hand_context(hand)
+        self.ctx = ctx if ctx is not None else hand_context(hand, general)
         self.memo: dict = {}
         self.counts: dict[str, RuleCount] = {}
 
@@ -462,8 +206,6 @@ class Engine:
         """The reduction of t1 ∩ t2 ∩ … ∩ tk (k ≥ 3) by a rule of k parts, each part matching
         one of the terms in some order, as (rule, result, assumptions); or None. The first
         rule in table order that applies is taken, in the schedule's intersection families."""
-        from itertools import permutations
-
         key = ("∩k", ts)
         if key in self.memo:
             return self.memo[key]
@@ -497,8 +239,6 @@ class Engine:
 
     def serial_reduce(self, d: Derivation, f, locked: frozenset[str]) -> tuple[str, Term, int]:
         """Serial reduction of one finger, palm to fingertip: (label, constraint, last step)."""
-        from .hand.couplings import active_couplings
-
         label = f"S{f.name}"
         raw = finger_term(f, locked, finite=True)  # a contact's finite model (hand_terms.FINITE_CONTACTS)
         coupled = [c for c in active_couplings(d.hand, locked) if any(a.name in c[1] for a in f.axes())]
@@ -620,7 +360,8 @@ def _head_kind(t: Term) -> str | None:
     return f.kind if isinstance(f, Sub) else None
 
 
-def derive(hand: Hand, rules=None, locked: frozenset[str] = frozenset()) -> Derivation:
+def derive(hand: Hand, rules=None, locked: frozenset[str] = frozenset(),
+           general: GeneralPosition | None = None) -> Derivation:
     """The derivation of the hand's displacement set (with `locked` axes, of what escapes
     them), by the rules only; a fresh Engine each call."""
-    return Engine(hand, rules).derive(locked)
+    return Engine(hand, rules, general=general).derive(locked)

@@ -1,6 +1,7 @@
 """Coupled joints (`couple D1 = 1.0 * B1`): the linear map from free parameters to joint angles.
 
-A coupling ties a follower axis to its leaders: θ_f = Σ r_k θ_k. Every axis is then
+A coupling (as written: dexgroup.hand.couplings) ties a follower axis to its leaders:
+θ_f = Σ r_k θ_k. Every axis is then
 θ = C θ_L over the leaders' angles θ_L (C is the identity on leaders). Locking axes
 (step 5: an actuator holds its axis) adds the linear conditions θ_a = 0, i.e. θ_L in the
 null space N of those rows of C; an axis is then fixed exactly when its row of C·N
@@ -18,8 +19,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..derivation.hand_terms import finger_term
+from ..hand.model import Hand
 from . import lie
-from .hand.model import Hand
+from .chains import chain
 
 
 def _leader_map(hand: Hand) -> tuple[list[str], list[str], np.ndarray]:
@@ -87,9 +90,6 @@ def finger_rows(f, locked: frozenset[str], total: int) -> list[str | None]:
 def excluded_twists(hand: Hand, f, locked: frozenset[str], w, rng) -> np.ndarray:
     """Orthonormal rows spanning the twists the coupled finger excludes at the grasp, none
     claimed where it is singular there (as `schemes._excluded` for an uncoupled chain)."""
-    from .hand_terms import finger_term
-    from .numeric import chain
-
     fixed = fixed_axes(hand, locked)
     J = chain(finger_term(f, fixed), w)
     M = parameter_map(hand, [finger_rows(f, fixed, J.shape[0])], fixed)

@@ -1,41 +1,8 @@
-"""Step 3: the graph of kinematic constraints.
-
-Nodes are bodies (the palm, each finger's links, the object), numbered like
-the paper's figures: the palm is 1, links follow finger by finger from the
-palm outwards, the object is last. Edges are the joints' and contacts'
-subgroups, written over the hand's own names.
-"""
+"""The graph of kinematic constraints printed: as DOT for Graphviz, as text, as JSON."""
 
 from __future__ import annotations
 
-from .hand.catalog import contact_names, load_contacts
-from .hand.model import Hand
-from .hand_terms import contact_equivalent, joint_subgroup
-
-PALM, OBJECT = "palm", "object"
-
-
-def constraint_graph(hand: Hand):
-    """A networkx MultiGraph: bodies as nodes, joint and contact subgroups as edges."""
-    import networkx as nx  # here, not at the top: `check` need not pay for it
-
-    g = nx.MultiGraph(name=hand.name)
-    g.add_node(PALM, number=1, kind="palm")
-    number = 2
-    for f in hand.fingers:
-        previous = PALM
-        for k, j in enumerate(f.joints, 1):
-            link = f"{f.name}.{k}"
-            g.add_node(link, number=number, kind="link", finger=f.name)
-            number += 1
-            g.add_edge(previous, link, kind="joint", joint=j.kind, at=j.label, finger=f.name,
-                       subgroup=joint_subgroup(j), dof=j.dof)
-            previous = link
-        g.add_edge(previous, OBJECT, kind="contact", contact=f.contact.type, at=f.contact.name,
-                   finger=f.name, subgroup=contact_equivalent(f.contact),
-                   dof=contact_names(load_contacts())[f.contact.type].dof)
-    g.add_node(OBJECT, number=number, kind="object")
-    return g
+from ..derivation.graph import OBJECT, PALM
 
 
 def _edges(g):

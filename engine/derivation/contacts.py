@@ -20,11 +20,8 @@ it to K in recorded steps and reduces the result with the engine's rules:
 - rules of `rules/` (`derive.simplify`), then S2(C), the named factor of a
   soft finger, where a point fingertip leaves two tangent rotations at C.
 
-`check_contact` compares the result with the catalog's `equivalent`: equal in
-the engine's canonical form for an exact entry; for a `first-order` entry,
-where the chain is not a subgroup, the same tangent space at the identity and
-the same dimension (numeric certificate), recorded as `≃`, never as `=`.
-Anything else is an error of the catalog.
+The certificate's `check_contact` (dexgroup.certificate.contacts) compares the
+result with the catalog's `equivalent`; the printers are dexgroup.present.contacts.
 """
 
 from __future__ import annotations
@@ -32,21 +29,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-import numpy as np
-
-from .algebra.geometry import Geometry
-from .algebra.terms import IDENTITY, Cross, Dir, LineDir, Pt, Sub, Term, factors, has_meet, map_args, product
-from .conditions import Context
-from .derive import Engine, Step, normalize
-from .errors import DexgroupError, Note, did_you_mean
-from .hand.catalog import ContactType, _field_span, _table_line, contact_names, load_contacts
-from .hand.model import DirectionName, Line
-from .language.expressions import parse_term
-from .resources import data_file
-from .witness import Valuation
+from ..algebra.geometry import Geometry
+from ..algebra.terms import IDENTITY, Cross, Dir, LineDir, Pt, Sub, Term, factors, has_meet, map_args, product
+from ..errors import DexgroupError, Note
+from ..hand.catalog import ContactType, _field_span, _table_line
+from ..hand.model import DirectionName, Line
+from ..language.expressions import parse_term
+from ..rulebook.conditions import Context
+from ..rulebook.files import default_rules
+from .engine import Engine
+from .matching import normalize
+from .steps import Step
 
 FIRST_ORDER = "≃"  # the relation of a first-order step: same tangent space at the identity
-SEEDS = (0, 1, 2)  # numeric valuations for dimensions and first-order steps
 
 # What each shape does to a surface's two centres (r: maximum curvature, R: minimum):
 # "C" at the contact point, "oo" at infinity, "own" its own finite point, "r" the r-centre's point.
@@ -109,9 +104,6 @@ class ContactDerivation:
         s = Step(number=len(self.steps) + 1, **kw)
         self.steps.append(s)
         return s
-
-
-# -- the preset: curvature and friction ------------------------------------------
 
 
 def line_direction(entry: ContactType) -> str | None:
@@ -207,8 +199,6 @@ def _s2(d: ContactDerivation, label: str, t: Term, ctx: Context, last: int | Non
 
 def derive_contact(entry: ContactType, rules=None) -> ContactDerivation:
     """The derivation of a contact type's equivalent from K; checks nothing (see check_contact)."""
-    from .ruleset import default_rules
-
     rules = rules if rules is not None else default_rules()
     d = ContactDerivation(entry=entry, rules=rules)
     label = entry.name
@@ -253,35 +243,7 @@ def derive_contact(entry: ContactType, rules=None) -> ContactDerivation:
     return d
 
 
-# -- the check against the catalog --------------------------------------------------
-
-
-def unit(x: np.ndarray) -> np.ndarray:
-    return x / np.linalg.norm(x)
-
-
-def valuation(rng) -> Valuation:
-    """Random numbers for the contact's names: C, an orthonormal frame (u_a, w_a, v) and
-    the object's frame (u_b, w_b, v) at a generic angle to it, and every centre on the
-    normal at a random distance from C (distinct, on either side)."""
-    C = rng.normal(size=3)
-    v = unit(rng.normal(size=3))
-    u_a = unit(np.cross(v, rng.normal(size=3)))
-    w_a = np.cross(v, u_a)
-    phi = rng.uniform(0.3, np.pi / 2 - 0.3) + rng.integers(4) * np.pi / 2  # neither parallel nor perpendicular
-    u_b = np.cos(phi) * u_a + np.sin(phi) * w_a
-    w_b = np.cross(v, u_b)
-    rho = rng.permutation([1, -1, 1, -1]) * rng.uniform(0.4, 1.6, 4)
-    while np.min(np.abs(np.subtract.outer(rho, rho)) + np.eye(4)) < 0.2:
-        rho = rng.permutation([1, -1, 1, -1]) * rng.uniform(0.4, 1.6, 4)
-    points = {"C": C} | {p: C + r * v for p, r in zip(("A_r", "A_R", "B_r", "B_R"), rho)}
-    return Valuation(points=points, directions={"v": v, "u_a": u_a, "w_a": w_a, "u_b": u_b, "w_b": w_b},
-                     tangents={"C": (u_a, w_a)})
-
-
-def valuations(seeds=SEEDS) -> list[Valuation]:
-    return [valuation(np.random.default_rng(10_000 + s)) for s in seeds]
-
+# -- the catalog's equivalent, over the derivation's names ----------------------------------
 
 def _rename(t: Term, names: dict[str, str]) -> Term:
     if has_meet(t):
@@ -301,7 +263,7 @@ def _rename(t: Term, names: dict[str, str]) -> Term:
     return map_args(t, arg)
 
 
-def _error(entry: ContactType, path: Path, field_name: str, message: str) -> DexgroupError:
+def catalog_error(entry: ContactType, path: Path, field_name: str, message: str) -> DexgroupError:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError:
@@ -324,156 +286,9 @@ def catalog_term(entry: ContactType, path: Path) -> tuple[Term, dict[str, str]]:
     try:
         return _rename(t, names), names
     except KeyError as exc:
-        raise _error(entry, path, "equivalent",
+        raise catalog_error(entry, path, "equivalent",
                      f"contact '{entry.name}': its equivalent names '{exc.args[0]}'; an equivalent names only "
                      f"{', '.join(names)}" + ("" if w else " (w only for an edge or a cylinder)")) from None
     except TypeError:
-        raise _error(entry, path, "equivalent",
+        raise catalog_error(entry, path, "equivalent",
                      f"contact '{entry.name}': an equivalent is a product of subgroups, not an intersection") from None
-
-
-def _dim(t: Term, vals) -> tuple[int, str]:
-    if isinstance(t, Sub):
-        return t.dim, ""
-    from .numeric import generic_dim
-
-    dims = {generic_dim(t, w, np.random.default_rng(s)) for w, s in zip(vals, SEEDS)}
-    if len(dims) != 1:
-        raise ValueError(f"unstable dimension of {t}: {sorted(dims)}")
-    return dims.pop(), "numeric"
-
-
-def first_order(lhs: Term, rhs: Term, vals) -> tuple[int, int, bool]:
-    """(dim lhs, dim rhs, same tangent space at the identity) at every valuation; a
-    disagreement between valuations raises ValueError (the numbers are not firm)."""
-    from . import lie
-    from .numeric import generic_dim, tangent_at_identity
-
-    out = set()
-    for w, s in zip(vals, SEEDS):
-        rng = np.random.default_rng(s)
-        out.add((generic_dim(lhs, w, rng), generic_dim(rhs, w, rng),
-                 lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))))
-    if len(out) != 1:
-        raise ValueError(f"{lhs} and {rhs} compare differently at different random geometries: {sorted(out)}")
-    return out.pop()
-
-
-def _a(shape: str) -> str:
-    return ("an " if shape[0] in "aeiou" else "a ") + shape
-
-
-def check_contact(d: ContactDerivation, path: Path | None = None, rules=None) -> ContactDerivation:
-    """Does the derivation reach the catalog's equivalent? Records the verdict in d and
-    returns it; a mismatch raises a DexgroupError pointing at the catalog entry."""
-
-    path = path or data_file("catalogs", "contacts.toml")
-    entry = d.entry
-    target, d.names = catalog_term(entry, path)
-    ctx = context(d.joints)
-    # The catalog's form, in the same canonical form as the derivation's (its own steps are not kept).
-    target, _ = Engine(None, rules, ctx=ctx).simplify(ContactDerivation(entry), entry.name,
-                                                      normalize(target, ctx), None)
-    d.equivalent = target
-    vals = valuations()
-    shown = f"{entry.equivalent}" + (f" (w = {d.names['w']})" if "w" in d.names else "")
-    try:
-        if d.derived == target:
-            d.relation = "="
-        else:
-            dl, dr, same = first_order(d.derived, target, vals)
-            if entry.equality == "first-order" and same and dl == dr:
-                d.relation = FIRST_ORDER
-                d.add(label=entry.name, lhs=d.derived, rhs=target, relation=FIRST_ORDER, rule="first-order",
-                      premises=(d.steps[-1].number,), dim=dr, dim_how="numeric",
-                      note="the same tangent space at the identity and the same dimension (numeric, at random "
-                           "geometry): a first-order statement, not an equality of sets")
-            else:
-                if same and dl == dr:
-                    from .certificate import compare_at
-
-                    sets = compare_at(d.derived, target, vals, list(SEEDS), samples=2)
-                    how = ("they agree to first order (the same tangent space at the identity) but are different "
-                           "sets (sampled elements of one are not in the other)" if not sets.equal else
-                           "they agree numerically, but no rule proves them equal (a rule for rules/ is missing)")
-                    hint = "; if only the first order is meant, say `equality = \"first-order\"`" if not sets.equal else ""
-                elif dl == dr:
-                    how, hint = "they differ even to first order (their tangent spaces at the identity differ)", ""
-                else:
-                    how, hint = f"its dimension is {dl}, not {dr}", ""
-                raise _error(entry, path, "equivalent",
-                             f"contact '{entry.name}': the Bruyninckx–Hunt chain of {_a(entry.fingertip)} fingertip on "
-                             f"{_a(entry.object)} object with friction {entry.friction} gives {d.derived}, not the "
-                             f"catalog's {shown}: {how}{hint}")
-        d.dim, d.dim_how = _dim(d.derived, vals)
-    except ValueError as exc:
-        raise _error(entry, path, "equivalent", f"contact '{entry.name}': {exc}") from None
-    if d.dim != entry.dof:
-        raise _error(entry, path, "dof", f"contact '{entry.name}': dof = {entry.dof}, but its equivalent "
-                                         f"{shown} has dimension {d.dim}")
-    return d
-
-
-def contact(name: str, path: Path | None = None) -> ContactDerivation:
-    """The checked derivation of a contact type, by name or alias."""
-    catalog = contact_names(load_contacts(path))
-    if name not in catalog:
-        known = sorted(load_contacts(path))
-        raise DexgroupError(f"unknown contact type '{name}'{did_you_mean(name, list(catalog))} "
-                            f"(known: {', '.join(known)})", path="dexgroup contacts", label="unknown-contact")
-    return check_contact(derive_contact(catalog[name]), path)
-
-
-# -- printing ------------------------------------------------------------------------
-
-
-def _why(s: Step) -> str:
-    parts = [s.rule]
-    if s.premises:
-        parts.append("from " + ", ".join(f"({p})" for p in s.premises))
-    if s.assumptions:
-        parts.append("assuming " + "; ".join(s.assumptions))
-    if s.dim is not None:
-        parts.append(f"dim {s.dim}" + (" (numeric)" if s.dim_how == "numeric" else ""))
-    return "; ".join(parts)
-
-
-def text(d: ContactDerivation, ascii: bool = False) -> str:
-    from .algebra.terms import ASCII
-    from .printers import TEXT, UNICODE, rules_footer, rules_used
-
-    e = d.entry
-    aka = f" (also {', '.join(e.aliases)})" if e.aliases else ""
-    out = [f"{e.name}{aka}: {e.fingertip} fingertip, {e.object} object, friction {e.friction}"]
-    for s in d.steps:
-        head = "K" if s.number == 1 else " "
-        rhs = s.rhs if s.number > 1 else s.lhs
-        rel = s.relation if s.number > 1 else "="
-        line = f"  ({s.number}) {head} {rel} {rhs.render(ascii)}    [{_why(s)}]"
-        out.append(line)
-        if s.note and s.rule in ("curvature", "friction", "first-order"):
-            out.append(f"        {s.note}")
-    how = "exact" if d.relation == "=" else "to first order only"
-    w = f", w = {d.names['w']}" if "w" in d.names else ""
-    out.append(f"  equivalent: {d.equivalent.render(ascii)} (dof {d.dim}; {how}{w}); source: {e.source}")
-    out += rules_footer(rules_used(d, d.steps), TEXT if ascii else UNICODE, "    ")
-    body = "\n".join(out)
-    return body.translate(ASCII | {ord("≃"): "~="}) if ascii else body
-
-
-def to_json(d: ContactDerivation, ascii: bool = False) -> dict:
-    from .printers import rules_used
-
-    e = d.entry
-    return {
-        "name": e.name, "aliases": list(e.aliases), "fingertip": e.fingertip, "object": e.object,
-        "friction": e.friction,
-        "steps": [{"number": s.number, "lhs": s.lhs.render(ascii), "rhs": s.rhs.render(ascii),
-                   "relation": "~=" if ascii and s.relation == FIRST_ORDER else s.relation,
-                   "rule": s.rule, "premises": list(s.premises), "assumptions": list(s.assumptions), "note": s.note}
-                  for s in d.steps],
-        "derived": d.derived.render(ascii), "equivalent": d.equivalent.render(ascii), "catalog": e.equivalent,
-        "equality": "exact" if d.relation == "=" else "first-order", "names": d.names, "dof": d.dim,
-        "source": e.source,
-        "rules_used": [{"id": r.id, "title": r.name, "cite": r.cite} for r in rules_used(d, d.steps)],
-    }

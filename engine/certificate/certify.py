@@ -19,16 +19,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..algebra.terms import Term, meet
+from ..derivation.hand_terms import contact_term, finger_term
+from ..hand.model import Hand
+from ..threads import single_threaded
 from . import lie
-from .algebra.terms import Meet, Sub, Term, has_meet, meet
-from .hand.model import Hand
-from .hand_terms import finger_term
-from .higher_order import Local, analyze_chains
-from .numeric import SURVEY_SCALE, ClosedChain, chain, contains, generic_dim, sample_path, tangent_at_identity
-from .threads import single_threaded
+from .chains import ClosedChain, chain
+from .coupling import finger_rows, fixed_axes, parameter_map
+from .higher_order import Local, analyze_chains, describe_span
+from .numeric import SURVEY_SCALE
 from .witness import Witness, make_witness
 
 SEEDS = (0, 1, 2)
+
+
 SURVEY_POINTS = 8
 
 
@@ -85,8 +89,6 @@ class Certificate:
     def local_lines(self) -> list[str]:
         """The local analysis in words, tangents named by the hand's geometry (at the first
         seed's witness), and why any quantity is unstable. Empty where the grasp is regular."""
-        from .higher_order import describe_span
-
         L = self.local
         regular = L is not None and L.verdict in ("finite", "rigid-first-order") and L.order == 1
         if L is None or (regular and not self.singular and not self.unstable):
@@ -150,18 +152,20 @@ def object_term(hand: Hand, locked: frozenset[str] = frozenset()) -> Term:
 
 def closed_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> ClosedChain:
     """The hand-object closed chain; coupled joints move together (coupling.py), exactly."""
-    from .coupling import finger_rows, fixed_axes, parameter_map
-
     fixed = fixed_axes(hand, locked)
     chains = [chain(finger_term(f, fixed, finite=True), w) for f in hand.fingers]
     rows = [finger_rows(f, fixed, C.shape[0]) for f, C in zip(hand.fingers, chains)]
     return ClosedChain(chains, parameter_map(hand, rows, fixed))
 
 
+def object_tangent(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> np.ndarray:
+    """The object's twists at the grasp: the tangent space of its displacement set there."""
+    cc = closed_chain(hand, w, locked)
+    return cc.object_tangent(np.zeros(sum(cc.sizes)))
+
+
 def _hand_jacobians(hand: Hand, w: Witness, locked: frozenset[str]):
     """Per finger: the joints' spatial twists (6×qᵢ) and the contact's allowed twists."""
-    from .hand_terms import contact_term
-
     out = []
     for f in hand.fingers:
         full = chain(finger_term(f, locked), w)
@@ -267,89 +271,3 @@ def certify(hand: Hand, seeds=SEEDS, locked: frozenset[str] = frozenset(), witne
         if len({repr(_value(r, name)) for r in reports}) > 1
     ]
     return Certificate(hand, reports, locked, unstable)
-
-
-# -- checking a term against the hand, or two terms against each other ---------
-
-
-@dataclass
-class Comparison:
-    """How two terms compare at witnesses: dimensions, tangent spaces, sampled elements."""
-
-    lhs_dim: int
-    rhs_dim: int
-    same_tangent: bool
-    lhs_in_rhs: bool  # sampled elements of lhs are found in rhs
-    rhs_in_lhs: bool
-    seeds: list[int]
-    unstable: bool = False
-
-    @property
-    def equal(self) -> bool:
-        return self.lhs_dim == self.rhs_dim and self.same_tangent and self.lhs_in_rhs and self.rhs_in_lhs
-
-    @property
-    def verdict(self) -> str:
-        """'holds', 'fails' or 'inconclusive'.
-
-        Dimensions and tangent spaces are decided by SVD ranks and are firm. A
-        sampled element that least squares does not find in the other set is
-        evidence, not proof (the solve can lose its way in an ill-conditioned
-        chain), so where it is the only difference the verdict is inconclusive.
-        """
-        if self.equal:
-            return "holds"
-        if self.lhs_dim != self.rhs_dim or not self.same_tangent:
-            return "fails"
-        return "inconclusive"
-
-
-def germ(t: Term, w) -> Term:
-    """The term as a germ at the identity, which is what its sampled elements are compared as.
-
-    A part of an intersection whose tangent space at the identity is all six directions
-    contains a neighbourhood of the identity (inverse function theorem), so near the identity
-    it constrains nothing and leaves the intersection (all of them: D; a product that has them
-    is D too). Deciding this by the
-    rank, not by solving for sampled elements in that part, matters where the part is nearly
-    singular: its neighbourhood can then be smaller than the sampling scale, and a true
-    equality would be refuted at some random geometries and not at others."""
-    if not isinstance(t, Meet):
-        return t if has_meet(t) or lie.rank(chain(t, w).T) < 6 else Sub("D")
-    keep = [p for p in t.parts if has_meet(p) or lie.rank(chain(p, w).T) < 6]
-    if len(keep) == len(t.parts):
-        return t
-    return meet(*keep) if keep else Sub("D")
-
-
-@single_threaded()
-def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples: int = 4) -> Comparison:
-    """Compare two terms at each valuation (a Witness, or a rule's random Valuation)."""
-    results = []
-    for w, seed in zip(valuations, seeds):
-        rng = np.random.default_rng(seed + 2000)
-        dl, dr = generic_dim(lhs, w, rng), generic_dim(rhs, w, rng)
-        same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
-
-        def inside(a, b):
-            a, b = germ(a, w), germ(b, w)
-            for _ in range(samples):
-                path = sample_path(a, w, rng)
-                if path is not None and not contains(b, path, w, rng):
-                    return False
-            return True
-
-        results.append((dl, dr, same, inside(lhs, rhs), inside(rhs, lhs)))
-    first = results[0]
-    return Comparison(*first, seeds=list(seeds), unstable=any(r != first for r in results))
-
-
-def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:
-    """Compare two terms over a hand's names, at its witnesses."""
-    return compare_at(lhs, rhs, [make_witness(hand, s) for s in seeds], list(seeds), samples)
-
-
-def verify_claim(hand: Hand, claim: Term, seeds=SEEDS, locked: frozenset[str] = frozenset()) -> tuple[Comparison, Certificate]:
-    """Does `claim` equal the object's displacement set near the grasp?"""
-    cert = certify(hand, seeds, locked)
-    return compare(object_term(hand, locked), claim, hand, seeds), cert

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .algebra.terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, product, sub
-from .hand.catalog import contact_names, joint_kinds, load_contacts
-from .hand.model import Contact, Finger, Joint, Line
-from .language.expressions import parse_term
+from ..algebra.terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, product, sub
+from ..hand.catalog import contact_names, joint_kinds, load_contacts
+from ..hand.model import Contact, Finger, Joint, Line
+from ..language.expressions import parse_term
 
 
 @lru_cache(maxsize=None)

@@ -61,7 +61,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..algebra.terms import Dir
+from ..language.validate import declared_names
 from . import lie
+from .chains import ClosedChain
 
 MAX_ORDER = 6
 ZERO_TOL = 1e-10  # relative size below which an obstruction is zero at order 2
@@ -190,8 +193,6 @@ class _Loops:
     """The closed chain at the grasp: closure Jacobian, its kernel and cokernel, brackets."""
 
     def __init__(self, chains: list[np.ndarray], params: np.ndarray | None = None):
-        from .numeric import ClosedChain
-
         self.cc = ClosedChain(chains, params)
         self.n = self.cc.n
         self.P = params if params is not None else np.eye(self.n)  # joint angles θ = P ψ
@@ -446,9 +447,6 @@ def name_span(T: np.ndarray, w) -> tuple[list[str], int]:
     directions, rotations about named directions through named points, rotations about
     lines through two named points. Returns a spanning choice of names (as few and as
     simple as the greedy order finds) and how many dimensions stay unnamed."""
-    from .algebra.terms import Dir
-    from .language.validate import declared_names
-
     if T.shape[1] == 0:
         return [], 0
     points, directions = declared_names(w.hand)

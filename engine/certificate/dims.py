@@ -1,0 +1,32 @@
+"""A term's dimension, and how it is known: by definition (a subgroup), by a rule (the product of
+two subgroups whose intersection a rule reduces), or numerically at the hand's witness."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from ..algebra.terms import Product, Sub, Term, factors
+from ..derivation.engine import Engine
+from ..hand.model import Hand
+from .numeric import generic_dim
+from .witness import make_witness
+
+
+def term_dim(t: Term, hand: Hand, engine: Engine) -> tuple[int, str]:
+    """A term's dimension and how it is known: by definition, by a rule, or numerically."""
+    if isinstance(t, Sub):
+        return t.dim, "definition"
+    fs = factors(t)
+    if isinstance(t, Product) and len(fs) == 2 and all(isinstance(f, Sub) and f.is_subgroup for f in fs):
+        hit = engine.intersect_pair(fs[0], fs[1])
+        if hit is not None and isinstance(hit[1], Sub):
+            d = fs[0].dim + fs[1].dim - hit[1].dim
+            return d, f"dim A·B = dim A + dim B − dim(A ∩ B), A ∩ B = {hit[1]} by {hit[0].id}"
+    return _numeric_dim(t, hand), "numeric (certificate)"
+
+
+@lru_cache(maxsize=4096)
+def _numeric_dim(t: Term, hand: Hand) -> int:
+    return generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))

@@ -1,0 +1,184 @@
+"""Terms evaluated at a witness (or a rule's valuation): tangent spaces at the identity, generic
+dimensions, sampled elements along paths, and membership.
+
+A term is a mechanism (chains.py): a serial chain, the closed chain of an intersection, or a
+linkage. Its dimension near the identity is decided by the higher-order local analysis where it
+can be (higher_order.py), else by a survey of the closure variety; membership is a least-squares
+solve (solve.py) whose residual is a checkable witness of it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..algebra.terms import Term, has_meet
+from . import lie
+from .chains import SAMPLE_SCALE, Linkage, Numbers, chain, closed_chain, nested, parts
+from .higher_order import analyze_chains
+from .solve import least_squares
+
+SURVEY_SCALE = 0.3  # perturbations of the closure variety's survey
+
+
+MEMBER_TOL = 1e-7
+
+
+class NumericLimit(ValueError):
+    """The numbers cannot answer honestly, e.g. a tangent space that would only be a guess."""
+
+
+def honest_tangent(link: Linkage) -> np.ndarray:
+    """The tangent space at the identity, where it is an honest upper bound.
+
+    An intersection's tangent cone lies in each part's tangent space, hence in
+    their intersection, when every part is a manifold at the identity: its
+    chain's rank there is its generic rank. A part that is singular there may
+    have tangent directions its differential misses, and then the
+    intersection of differentials bounds nothing: NumericLimit."""
+    rng = np.random.default_rng(0)
+    for m in link.meets:
+        for p in m.parts:
+            at_identity = tangent_at_identity(p, link.w).shape[1]
+            if at_identity < generic_dim(p, link.w, rng):
+                raise NumericLimit(f"{p} is singular at the identity (rank {at_identity} there), so the "
+                                   f"tangent space of {m} is not bounded by its parts'")
+    return link.tangent(np.zeros(link.n))
+
+
+def tangent_at_identity(t: Term, w: Numbers) -> np.ndarray:
+    if nested(t):
+        return honest_tangent(Linkage(t, w))
+    return closed_chain(t, w).object_tangent(np.zeros(sum(closed_chain(t, w).sizes)))
+
+
+def generic_dim(t: Term, w: Numbers, rng, samples: int = 4) -> int:
+    """Dimension of the term's set at generic points near the identity.
+
+    For an intersection of serial chains, the higher-order local analysis at the
+    identity decides it without sampling (`higher_order`); only where it cannot
+    is the closure variety surveyed, which near a singular point may land on
+    parts of the variety that do not pass through the identity."""
+    if nested(t):
+        link = Linkage(t, w)
+        tangent, size = link.tangent, link.n
+    else:
+        cc = closed_chain(t, w)
+        if len(cc.chains) == 1:
+            return max(lie.rank(lie.spatial_jacobian(cc.chains[0], rng.uniform(-1, 1, cc.sizes[0]))) for _ in range(samples))
+        local = analyze_chains(cc.chains)
+        if local.decided:
+            return local.dim
+        link, tangent, size = cc, cc.object_tangent, sum(cc.sizes)
+    dims = []
+    for _ in range(samples * 3):
+        Theta = link.sample(rng, SURVEY_SCALE)
+        if Theta is not None:
+            dims.append(tangent(Theta).shape[1])
+        if len(dims) >= samples:
+            break
+    return max(dims) if dims else tangent(np.zeros(size)).shape[1]
+
+
+PATH_STEPS = 16
+
+
+def sample_path(t: Term, w: Numbers, rng, steps: int = PATH_STEPS) -> list[np.ndarray] | None:
+    """Elements of t along a path from near the identity to a sampled element.
+
+    Membership is decided by following this path (`contains`), warm-starting each
+    solve from the last: an ill-conditioned chain has a small basin around the
+    identity, and the path keeps every solve inside one.
+    """
+    if nested(t):
+        link = Linkage(t, w)
+        Theta0 = rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, link.n)
+        path = []
+        for s in np.linspace(1.0 / steps, 1.0, steps):
+            Theta = link.project(s * Theta0)
+            if Theta is None:
+                return None
+            path.append(link.displacement(Theta))
+        return path
+    cc = closed_chain(t, w)
+    Theta0 = rng.uniform(-SAMPLE_SCALE, SAMPLE_SCALE, sum(cc.sizes))
+    path = []
+    for s in np.linspace(1.0 / steps, 1.0, steps):
+        if len(cc.chains) == 1:
+            path.append(lie.product(cc.chains[0], s * Theta0))
+            continue
+        Theta = cc.project(s * Theta0)
+        if Theta is None:
+            return None
+        path.append(cc.displacement(Theta))
+    return path
+
+
+def follows_path(t: Term, w: Numbers) -> bool:
+    """Does `contains(t, path)` follow the path, or read only its end? Only a part with
+    parameters is solved for along the path; a set without them, such as {I}, is decided
+    by the end alone, so its callers need not draw the rest."""
+    return any(has_meet(p) or chain(p, w).shape[0] for p in parts(t))
+
+
+def contains(t: Term, g, w: Numbers, rng, starts: int = 4) -> bool:
+    """Is g (or the end of a path of elements, see `sample_path`) in the term's set
+    near the identity? Least squares over each part's parameters: g is in it when the
+    solve finds parameters whose displacement is g within MEMBER_TOL, a checkable witness
+    of membership whatever the solver (a solve that does not is evidence, not proof)."""
+    path = g if isinstance(g, list) else [g]
+    target = path[-1]
+    for p in parts(t):
+        if has_meet(p):
+            if not _in_linkage(Linkage(p, w), path, rng, starts):
+                return False
+            continue
+        C = chain(p, w)
+        if C.shape[0] == 0:
+            if np.linalg.norm(lie.log(target)) > MEMBER_TOL:
+                return False
+            continue
+
+        def solve(h, x0):
+            def f(theta):
+                g, J = lie.forward(C, theta)
+                gi = lie.inverse(g)
+                # The Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution).
+                return lie.log(gi @ h), -lie.adjoint(gi) @ J
+
+            return least_squares(f, x0)
+
+        theta = np.zeros(C.shape[0])
+        for h in path:
+            theta, best = solve(h, theta)
+        for _ in range(starts):
+            if best < MEMBER_TOL:
+                break
+            best = min(best, solve(target, rng.uniform(-1, 1, C.shape[0]))[1])
+        if best >= MEMBER_TOL:
+            return False
+    return True
+
+
+def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool:
+    """Membership in a Linkage's set: least squares over all its parameters, for the
+    displacement to reach the target while every closure holds (H's parameters and
+    the intersection's closed chain at once). Followed along the path, as `contains`."""
+
+    def solve(h, x0):
+        def f(Theta):
+            g, J, r, C = link.evaluate(Theta)
+            gi = lie.inverse(g)
+            # The body twist's Jacobian to first order, −Ad(g⁻¹)·J, and the closure rows as they are.
+            return np.concatenate([lie.log(gi @ h), r]), np.vstack([-lie.adjoint(gi) @ J, C])
+
+        return least_squares(f, x0)
+
+    theta = np.zeros(link.n)
+    for h in path:
+        theta, best = solve(h, theta)
+    target = path[-1]
+    for _ in range(starts):
+        if best < MEMBER_TOL:
+            break
+        best = min(best, solve(target, rng.uniform(-1, 1, link.n))[1])
+    return best < MEMBER_TOL

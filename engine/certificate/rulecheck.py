@@ -1,0 +1,194 @@
+"""The numeric property check of a rule (ENGINE.md §3): a rule is trusted once it holds.
+
+A rule is a theorem: for every geometry meeting its side conditions, both sides
+agree near the identity. The check instantiates the rule's variables with
+random numbers that meet the conditions (the special positions exactly, the
+generic ones with a margin), and compares the two sides with the certificate's
+`compare_at`: same generic dimension, same tangent space at the identity, and
+sampled elements of each side found in the other (for a `within` rule, only
+left in right, and no larger dimension).
+
+A rule whose variables or conditions the instantiator does not know cannot be
+checked, and is not trusted: the verdict says so rather than passing it. The
+check is seeded by the rule's id, so a rule gets the same verdict every run.
+"""
+
+from __future__ import annotations
+
+import time
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..algebra.terms import Sub
+from ..errors import DexgroupError, Note
+from ..resources import data_dir
+from ..rulebook.files import load_rules
+from ..rulebook.ruleset import Rule
+from . import lie
+from .compare import Comparison, compare_at
+from .conditions import Instance, Uninstantiable, instance, valuation
+from .numeric import NumericLimit, tangent_at_identity
+from .witness import Valuation
+
+VALUATIONS = 2  # random geometries per rule
+SAMPLES = 1  # sampled elements per side and geometry (least squares over every factor: the cost)
+
+
+
+def seed_of(rule: Rule) -> int:
+    return zlib.crc32(rule.id.encode())
+
+
+@dataclass
+class Trial:
+    """One random geometry of a check: the instance, its valuation and the comparison there."""
+
+    instance: Instance
+    valuation: Valuation
+    comparison: Comparison
+
+
+def _samples(inst: Instance) -> int:
+    """Sampled elements per side. None where a side is D: a set whose tangent space at the
+    identity is all six directions contains a neighbourhood of the identity (inverse function
+    theorem), so equal dimensions and tangent spaces already decide, and every element lies
+    in D; sampling would only cost the least squares over the most parameters."""
+    return 0 if Sub("D") in (inst.lhs, inst.rhs) else SAMPLES
+
+
+def trials(rule: Rule, conditions=None, transform=None) -> list[Trial]:
+    """The rule's two sides compared at VALUATIONS random geometries.
+
+    A rule with term variables draws its terms again for each geometry, so that
+    its check covers more than one shape of term. `conditions` replace the
+    rule's own and `transform` moves each drawn
+    geometry before the conditions are checked: the negative controls."""
+    seed = seed_of(rule)
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(VALUATIONS):
+        inst = instance(rule, rng, conditions)
+        val = valuation(inst, rng, transform)
+        out.append(Trial(inst, val, compare_at(inst.lhs, inst.rhs, [val], [seed + k], samples=_samples(inst))))
+    return out
+
+
+def compare_rule(rule: Rule, conditions=None, transform=None) -> list[tuple[Valuation, Comparison]]:
+    """(valuation, comparison) for each geometry of `trials`."""
+    return [(t.valuation, t.comparison) for t in trials(rule, conditions, transform)]
+
+
+def sound(rule: Rule, cmp: Comparison) -> bool:
+    """`=`: same dimension, same tangent space, samples of each side in the other;
+    `⊆`: samples of the left side in the right one, and no larger dimension."""
+    if rule.relation == "=":
+        return cmp.equal
+    return cmp.lhs_in_rhs and cmp.lhs_dim <= cmp.rhs_dim
+
+
+# -- verdicts ------------------------------------------------------------------------
+
+
+@dataclass
+class RuleCheck:
+    """The verdict on one rule: 'holds', 'fails' or 'cannot-check', with the evidence."""
+
+    rule: Rule
+    verdict: str
+    evidence: str
+    seconds: float
+    condition: str | None = None  # for cannot-check: the condition the instantiator does not know
+    trials: list[Trial] = field(default_factory=list)
+
+    @property
+    def holds(self) -> bool:
+        return self.verdict == "holds"
+
+    def to_json(self) -> dict:
+        return {"id": self.rule.id, "file": self.rule.path, "line": self.rule.line, "verdict": self.verdict,
+                "evidence": self.evidence, "seconds": round(self.seconds, 3)}
+
+
+def _evidence(rule: Rule, trial: Trial, k: int) -> str:
+    """What the numbers say at a geometry where the rule does not hold."""
+    inst, val, cmp = trial.instance, trial.valuation, trial.comparison
+    tl, tr = tangent_at_identity(inst.lhs, val), tangent_at_identity(inst.rhs, val)
+    common = lie.intersect(tl, tr).shape[1] if tl.shape[1] and tr.shape[1] else 0
+    out = [f"at random geometry {k + 1} of {VALUATIONS} meeting its conditions"]
+    if inst.terms:
+        out[0] += " (" + ", ".join(f"{n} = {t}" for n, t in sorted(inst.terms.items())) + ")"
+    out.append(f"the left side has dimension {cmp.lhs_dim}, the right side {cmp.rhs_dim}")
+    if cmp.same_tangent:
+        out.append(f"their tangent spaces at the identity agree ({tl.shape[1]}-dimensional)")
+    else:
+        out.append(f"their tangent spaces at the identity differ: {tl.shape[1]} and {tr.shape[1]} dimensions, "
+                   f"{common} in common")
+    if not cmp.lhs_in_rhs:
+        out.append("a sampled element of the left side is not in the right side")
+    if rule.relation == "=" and not cmp.rhs_in_lhs:
+        out.append("a sampled element of the right side is not in the left side")
+    return "; ".join(out)
+
+
+def check_rule(rule: Rule) -> RuleCheck:
+    """Property-check one rule: seeded by its id, VALUATIONS geometries."""
+    start = time.perf_counter()
+    try:
+        done = trials(rule)
+    except Uninstantiable as exc:
+        return RuleCheck(rule, "cannot-check", str(exc), time.perf_counter() - start, exc.condition)
+    except (NumericLimit, np.linalg.LinAlgError) as exc:
+        return RuleCheck(rule, "cannot-check", f"the numbers cannot decide: {exc}", time.perf_counter() - start)
+    for k, t in enumerate(done):
+        if not sound(rule, t.comparison):
+            return RuleCheck(rule, "fails", _evidence(rule, t, k), time.perf_counter() - start, trials=done)
+    c = done[0].comparison
+    how = f"dimension {c.lhs_dim}" + (f" ⊆ {c.rhs_dim}" if rule.relation == "⊆" and c.rhs_dim != c.lhs_dim else "")
+    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries", time.perf_counter() - start,
+                     trials=done)
+
+
+def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
+    """A located error for a rule that does not hold or cannot be checked: it points at the
+    rule's id on its line, with a note at the clause concerned."""
+    rule = check.rule
+    if text is None and rule.path and Path(rule.path).is_file():
+        text = Path(rule.path).read_text(encoding="utf-8")
+    notes = []
+    if check.verdict == "fails":
+        result = "gives" if rule.relation == "=" else "within"
+        message = f"rule {rule.id} does not hold, so it is not used: {check.evidence}"
+        notes.append(Note(f"the rule claims {rule.lhs} {rule.relation} {rule.rhs}"
+                          + (f" when {', '.join(map(str, rule.conditions))}" if rule.conditions else ""),
+                          rule.span(result)))
+        label = "rule-fails"
+    else:
+        message = f"rule {rule.id} cannot be checked numerically, so it is not used: {check.evidence}"
+        named = [c for c in rule.conditions if check.condition and c.name == check.condition]
+        if named:
+            notes.append(Note(f"the property check does not know how to meet {named[0]}", named[0].span))
+        elif check.condition == "" and rule.conditions:
+            notes.append(Note("no geometry met these conditions", rule.span("when")))
+        label = "rule-unchecked"
+    return DexgroupError(message, path=rule.path or "<rules>", span=rule.span("rule"), text=text, label=label,
+                         notes=notes)
+
+
+def trusted_rules(paths) -> tuple[Rule, ...]:
+    """The shipped tables and the rules of `paths`, once every rule of `paths` holds.
+
+    The shipped rules are checked by the test-suite; a user's rules are checked
+    here, every run (nothing is cached), and the first that does not hold is a
+    located error."""
+    paths = [Path(p) for p in paths]
+    rules = load_rules(sorted(data_dir("rules").glob("*.rules")) + paths)
+    mine = {str(p) for p in paths}
+    for r in rules:
+        if r.path in mine:
+            check = check_rule(r)
+            if not check.holds:
+                raise refusal(check)
+    return rules

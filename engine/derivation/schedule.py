@@ -1,0 +1,28 @@
+"""The engine's search policy, as data."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """The search policy, as data: which rule families are tried where, in what order.
+
+    - `simplify`: a word is rewritten with these families while that makes it simpler
+      (`cost`), the simplest result first, ties by rule id;
+    - `lookahead`: these make a word longer (insertion, eq. 5 of the paper); one is taken
+      only where a `simplify` rule then makes the word simpler than it was;
+    - `intersect`: for two constraints, the families in order; a later family only where
+      no rule of an earlier one applies (common-factor after the intersection rules);
+    - `present`: one rewrite of the final result, the first rule that applies;
+    - `budget`: at most this many rewrites of one word."""
+
+    simplify: tuple[str, ...] = ("relation", "absorption", "generation")
+    lookahead: tuple[str, ...] = ("insertion",)
+    intersect: tuple[tuple[str, ...], ...] = (("intersection",), ("common-factor",))
+    present: tuple[str, ...] = ("presentation",)
+    budget: int = 200
+
+
+SCHEDULE = Schedule()
