@@ -72,8 +72,8 @@ import dexgroup
 h = dexgroup.loads(scheme_hand({n}))
 k = dexgroup.mobility(h).M
 from dexgroup.schemes import survey
-from dexgroup.ruleset import default_rules
-from dexgroup.witness import make_witness
+from dexgroup.rulebook.files import default_rules
+from dexgroup.certificate.witness import make_witness
 default_rules(), make_witness(h, 0)
 def peak_kb():
     # this process image's own peak (VmHWM): ru_maxrss keeps the parent's from before exec

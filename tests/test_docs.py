@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from dexgroup.resources import data_dir
-from dexgroup.ruleset import load_rules
+from dexgroup.rulebook.files import load_rules
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -83,7 +83,7 @@ def test_a_new_rule_file_is_listed_with_its_comments(tmp_path):
 
 
 def test_the_conditions_table_lists_the_registry():
-    from dexgroup.conditions import CONDITIONS
+    from dexgroup.rulebook.conditions import CONDITIONS
 
     page = hook.rules_markdown()
     for name in CONDITIONS:

@@ -10,7 +10,7 @@ import pytest
 
 from dexgroup.algebra import instances as I, lattice as L, subgroups as sg
 from dexgroup.algebra.geometry import Geometry
-from dexgroup.conditions import Context
+from dexgroup.rulebook.conditions import Context
 from dexgroup.errors import Note
 from dexgroup.hand.model import DirectionName, Line
 from dexgroup.language.expressions import parse_term

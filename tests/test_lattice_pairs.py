@@ -25,11 +25,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dexgroup import lie
+from dexgroup.certificate import lie
 from dexgroup.algebra import lattice as L, subgroups as sg
 from dexgroup.algebra.terms import Product
-from dexgroup.numeric import contains, generators
-from dexgroup.witness import Valuation
+from dexgroup.certificate.numeric import contains
+from dexgroup.certificate.chains import generators
+from dexgroup.certificate.witness import Valuation
 
 SEEDS = (0, 1)
 CASES = [(k1, k2, p) for k1, k2 in L.pairs() for p in L.positions(k1, k2)]

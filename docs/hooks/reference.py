@@ -51,7 +51,7 @@ def _comment_blocks(text: str) -> list[Note]:
 
 def read_section(path: Path) -> Section:
     """A rule file as the page shows it; the rules come from dexgroup's parser."""
-    from dexgroup.ruleset import parse_rules
+    from dexgroup.rulebook.files import parse_rules
 
     text = path.read_text(encoding="utf-8")
     rules = parse_rules(text, str(path))
@@ -98,7 +98,7 @@ def rule_entry(rule, text_lines: list[str], proof: str) -> str:
 def section_markdown(section: Section) -> str:
     """A file's rules. A comment block speaks of the rules that follow it: the first of them
     quotes it as its proof, the others point there; before any block, the file's opening note."""
-    from dexgroup.ruleset import Rule
+    from dexgroup.rulebook.ruleset import Rule
 
     lines = section.path.read_text(encoding="utf-8").split("\n")
     count = sum(isinstance(i, Rule) for i in section.items)
@@ -127,7 +127,7 @@ def _indent(text: str) -> str:
 
 
 def condition_table() -> str:
-    from dexgroup.conditions import CONDITIONS
+    from dexgroup.rulebook.conditions import CONDITIONS
 
     rows = ["| condition | arguments | what it asks |", "|---|---|---|"]
     for name in sorted(CONDITIONS):
@@ -140,7 +140,7 @@ def condition_table() -> str:
 def rules_markdown(files: list[Path] | None = None) -> str:
     """The whole reference page: a summary table, the conditions, then every file's rules."""
     from dexgroup.resources import data_dir
-    from dexgroup.ruleset import Rule
+    from dexgroup.rulebook.ruleset import Rule
 
     files = files if files is not None else sorted(data_dir("rules").glob("*.rules"))
     sections = [read_section(f) for f in files]
