@@ -84,13 +84,15 @@ def test_grasp_classes_of_2f_2rr():
     "name, claim, holds",
     [
         # G(y) keeps y-levels; a rotation about the line C1C2 fixes both contacts; 3 + 1 = 4.
-        pytest.param("2F-2RR", "{G(y)}·{R(C1, line(C1,C2))}", True, id="2F-true"),
-        pytest.param("2F-2RR", "{G(x)}·{R(C1, line(C1,C2))}", False, id="2F-wrong-plane"),
+        pytest.param("2F-2RR", "{G(y)}·{R(C1, line(C1,C2))}", True, id="2F-true", marks=pytest.mark.slow),
+        pytest.param("2F-2RR", "{G(x)}·{R(C1, line(C1,C2))}", False, id="2F-wrong-plane",
+                     marks=pytest.mark.slow),
         pytest.param("3F-2UR1RR", "{G(x)}·{S(C3)}", True, id="3F-true"),
         # Eq. (20) of the paper: a rotation about line C1C2 moves C3 off its u1-level.
-        pytest.param("4F-4RRR", "{T(z)}·{R(C1, line(C1,C2))}", False, id="paper-eq20"),
+        pytest.param("4F-4RRR", "{T(z)}·{R(C1, line(C1,C2))}", False, id="paper-eq20", marks=pytest.mark.slow),
         # Eq. (23): 3-dimensional, but the set is 2-dimensional near the grasp.
-        pytest.param("4F-4RRR-level", "{T(z)}·{R(C1, u2)}·{R(C2, u1)}", False, id="paper-eq23"),
+        pytest.param("4F-4RRR-level", "{T(z)}·{R(C1, u2)}·{R(C2, u1)}", False, id="paper-eq23",
+                     marks=pytest.mark.slow),
     ],
 )
 def test_claims(name, claim, holds):
@@ -98,6 +100,7 @@ def test_claims(name, claim, holds):
     assert cmp.verdict == ("holds" if holds else "fails")
 
 
+@pytest.mark.slow
 def test_paper_eq20_fails_by_tangent_not_dimension():
     _, _, cmp = verify(hand("4F-4RRR"), "{T(z)}·{R(C1, line(C1,C2))}")
     assert (cmp.lhs_dim, cmp.rhs_dim) == (2, 2)
@@ -135,6 +138,7 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "dexgroup.cli", *args], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_verify_cli_json():
     r = run("verify", str(HANDS / "4F-4RRR-level.hand"), "--format", "json", "--claim", "{T(z)}·{R(C1, u2)}·{R(C2, u1)}")
     assert r.returncode == 1, r.stderr  # the claim does not hold

@@ -78,7 +78,7 @@ def test_final_dimension_agrees_with_the_certificate(name):
 
 
 # Each step's two sides at the witness: seconds to minutes per hand (the quick loop skips those).
-QUICK_STEPS = {"2F-2P-gripper.hand", "3F-2RRR1RR-soft.hand"}
+QUICK_STEPS = {"2F-1CR1HR.hand", "2F-2P-gripper.hand", "2F-2RR.hand", "3F-2RRR1RR-soft.hand"}
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=() if n in QUICK_STEPS else pytest.mark.slow) for n in CATALOG])

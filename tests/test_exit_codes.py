@@ -158,6 +158,7 @@ def test_a_contradicted_actuate_line_exits_1(wrong_step_5, monkeypatch, capsys):
     assert data["actuation"][0]["uncontrollable"]["status"] == "contradicted"
 
 
+@pytest.mark.slow
 def test_an_analysis_that_agrees_exits_0():
     r = run("analyze", HANDS_DIR / "2F-2RR.hand")
     assert r.returncode == 0, r.stderr
@@ -168,8 +169,8 @@ GRIPPER = HANDS_DIR / "2F-2P-gripper.hand"  # the smallest hand: its claims comp
 
 
 @pytest.mark.parametrize("claim, code", [
-    pytest.param("{C(C1, x)}", 0, id="holds"),
-    pytest.param("{T(x)}", 1, id="fails"),
+    pytest.param("{C(C1, x)}", 0, id="holds", marks=pytest.mark.slow),
+    pytest.param("{T(x)}", 1, id="fails", marks=pytest.mark.slow),
     pytest.param("{C(C9, x)}", 2, id="bad-claim"),
 ])
 def test_verify_claim_exit_codes(claim, code):
@@ -227,6 +228,7 @@ WRONG_ORDER = WRONG.replace("aaa-wrong-GS-GS", "aaa-wrong-order").replace(
     "gives  G(u)", "gives  R(A, line(A, B)) · G(u)")
 
 
+@pytest.mark.slow
 def test_a_wrong_set_of_the_right_dimension_is_contradicted_by_plain_analyze(tmp_path, monkeypatch, capsys):
     path = tmp_path / "wrong.rules"
     path.write_text(WRONG_ORDER, encoding="utf-8")

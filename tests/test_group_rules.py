@@ -95,6 +95,7 @@ def test_a_false_three_part_rule_fails_its_check():
     assert check_rule(rule).verdict == "fails"
 
 
+@pytest.mark.slow
 def test_suggest_rules_writes_the_actuate_lines_rule_and_analyze_rules_uses_it(tmp_path, capsys):
     """The CLI loop: `--suggest-rules` appends the proximal line's three-part rule (made on
     demand: nothing else prints an actuate line's rule), `--rules` checks it and proves the line."""

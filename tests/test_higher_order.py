@@ -94,6 +94,7 @@ def test_eq23_continuation_finite_along_the_branches_first_order_between_them():
     assert r[0] > 1e-6 and 3 < r[1] / r[0] < 5  # ~ t²
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("pair", [("A1", "A3"), ("A1", "A2")])
 def test_level_pairs_are_rigid_at_second_order(pair):
     """Locking two axes leaves one first-order motion (3 − 2). It is off both branches of

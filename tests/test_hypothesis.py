@@ -11,6 +11,7 @@ import os
 import re
 import unicodedata
 
+import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -104,6 +105,7 @@ def _mutate(tokens: list[str], data) -> list[str]:
     return tokens
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(st.sampled_from(HANDS), st.data())
 def test_mutated_catalog_hands(named, data):

@@ -55,7 +55,6 @@ def test_dimension_zero_is_the_identity():
     assert "identified as {I} by the certificate" in a.text()
 
 
-@pytest.mark.slow
 def test_dimension_six_is_d():
     a = analyze(dexgroup.parse_text(EVERYWHERE, "everywhere.hand"))
     assert a.derivation.status == "unresolved"  # no rule reduces it today
@@ -135,7 +134,6 @@ def test_eq_20_is_unnamed_and_its_rotation_axis_drifts():
     assert "drifts to" in a.text()
 
 
-@pytest.mark.slow
 def test_a_branch_point_stays_unresolved():
     a = analyze(catalog_hand("4F-4RRR-level"))
     assert a.status == "unresolved" and "branch point" in a.identification.reason

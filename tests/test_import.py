@@ -129,7 +129,8 @@ def test_real_hand_schemes(name, imported):
     assert certify(imp.hand, witness=imp.witness, locked=scheme).finite_dim == 1
 
 
-@pytest.mark.parametrize("name", [n if n.startswith("robel") else pytest.param(n, marks=pytest.mark.slow) for n in HANDS])
+@pytest.mark.slow
+@pytest.mark.parametrize("name", HANDS)
 def test_real_hand_cli_end_to_end(name, tmp_path):
     out = tmp_path / "imported.hand"
     r = cli("import", str(REAL / name), "-o", str(out))
@@ -328,6 +329,7 @@ def test_connect_loop_is_refused_by_name(tmp_path):
     assert "connect" in text.splitlines()[err.span.line - 1]
 
 
+@pytest.mark.slow
 def test_cli_bad_file_exits_2_with_a_located_message(tmp_path):
     p = tmp_path / "bad.urdf"
     p.write_text(GOOD.replace('<child link="b2"/>', '<child link="b_two"/>'))
@@ -338,7 +340,6 @@ def test_cli_bad_file_exits_2_with_a_located_message(tmp_path):
     assert r.returncode == 2 and json.loads(r.stdout)["error"] == "missing-link"
 
 
-@pytest.mark.slow
 def test_shadow_nearly_degenerate_scheme_is_rigid_at_the_real_geometry(imported):
     """One of the 27 schemes whose fingers' excluded twists nearly fail to span at the real
     Shadow grasp (least eigenvalue ~1e-13): the certificate, first order and finite, at the

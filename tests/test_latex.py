@@ -38,7 +38,7 @@ def printed(where: Path) -> str:
 
 
 @needs_pdflatex
-@pytest.mark.parametrize("certificate", [False, pytest.param(True, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("certificate", [False, True])
 @pytest.mark.parametrize("name", CATALOG)
 def test_catalog_compiles_without_overfull_boxes(name, certificate, tmp_path):
     """The document `analyze --format latex` writes (with the certificate's lines: slow)."""

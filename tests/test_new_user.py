@@ -327,7 +327,8 @@ def test_a_pitch_too_large_for_the_numeric_checks_is_an_error_at_its_line(pitch)
     assert err.message.startswith("the pitch of A1 is") and "above 1e+06" in err.message
 
 
-@pytest.mark.parametrize("pitch", ["1e6", "-1e6", "1e-12"])
+@pytest.mark.parametrize("pitch", [pytest.param("1e6", marks=pytest.mark.slow),
+                                   pytest.param("-1e6", marks=pytest.mark.slow), "1e-12"])
 def test_a_pitch_up_to_the_bound_is_analysed_like_any_other_without_warnings(tmp_path, capsys, pitch):
     import warnings
 

@@ -97,6 +97,7 @@ def _name(path: Path) -> str:
 
 FILES = [README, *PAGES]
 BLOCKS = {_name(p): checked_blocks(p.read_text(encoding="utf-8"), _name(p)) for p in FILES}
+SLOW_FILES = {"README.md", "docs/tutorial.md"}  # their sessions take half a second or more
 
 
 def test_the_readme_and_the_docs_have_checked_sessions():
@@ -105,7 +106,7 @@ def test_the_readme_and_the_docs_have_checked_sessions():
     assert all(BLOCKS[f"docs/{page}.md"] for page in ("tutorial", "results", "schemes", "hand-language"))
 
 
-@pytest.mark.parametrize("name", [n if n == "README.md" else pytest.param(n, marks=pytest.mark.slow)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_FILES else n
                                   for n, blocks in BLOCKS.items() if blocks])
 def test_a_quoted_session_is_what_the_commands_print(name, tmp_path, monkeypatch, capsys):
     """A file's blocks run in order in one scratch folder, as a reader would type them (the

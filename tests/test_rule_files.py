@@ -138,6 +138,7 @@ def test_duplicate_rule_id_in_one_file(tmp_path):
     assert_points_at(info.value, text, where, "bad-rule", ["rule id 'r1' is used twice"])
 
 
+@pytest.mark.slow
 def test_analyze_with_a_bad_rule_file_is_an_error_for_people(tmp_path):
     import subprocess
     import sys
@@ -190,6 +191,7 @@ def test_a_condition_on_cross_u_v_is_decided(tmp_path):
     assert d.rule_counts["aaa-P-TT"].matched >= 1
 
 
+@pytest.mark.slow
 def test_an_unknown_condition_in_a_users_rule_file_is_located(tmp_path):
     import subprocess
     import sys
@@ -208,6 +210,7 @@ def test_an_unknown_condition_in_a_users_rule_file_is_located(tmp_path):
         assert caret_columns(r.stderr)[0] == (text.split("\n")[where[0] - 1], where[1])
 
 
+@pytest.mark.slow
 def test_explain_rules_says_why_a_rule_did_not_fire(tmp_path):
     """analyze --explain-rules: per rule, tried / matched / failed a condition, and a user's
     rule that never fired is listed with the reason."""

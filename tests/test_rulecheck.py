@@ -72,7 +72,8 @@ def test_check_rules_passes_a_true_rule(tmp_path):
 
 
 @pytest.mark.parametrize("text, rule_id, evidence", [
-    pytest.param(FALSE, "my-G2", "the left side has dimension 2, the right side 3", id="false-result"),
+    pytest.param(FALSE, "my-G2", "the left side has dimension 2, the right side 3", id="false-result",
+                 marks=pytest.mark.slow),
     pytest.param(WRONG_CONDITION, "my-RS", "the left side has dimension 0, the right side 1", id="wrong-condition"),
 ])
 def test_check_rules_refuses_a_false_rule_where_it_stands(tmp_path, text, rule_id, evidence):
@@ -111,7 +112,8 @@ def test_analyze_uses_a_true_rule(tmp_path):
     assert "[aaa-G-3R; from (5)" in r.stdout and "{G(y)}·{R(C1, line(C1,C2))}" in r.stdout
 
 
-@pytest.mark.parametrize("text", [pytest.param(FALSE, id="false"), pytest.param(WRONG_CONDITION, id="condition"),
+@pytest.mark.parametrize("text", [pytest.param(FALSE, id="false", marks=pytest.mark.slow),
+                                  pytest.param(WRONG_CONDITION, id="condition"),
                                   pytest.param(CANNOT, id="cannot-check")])
 def test_analyze_refuses_a_rule_that_does_not_hold(tmp_path, text):
     path = write(tmp_path, "mine.rules", text)

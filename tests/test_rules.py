@@ -137,10 +137,12 @@ NEGATIVE = [
     pytest.param("gen-P-TT", "nonparallel", _along("v", "u"), id="gen-P-TT:u-parallel-v"),
     pytest.param("int-G-G", "nonparallel", _along("v", "u"), id="int-G-G:u-parallel-v"),
     pytest.param("int-GS-GS", "nonparallel", _on_axis("B", "A", "u"), id="int-GS-GS:line(A,B)-parallel-u"),
-    pytest.param("int-GR-GS", "noncollinear", _on_plane("C", "A", "B", "u"), id="int-GR-GS:C-on-the-plane-of-A,B"),
+    pytest.param("int-GR-GS", "noncollinear", _on_plane("C", "A", "B", "u"), id="int-GR-GS:C-on-the-plane-of-A,B",
+                 marks=pytest.mark.slow),
     pytest.param("hv-R-S-off", "off-axis", _on_axis("B", "A", "u"), id="hv-R-S-off:B-on-the-axis"),
     pytest.param("hv-R-S-on", "parallel", None, id="hv-R-S-on:B-off-the-axis"),
-    pytest.param("hv-C-C-par", "off-axis", _on_axis("B", "A", "u"), id="hv-C-C-par:B-on-the-axis"),
+    pytest.param("hv-C-C-par", "off-axis", _on_axis("B", "A", "u"), id="hv-C-C-par:B-on-the-axis",
+                 marks=pytest.mark.slow),
     pytest.param("hv-C-X", "nonparallel", _along("v", "u"), id="hv-C-X:u-parallel-v"),
     pytest.param("hv-T-G-perp", "perpendicular", _tilted("v", "u"), id="hv-T-G-perp:v-not-perpendicular"),
     pytest.param("hv-C-Y-perp", "perpendicular", _tilted("v", "u"), id="hv-C-Y-perp:v-not-perpendicular"),
@@ -229,7 +231,7 @@ def test_the_papers_common_factor_form_is_not_a_theorem():
 
 
 @pytest.mark.parametrize("result, holds_", [
-    pytest.param("P(v) · (R(A, v) ∩ R(B, v))", False, id="paper-form-too-small"),
+    pytest.param("P(v) · (R(A, v) ∩ R(B, v))", False, id="paper-form-too-small", marks=pytest.mark.slow),
     pytest.param("P(v) · (P(v) · R(A, v) ∩ R(B, v))", True, id="common-factor-form"),
     pytest.param("G(v)", True, id="the-set-itself"),
 ])

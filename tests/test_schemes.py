@@ -52,7 +52,8 @@ def test_3f_2ur1rr_two_schemes_of_five_fail_contrary_to_the_paper():
 CATALOG_HANDS = sorted(p.stem for p in HANDS_DIR.glob("*.hand"))
 
 
-@pytest.mark.parametrize("name", CATALOG_HANDS)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n == "5F-21axes" else n
+                                  for n in CATALOG_HANDS])
 def test_every_catalog_hand_agrees_with_the_numeric_baseline_at_k_equal_m(name):
     """The survey (counting programme, then the rules) against brute force: every
     scheme's rank at the witness. Every scheme is accounted for exactly once."""
@@ -100,6 +101,7 @@ def test_dclaw_fails_exactly_when_two_whole_fingers_are_locked():
     assert all(c.outcome.status == "proved" for cs in s.failing().values() for c in cs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["2F-2P-gripper", "2F-1CR1HR"])
 def test_two_finger_hands_with_every_axis_actuated_leave_the_line_rotation(name):
     """K = M = J here: the one scheme locks everything, so each finger is its contact S(Ci)
@@ -150,7 +152,6 @@ LIFTED = """hand "lifted" {
 """
 
 
-@pytest.mark.slow
 def test_certify_identifies_what_escapes_when_no_rule_reduces_it():
     import dexgroup
     from dexgroup.rulebook.files import default_rules
@@ -220,6 +221,7 @@ def test_schemes_certify_cli_reports_the_status_in_json():
     assert failing["uncontrollable"]["status"] == "unnamed" and failing["uncontrollable"]["dim"] == 2
 
 
+@pytest.mark.slow
 def test_5f_failing_schemes_lock_two_whole_fingers_and_free_their_line():
     """The 21-axis hand, K = M = 12. Two fully locked fingers i, j leave S(Ci) ∩ S(Cj), the
     rotation about their contacts' line; it escapes when every other finger is D. An index
@@ -371,6 +373,7 @@ def test_list_streams_every_failing_scheme_once(monkeypatch):
     assert all(len(x["actuated"]) == 12 and x["uncontrollable"]["dim"] == 1 for x in lines)
 
 
+@pytest.mark.slow
 def test_list_streams_in_constant_memory():
     """5F-21axes with 5 of its 21 axes actuated: the object's set is 6-dimensional and each lock
     removes at most one direction, so all C(21, 5) = 20,349 schemes fail. Streaming them all to
@@ -456,6 +459,7 @@ def _sizes_agree_with_each_survey(name, ks):
         assert _summary(table[k]) == _summary(survey(h, k))
 
 
+@pytest.mark.slow
 def test_sizes_agree_with_each_size_surveyed_alone():
     _sizes_agree_with_each_survey("3F-3RRR-dclaw", range(10))
     _sizes_agree_with_each_survey("3F-2UR1RR", range(9))

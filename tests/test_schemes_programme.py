@@ -169,6 +169,7 @@ def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, t
     assert landed == [n]  # inside the count (it takes a tenth of a second and more at these sizes)
 
 
+@pytest.mark.slow
 def test_the_rigid_schemes_are_the_same_whether_or_not_they_are_read_back():
     """With `controlling_classes` (what --minimal lists) the rigid schemes are kept as one
     state instead of dropped: the programme must find the same ones, for every K. (It once
@@ -193,7 +194,7 @@ def _mobile_paths(layers, options, size, skip=None):
                   for p in _paths(layers, options, int(s), size, len(layers) - 1))
 
 
-@pytest.mark.parametrize("n", [6, 7])
+@pytest.mark.parametrize("n", [6, pytest.param(7, marks=pytest.mark.slow)])
 def test_dropping_the_hopeless_states_of_rank_5_changes_no_class(n):
     """Without `keep_rigid` the programme drops at once each state of rank 5 that every
     completion makes rigid (`_hopeful`); with it nothing is dropped. Both must read back

@@ -61,6 +61,7 @@ def test_check_of_every_catalog_hand_imports_nothing_heavy():
     assert not (heavy := modules & set(NOT_FOR_CHECK)), f"check imported {sorted(heavy)}"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["text", "json"])
 def test_analyze_without_certificate_imports_nothing_heavy(fmt):
     modules, own = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / h)]
