@@ -64,6 +64,8 @@ class Drawing:
     geometry: str  # "witness (seed 0)" or where an imported geometry came from
     result: str = ""
     uncontrolled: str = ""
+    status: str = ""  # the free motions' status, one word, as `analyze` prints it
+    uncontrolled_status: str = ""
     notes: list[str] = field(default_factory=list)
     scale: float = 1.0  # the length of a drawn joint axis, from the hand's size
     witness: object = field(default=None, repr=False)  # the geometry drawn (a Witness, or an imported one)
@@ -280,18 +282,27 @@ def _screw(xi: np.ndarray) -> tuple[str, np.ndarray, np.ndarray, float | None]:
     return ("rotation" if abs(h) < 1e-9 else "helical"), p, u, (None if abs(h) < 1e-9 else h)
 
 
-def _extent(anchor: np.ndarray, u: np.ndarray, motion: str, near: np.ndarray, L: float) -> tuple:
-    """The drawn points of a motion: its anchor, then the two ends of its axis (a line
-    long enough to pass the contact points' feet on it), or of its arrow."""
+def _extent(anchor: np.ndarray, u: np.ndarray, motion: str, box: tuple, L: float) -> tuple:
+    """The drawn points of a motion: its anchor, then the two ends of its axis, the part of the
+    line inside the box around the hand (so that no line runs off the picture), or of its arrow."""
     if motion == "translation":
         return _t(anchor), _t(anchor), _t(anchor + 0.8 * L * u)
-    t = (near - anchor) @ u
-    lo, hi = min(t.min(), 0.0) - 0.6 * L, max(t.max(), 0.0) + 0.6 * L
-    return _t(anchor), _t(anchor + lo * u), _t(anchor + hi * u)
+    lo, hi = box
+    t0, t1 = -np.inf, np.inf
+    for k in range(3):  # the slab of each axis of the box
+        if abs(u[k]) < 1e-12:
+            if not lo[k] <= anchor[k] <= hi[k]:
+                t0, t1 = 1.0, 0.0
+            continue
+        a, b = sorted(((lo[k] - anchor[k]) / u[k], (hi[k] - anchor[k]) / u[k]))
+        t0, t1 = max(t0, a), min(t1, b)
+    if not t0 < t1:  # the axis misses the box: a short stretch about its anchor
+        t0, t1 = -0.5 * L, 0.5 * L
+    return _t(anchor), _t(anchor + t0 * u), _t(anchor + t1 * u)
 
 
 def _motions(t: Term, pose: Pose, center: np.ndarray, role: str, basis: np.ndarray | None,
-             near: np.ndarray, L: float) -> list[Element]:
+             box: tuple, L: float) -> list[Element]:
     """The screws that draw a term's factors at the pose, each checked against the
     certificate's twist space `basis` (None: not checked)."""
     from .certificate.chains import generators
@@ -318,7 +329,7 @@ def _motions(t: Term, pose: Pose, center: np.ndarray, role: str, basis: np.ndarr
                 anchor = p
             drawn = (lie.translation_twist(u) if motion == "translation" else
                      lie.screw_twist(anchor, u, h) if motion == "helical" else lie.rotation_twist(anchor, u))
-            out.append(Element("motion", word, _extent(anchor, u, motion, near, L), label, motion, _t(u), h, role,
+            out.append(Element("motion", word, _extent(anchor, u, motion, box, L), label, motion, _t(u), h, role,
                                checked(drawn), word))
     return out
 
@@ -371,7 +382,7 @@ def _near_basis(basis: np.ndarray, c: np.ndarray) -> np.ndarray:
     return np.array(out).T
 
 
-def _numeric_motions(basis: np.ndarray, center: np.ndarray, role: str, what: str, near: np.ndarray,
+def _numeric_motions(basis: np.ndarray, center: np.ndarray, role: str, what: str, box: tuple,
                      L: float) -> list[Element]:
     basis = _near_basis(basis, center)
     out = []
@@ -379,7 +390,7 @@ def _numeric_motions(basis: np.ndarray, center: np.ndarray, role: str, what: str
         motion, p, u, h = _screw(basis[:, i])
         anchor = center if motion == "translation" else p + np.dot(center - p, u) * u
         label = f"free twist {i + 1} of {basis.shape[1]} (numeric: the derivation gives {what})"
-        out.append(Element("motion", f"twist {i + 1}", _extent(anchor, u, motion, near, L), label, motion, _t(u), h,
+        out.append(Element("motion", f"twist {i + 1}", _extent(anchor, u, motion, box, L), label, motion, _t(u), h,
                            role, None, what))  # the certificate's own twists: nothing to check them against
     return out
 
@@ -389,6 +400,15 @@ def _set(a) -> str:
     if a.derivation.relation == "=":
         return f": {a.result} (dim {a.dim}, {a.status})"
     return f" ⊆ {a.result} (an outer bound, dim {a.dim}, {a.status}; drawn: the certificate's twists)"
+
+
+def _analysis(hand: Hand, actuate=None):
+    """The analysis whose result is drawn, with the status `analyze` prints: where no rule proves
+    the set, the certificate's identification says what it is (identified, unnamed or unresolved)."""
+    from .analysis import analyze
+
+    a = analyze(hand, actuate=actuate, certificate=False)
+    return a if a.derivation.status == "proved" else analyze(hand, actuate=actuate)
 
 
 def _exact(a) -> bool:
@@ -424,8 +444,9 @@ def hand_elements(pose: Pose, L: float) -> list[Element]:
                     "helical" if j.kind == "helical" else "rotation"
                 pts = (_t(p), _t(p + L * u)) if motion == "translation" else (_t(p - 0.5 * L * u), _t(p + 0.5 * L * u))
                 pitch = pose.pitches.get(j.pitch, j.pitch) if j.kind == "helical" else None
-                label = (names[i] if j.kind == "universal" else f"{j.label} (pitch {j.pitch})" if j.kind == "helical"
-                         else j.label if i == 0 else "")
+                # a joint is labelled once, by its name (a universal joint at its point, below)
+                label = ("" if j.kind == "universal" or i > 0 else f"{j.label} (pitch {j.pitch})" if j.kind == "helical"
+                         else j.label)
                 elements.append(Element("joint", names[i], pts, label, motion, _t(u),
                                         float(pitch) if pitch is not None else None, term=str(joint_term(j)),
                                         finger=f.name))
@@ -451,16 +472,15 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
     with `actuate` what those actuators leave uncontrolled. `geometry` replaces the
     witness (e.g. an imported model's real geometry, `Imported.witness`), and `where`
     says what it is."""
-    from .analysis import analyze
     from .certificate.witness import make_witness
 
-    w = geometry if geometry is not None else make_witness(hand, 0)
-    where = where or ("witness geometry (seed 0): generic numbers satisfying the relations" if geometry is None
-                      else "the geometry given")
+    w = geometry if geometry is not None else make_witness(hand, 0, layout="hand")
+    where = where or ("generic geometry satisfying the relations, drawn about the places of a hand (witness seed 0,"
+                      " layout 'hand')" if geometry is None else "the geometry given")
     Theta = configuration(hand, w, at) if at else None
     pose = Pose(hand, w, Theta)
     # the free motions: those of the given analysis, unless it is of an actuation (then its result is what escapes)
-    a = analysis if analysis is not None and not analysis.actuated else analyze(hand, certificate=False)
+    a = analysis if analysis is not None and not analysis.actuated else _analysis(hand)
     elements: list[Element] = []
 
     contacts = np.array([pose.point(f.contact.name) for f in hand.fingers])
@@ -468,24 +488,27 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
                                           if j.point is not None] + [np.zeros((1, 3))])
     L = 0.25 * max(np.ptp(spread, axis=0).max(), 1e-9)  # the length of a drawn axis: a quarter of the hand
     center = contacts.mean(axis=0)
+    box = (spread.min(axis=0) - 0.6 * L, spread.max(axis=0) + 0.6 * L)  # where the screw lines are drawn
 
     elements += hand_elements(pose, L)
 
     free_basis = object_twists(hand, w, pose.Theta)
     if not _exact(a):
-        elements += _numeric_motions(free_basis, center, "free", a.result.render(), contacts, L)
+        elements += _numeric_motions(free_basis, center, "free", a.result.render(), box, L)
     else:
-        elements += _motions(a.result, pose, center, "free", free_basis, contacts, L)
-    d = Drawing(hand, elements, f'hand "{hand.name}"', where, a.result.render(), scale=L, witness=w)
+        elements += _motions(a.result, pose, center, "free", free_basis, box, L)
+    d = Drawing(hand, elements, f'hand "{hand.name}": {a.status}', where, a.result.render(), scale=L, witness=w,
+                status=a.status)
     if actuate:
-        u = analyze(hand, actuate=list(actuate), certificate=False)
+        u = _analysis(hand, list(actuate))
         locked = d.locked = u.derivation.locked
         basis = object_twists(hand, w, pose.Theta, locked)
         if not _exact(u):
-            d.elements += _numeric_motions(basis, center, "uncontrolled", u.result.render(), contacts, L)
+            d.elements += _numeric_motions(basis, center, "uncontrolled", u.result.render(), box, L)
         else:
-            d.elements += _motions(u.result, pose, center, "uncontrolled", basis, contacts, L)
-        d.uncontrolled = u.result.render()
+            d.elements += _motions(u.result, pose, center, "uncontrolled", basis, box, L)
+        d.uncontrolled, d.uncontrolled_status = u.result.render(), u.status
+        d.title += f"; uncontrolled: {u.status}"
         d.notes.append(f"actuated: {', '.join(sorted(locked))}; uncontrolled{_set(u)}")
     if at:
         d.notes.append("at " + ", ".join(f"{k} = {v:g}" for k, v in at.items()) + " (the rest of the chain follows)")

@@ -44,26 +44,65 @@ def _glyph(ax, center, u, r, color, pitch=None):
     _arrow(ax, before, (tip - before) * 1.2, color, lw=1)
 
 
-def figure(d: Drawing, size=(8.0, 7.0)):
+class Figure3D:
+    """matplotlib's Figure of a drawing, which Jupyter shows as the picture (its SVG), not as
+    `<Figure size 800x700 with 1 Axes>`: made by `figure`, a Figure in every other respect."""
+
+
+def _figure_class():
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=size)
-    ax = fig.add_axes((0.0, 0.03, 1.0, 0.85), projection="3d")
+    global Figure3D
+    if not issubclass(Figure3D, Figure):
+        Figure3D = type("Figure3D", (Figure,), {"__doc__": Figure3D.__doc__, "_repr_svg_": _figure_svg,
+                                                  "_repr_png_": _figure_png})
+    return Figure3D
+
+
+def _figure_svg(fig) -> str:
+    from matplotlib import rc_context
+
+    buf = io.StringIO()
+    with rc_context({"svg.fonttype": "none", "svg.hashsalt": "dexgroup"}):
+        fig.savefig(buf, format="svg")
+    return buf.getvalue()
+
+
+def _figure_png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()
+
+
+# Where the picture's parts go, in figure fractions: the title at the top, the caption (the full
+# expressions) and the list of what found no room below the 3-D axes, the geometry at the foot.
+AXES = (0.0, 0.16, 1.0, 0.76)
+TITLE_Y, CAPTION_Y, FOOT_Y = 0.975, 0.15, 0.012
+TITLE_SIZE, LABEL_SIZE, CAPTION_SIZE = 11.0, 8.0, 8.0
+
+
+def figure(d: Drawing, size=(8.0, 7.0)):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = _figure_class()(figsize=size)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes(AXES, projection="3d")
     pts = np.array([p for e in d.elements for p in e.points])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    # equal scale on the three axes, each only as long as the hand needs (plus room for labels)
+    # equal scale on the three axes, each only as long as the hand needs
     mid = (lo + hi) / 2
-    half = np.maximum((hi - lo) / 2, 0.3 * max((hi - lo).max() / 2, 1e-6)) * 1.15
+    half = np.maximum((hi - lo) / 2, 0.3 * max((hi - lo).max() / 2, 1e-6)) * 1.05
     L = d.scale
     r = 0.08 * L
+    labels: list[tuple[int, np.ndarray, str, dict]] = []  # (priority: lower first, where, text, style)
     for e in d.elements:
         P = np.array(e.points)
         if e.kind == "frame":
             _arrow(ax, P[0], P[1] - P[0], "black", lw=1)
-            ax.text(*P[1], e.label, color="black", fontsize=9)
+            labels.append((4, P[1], e.label, {"color": "black", "fontsize": LABEL_SIZE + 1}))
         elif e.kind == "palm":
             ax.scatter(*P.T, color="black", marker="s", s=30)
-            ax.text(*P[0], "  palm", fontsize=8, color="black")
+            labels.append((5, P[0], "palm", {"color": "black"}))
         elif e.kind == "link":
             ax.plot(*P[:2].T, color=LINK, linewidth=1, linestyle=":")  # from the palm's origin to the first joint
             ax.plot(*P[1:].T, color=LINK, linewidth=2.5, solid_capstyle="round")
@@ -78,41 +117,100 @@ def figure(d: Drawing, size=(8.0, 7.0)):
             elif e.motion in ("universal", "spherical"):
                 ax.scatter(*P.T, color=JOINT, s=60 if e.motion == "spherical" else 25, edgecolors="black")
             if e.label:
-                at = P[-1] if len(P) > 1 else P[0]
-                ax.text(*at, " " + e.label, fontsize=8, color="0.3")
+                labels.append((2, P.mean(axis=0), e.label, {"color": "0.3"}))
         elif e.kind == "contact":
             ax.scatter(*P.T, color=CONTACT, s=30)
-            ax.text(*P[0], "  " + e.label, fontsize=10, color=CONTACT, fontweight="bold")
+            labels.append((0, P[0], e.label, {"color": CONTACT, "fontsize": LABEL_SIZE + 1, "fontweight": "bold"}))
         elif e.kind == "normal":
             _arrow(ax, P[0], P[1] - P[0], NORMAL, lw=1)
             if e.label:
-                ax.text(*P[1], e.label, fontsize=8, color=NORMAL)
+                labels.append((3, P[1], e.label, {"color": NORMAL}))
         elif e.kind == "object":
             closed = np.vstack([P, P[:1]]) if len(P) > 2 else P
             ax.plot(*closed.T, color="tab:orange", linewidth=1, linestyle="--", alpha=0.7)
-            ax.text(*P.mean(axis=0), "object", fontsize=8, color="tab:orange")
+            labels.append((5, P.mean(axis=0), "object", {"color": "tab:orange"}))
     ax.set_xlim(mid[0] - half[0], mid[0] + half[0])
     ax.set_ylim(mid[1] - half[1], mid[1] + half[1])
     ax.set_zlim(mid[2] - half[2], mid[2] + half[2])
-    ax.set_box_aspect(tuple(half), zoom=1.4)
+    ax.set_box_aspect(tuple(half), zoom=1.5)
     ax.set_axis_off()  # the palm frame gives the directions; a grid would only clutter
-    _motions(ax, d, L, r, mid)  # after the view is set: labels are placed by where they land
-    import textwrap
-
-    title = "\n".join([d.title, *(line for note in d.notes for line in textwrap.wrap(note, 110))])
-    fig.suptitle(title, fontsize=9)
-    fig.text(0.01, 0.01, d.geometry, fontsize=7, color="0.4")
+    labels += _motions(ax, d, L, r)
+    taken = _words(fig, d)
+    fig.canvas.draw()  # the 3-D projection is fixed once drawn: labels are placed where their points land
+    _place(fig, ax, sorted(labels, key=lambda x: x[0]), taken)
     return fig
 
 
-def _motions(ax, d: Drawing, L: float, r: float, mid: np.ndarray) -> None:
-    """The free motions as screw axes: a rotation a long line through its point, a
-    translation an arrow, a screw a line with a helix and its pitch; uncontrolled ones red.
-    A label right of the picture's centre ends at its point, so that it stays inside."""
+def _words(fig, d: Drawing) -> list:
+    """The title (one line: the hand and each result's status word, shrunk to fit), the caption
+    (the full expressions, wrapped to the width) and the geometry's line; their boxes, which no
+    label may cover."""
+    import textwrap
+
+    renderer = fig.canvas.get_renderer()
+    title = fig.text(0.5, TITLE_Y, d.title, ha="center", va="top", fontsize=TITLE_SIZE)
+    width = fig.bbox.width * 0.96
+    while title.get_window_extent(renderer).width > width and title.get_fontsize() > 6:
+        title.set_fontsize(title.get_fontsize() - 0.5)
+    sample = "free motions of the object: {G(y)}·{R(C1, line(C1,C2))} (dim 4"  # a typical line's characters
+    probe = fig.text(0, 0, sample, fontsize=CAPTION_SIZE)
+    chars = int(0.95 * len(sample) * width / probe.get_window_extent(renderer).width)  # what a caption line holds
+    probe.remove()
+    lines = [line for note in d.notes for line in textwrap.wrap(note, chars, subsequent_indent="    ")]
+    caption = fig.text(0.02, CAPTION_Y, "\n".join(lines), ha="left", va="top", fontsize=CAPTION_SIZE)
+    foot = fig.text(0.01, FOOT_Y, d.geometry, fontsize=7, color="0.4")
+    return [t.get_window_extent(renderer) for t in (title, caption, foot)]
+
+
+def _place(fig, ax, labels, taken) -> None:
+    """Each label at the first place near its point where it covers no other text (labels.place),
+    with a leader line where it stands away from it; those that find no room are listed at the
+    foot instead ("also: …"), so that no two texts of the picture overlap."""
+    from matplotlib.lines import Line2D
     from mpl_toolkits.mplot3d import proj3d
 
-    centre = proj3d.proj_transform(*mid, ax.get_proj())[0]
+    from .render.labels import far, place
+
+    renderer = fig.canvas.get_renderer()
+    W, H = fig.bbox.width, fig.bbox.height
+    # a label stays legible over the lines it crosses (a backing, not a stroke: text stays text in an SVG)
+    halo = {"boxstyle": "square,pad=0.05", "facecolor": "white", "edgecolor": "none", "alpha": 0.75}
+    anchors, sizes = [], []
+    for _, xyz, text, style in labels:
+        x, y, _ = proj3d.proj_transform(*xyz, ax.get_proj())
+        anchors.append(tuple(ax.transData.transform((x, y))))
+        probe = fig.text(0, 0, text, **{"fontsize": LABEL_SIZE, **style})
+        bb = probe.get_window_extent(renderer)
+        probe.remove()
+        sizes.append((bb.width, bb.height))
+    ax_box = ax.get_window_extent(renderer)
+    frame = (2.0, ax_box.y0, W - 2.0, ax_box.y1)
+    boxes = place(anchors, sizes, frame, [(b.x0, b.y0, b.x1, b.y1) for b in taken])
+    left_out = []
+    for (_, _, text, style), anchor, box in zip(labels, anchors, boxes):
+        if box is None:
+            left_out.append(text)
+            continue
+        fig.text(box[0] / W, box[1] / H, text, ha="left", va="bottom", bbox=halo,
+                 **{"fontsize": LABEL_SIZE, **style})
+        if far(anchor, box):
+            end = (min(max(anchor[0], box[0]), box[2]), min(max(anchor[1], box[1]), box[3]))
+            fig.add_artist(Line2D([anchor[0] / W, end[0] / W], [anchor[1] / H, end[1] / H], transform=fig.transFigure,
+                                  linewidth=0.5, color=style.get("color", "0.3"), alpha=0.6))
+    if left_out:
+        import textwrap
+
+        line = "not labelled in the picture, for want of room: " + ", ".join(dict.fromkeys(left_out))
+        fig.text(0.02, FOOT_Y + 0.025, "\n".join(textwrap.wrap(line, 150)), fontsize=7, color="0.3")
+
+
+def _motions(ax, d: Drawing, L: float, r: float) -> list:
+    """The free motions as screw axes: a rotation a long line through its point, a
+    translation an arrow, a screw a line with a helix and its pitch; uncontrolled ones red.
+    Returns their labels, one per factor, near the end of the line (free) or its start
+    (uncontrolled), as free and uncontrolled motions may share an axis."""
     seen: dict[str, int] = {}
+    out = []
     for e in d.find("motion"):
         color = UNCONTROLLED if e.role == "uncontrolled" else FREE
         u = np.array(e.direction)
@@ -126,7 +224,6 @@ def _motions(ax, d: Drawing, L: float, r: float, mid: np.ndarray) -> None:
         else:
             ax.plot(*np.array([a, b]).T, color=color, linewidth=2.4 if e.role == "uncontrolled" else 1.6)
             _glyph(ax, b - 0.3 * L * u, u, 1.5 * r, color, pitch=e.pitch)
-            # free and uncontrolled may share an axis: their labels at either end, inside the picture
             at = a + (0.12 if e.role == "uncontrolled" else 0.88) * (b - a)
         if k == 0:  # one label per factor
             text = e.name if e.name.startswith("twist") else e.term
@@ -134,8 +231,8 @@ def _motions(ax, d: Drawing, L: float, r: float, mid: np.ndarray) -> None:
                 text += f" (pitch {e.pitch:.3g})"
             if e.role == "uncontrolled":
                 text = "uncontrolled: " + text
-            right = proj3d.proj_transform(*at, ax.get_proj())[0] > centre
-            ax.text(*at, f" {text} ", fontsize=8, color=color, ha="right" if right else "left")
+            out.append((1, at, text, {"color": color}))
+    return out
 
 
 def _metadata_names(d: Drawing) -> str:
@@ -159,9 +256,4 @@ def save(d: Drawing, path: str) -> None:
 
 
 def svg(d: Drawing) -> str:
-    from matplotlib import rc_context
-
-    buf = io.StringIO()
-    with rc_context({"svg.fonttype": "none", "svg.hashsalt": "dexgroup"}):
-        figure(d).savefig(buf, format="svg")
-    return buf.getvalue()
+    return _figure_svg(figure(d))

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 import dexgroup
+from dexgroup.algebra.terms import Dir
 from dexgroup.analysis import analyze
 from dexgroup.cli import main
-from dexgroup.drawing import drawing
-from dexgroup.algebra.terms import Dir
 from dexgroup.certificate.witness import make_witness
+from dexgroup.drawing import drawing
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -74,7 +74,7 @@ def test_drawn_motions_are_the_objects(name):
         from dexgroup.certificate import lie
         from dexgroup.certificate.certify import closed_chain
 
-        cc = closed_chain(hand, make_witness(hand, 0))
+        cc = closed_chain(hand, d.witness)  # at the geometry drawn
         drawn = np.array([_twist(e) for e in free]).T
         assert lie.same_space(drawn, cc.object_tangent(np.zeros(sum(cc.sizes))))
     assert all(e.checked is not False for e in d.find("motion"))
@@ -114,8 +114,8 @@ def test_joint_axes_from_the_witness():
     """Revolute axes pass through their points along their witness directions; a universal
     joint is its point and two perpendicular axes through it; a prismatic joint an arrow."""
     hand = catalog_hand("3F-2UR1RR")
-    w = make_witness(hand, 0)
     d = drawing(hand)
+    w = d.witness
     for f in hand.fingers:
         for j in f.joints:
             for axis in j.axes():
@@ -212,3 +212,55 @@ def test_draw_an_imported_model_at_its_real_geometry(capsys, tmp_path):
     free = [e for e in data["elements"] if e["kind"] == "motion" and e["role"] == "free"]
     assert a.derivation.relation == "⊆" and " ⊆ " in data["notes"][0]
     assert len(free) == a.certificate.tangent_dim < a.dim  # the coupled set's twists at the grasp, not the bound
+
+
+def _text_boxes(fig):
+    renderer = fig.canvas.get_renderer()
+    return [(t.get_text(), t.get_window_extent(renderer)) for t in fig.texts if t.get_text().strip()]
+
+
+@pytest.mark.slow
+def test_the_real_shadow_hands_labels_do_not_overlap():
+    """At the scale of a real hand (the Shadow hand's URDF: five fingers, 24 joints), every text
+    of the picture, the labels, title and caption alike, keeps clear of every other: measured
+    as the text boxes matplotlib lays out, at the resolution the file is written."""
+    from dexgroup.importer import Options, import_model
+
+    imp = import_model(Path(__file__).parent / "models" / "real" / "shadow_hand_right.urdf", Options())
+    d = drawing(imp.hand, geometry=imp.witness)
+    fig = d.figure()
+    fig.set_dpi(110)
+    fig.canvas.draw()
+    boxes = _text_boxes(fig)
+    names = [t for t, _ in boxes]
+    contacts = [f.contact.name for f in imp.hand.fingers]
+    assert set(contacts) <= set(names)  # the contacts first, all of them
+    joints = {j.label for f in imp.hand.fingers for j in f.joints}
+    shown = joints & set(names)
+    listed = next((t for t in names if t.startswith("not labelled")), "")
+    assert shown | {j for j in joints if j in listed} == joints  # a joint is labelled, or listed at the foot
+    assert len(shown) >= len(joints) // 2
+    assert not any(":" in t for t in shown)  # by the joint's name, not its axes' (FFJ4:u_FFJ4)
+    clashes = [(a, b) for i, (a, p) in enumerate(boxes) for b, q in boxes[i + 1:] if p.overlaps(q)]
+    assert clashes == []
+    W, H = fig.bbox.width, fig.bbox.height
+    assert all(0 <= p.x0 and p.x1 <= W and 0 <= p.y0 and p.y1 <= H for _, p in boxes)
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_a_drawn_hand_looks_like_a_hand(name):
+    """Where the relations leave the geometry free, the drawing's witness is drawn about the
+    places of a hand: the fingers stand on one side of the palm (their contacts above it, each
+    finger's contact above its first joint) and reach in towards the object, rather than
+    anywhere, through each other and the palm, as the certificate's random witness does."""
+    hand = catalog_hand(name)
+    d = drawing(hand)
+    w = d.witness
+    assert w is make_witness(hand, 0, layout="hand")
+    for f in hand.fingers:
+        c = w.point(f.contact.name)
+        assert c[2] > 0.5
+        first = next((j.point for j in f.joints if j.point is not None), None)
+        if first is not None:
+            assert c[2] > w.point(first)[2]
+    assert d.find("motion") and all(e.checked is not False for e in d.find("motion"))  # still generic: checked

@@ -87,9 +87,38 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 @lru_cache(maxsize=256)
-def make_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> Witness:
-    """The hand's witness for a seed (cached: a witness is never modified)."""
-    return _make_witness(hand, seed, attempts)
+def make_witness(hand: Hand, seed: int = 0, attempts: int = 100, layout: str = "random") -> Witness:
+    """The hand's witness for a seed (cached: a witness is never modified). With layout="hand"
+    the points are drawn about the places of a hand instead of anywhere (`hand_layout`): as
+    generic, and for a picture that looks like a hand."""
+    return _make_witness(hand, seed, attempts, layout=layout)
+
+
+LAYOUT_SPREAD = 0.12  # how far a point of the "hand" layout is drawn from its place
+
+
+def hand_layout(hand: Hand) -> dict[str, np.ndarray]:
+    """Where the points of a hand would be: the fingers around the palm's origin, one side of
+    the palm (z > 0), each rising and bending in towards the object, its contact near the
+    others'; finger i of n at angle 2πi/n about z."""
+    places: dict[str, np.ndarray] = {}
+    n = len(hand.fingers)
+    for i, f in enumerate(hand.fingers):
+        phi = 2 * np.pi * i / n
+        out = np.array([np.cos(phi), np.sin(phi), 0.0])
+        m = len(f.joints)
+        for k, j in enumerate(f.joints):
+            if j.point is not None:
+                rise = np.array([0.0, 0.0, 1.6 * (k + 0.5) / (m + 1)])
+                places.setdefault(j.point, (1 - 0.45 * k / max(m, 1)) * out + rise)
+        places.setdefault(f.contact.name, 0.35 * out + np.array([0, 0, 1.7]))
+    return places
+
+
+def _spot(places: dict | None, name: str, rng) -> np.ndarray:
+    """A random point: anywhere (standard normal), or near its place in the layout."""
+    x = rng.normal(size=3)
+    return x if places is None or name not in places else places[name] + LAYOUT_SPREAD * x
 
 
 def admits_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> bool:
@@ -103,14 +132,16 @@ def admits_witness(hand: Hand, seed: int = 0, attempts: int = 100) -> bool:
         return False
 
 
-def _make_witness(hand: Hand, seed: int, attempts: int, condition: float | None = None) -> Witness:
+def _make_witness(hand: Hand, seed: int, attempts: int, condition: float | None = None,
+                  layout: str = "random") -> Witness:
     condition = CONDITION if condition is None else condition
+    places = hand_layout(hand) if layout == "hand" else None
     g = geometry(hand)
     points, _ = declared_names(hand)
     rng = np.random.default_rng(seed)
     last_problem, best = "", None
     for _ in range(attempts):
-        w, problem, ratio = _draw(hand, g, list(points), rng, seed)
+        w, problem, ratio = _draw(hand, g, list(points), rng, seed, places)
         if w is not None:
             if ratio >= condition:
                 return w
@@ -128,7 +159,7 @@ def _make_witness(hand: Hand, seed: int, attempts: int, condition: float | None 
     )
 
 
-def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
+def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int, places: dict | None = None):
     roots = g.roots()
     fixed = {}
     for i, name in enumerate(PALM):
@@ -189,6 +220,11 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
         return np.array(rows) if rows else np.zeros((1, x.size))
 
     x0 = rng.normal(size=n_dir + n_pt)
+    if places is not None:  # the points on lines start near their places
+        for i, p in enumerate(line_points):
+            if p in places:
+                k = n_dir + 3 * i
+                x0[k : k + 3] = places[p] + LAYOUT_SPREAD * x0[k : k + 3]
     if n_dir + n_pt:
         x = gauss_newton(residuals, x0, jacobian, _blocks(free_roots, perps, lines, g, index, at))
         r = residuals(x)
@@ -198,7 +234,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
         x = x0
     vec, pts = unpack(x)
     vec = {r: _unit(v) for r, v in vec.items()}
-    points = {p: rng.normal(size=3) for p in point_names}
+    points = {p: _spot(places, p, rng) for p in point_names}
     points.update({p: np.array(v) for p, v in pts.items()})
     normals, tangents = {}, {}
     for f in hand.fingers:
@@ -217,7 +253,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int):
     # points that a solved line or a contact frame depends on stay as they are
     kept = set(line_points) | {p for f in hand.fingers for d in (f.contact.normal, f.contact.along)
                                if d is not None and d.key[0] == "line" for p in d.key[1:]}
-    ratio = _repair(w, kept, rng)
+    ratio = _repair(w, kept, rng, places)
 
     # Nothing more than declared: classes pairwise non-parallel, undeclared pairs not
     # perpendicular, points apart. The tolerance shrinks with the number of pairs, so
@@ -287,7 +323,7 @@ def _finger_conditioning(f, w: Witness) -> float:
 REPAIRS = 30  # redraws of one finger's own points before the whole draw is redone
 
 
-def _repair(w: Witness, kept: set[str], rng) -> float:
+def _repair(w: Witness, kept: set[str], rng, places: dict | None = None) -> float:
     """Redraw the own points of each finger not comfortably conditioned (points no
     relation and no other finger mentions), finger by finger, keeping the best
     draw; returns the worst finger's conditioning. Redrawing the whole witness
@@ -307,7 +343,7 @@ def _repair(w: Witness, kept: set[str], rng) -> float:
         for _ in range(REPAIRS if own else 0):
             if ratio >= 2 * CONDITION:  # comfortably, not just at the threshold
                 break
-            new = {p: rng.normal(size=3) for p in own}
+            new = {p: _spot(places, p, rng) for p in own}
             pts = np.array(list(new.values()))
             near = np.linalg.norm(np.vstack([others, pts])[None] - pts[:, None], axis=2)
             near[:, len(others):] += np.eye(len(pts))  # a point is not near itself
