@@ -498,7 +498,8 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
                 table = sizes(hand, progress=progress)
                 done = table[-1].complete
                 if plot:
-                    _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp), force)
+                    _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp, m.M), force)
+                    click.echo(f"wrote {plot}", err=True)
                 _emit(fmt, _plain(rep.sizes_text(hand, table, m), ascii), rep.sizes_json(hand, table, m, object_dim()))
         if not done:
             click.echo("interrupted: the answer above covers the sizes surveyed so far", err=True)

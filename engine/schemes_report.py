@@ -231,26 +231,51 @@ def sizes_json(hand: Hand, surveys, m, obj) -> dict:
             "schemes": {"sizes": [{"size": s.size, "total": s.total, "controlling": s.controlling} for s in surveys]}}
 
 
-def sizes_plot(hand: Hand, surveys, path: str) -> None:
-    """The share of controlling schemes against K, as an SVG (or any format matplotlib knows)."""
+def sizes_plot(hand: Hand, surveys, path: str, M: int | None = None) -> None:
+    """How many schemes there are of each K and how many control the object, as bars (SVG, PNG or
+    PDF): on a log scale where the counts span decades (a fewest K of 4 controlling schemes in
+    116,280 has no height on a linear one), each controlling count written over its bar, the
+    structural mobility M and the fewest K that control marked."""
     try:
-        import matplotlib
+        from matplotlib import rc_context
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
     except ImportError:
         from .errors import DexgroupError
 
-        raise DexgroupError("--plot needs matplotlib: pip install matplotlib", path=path, label="no-matplotlib")
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+        raise DexgroupError("--plot needs matplotlib: pip install 'dexgroup[draw]'", path=path,
+                            label="no-matplotlib") from None
     ks = [s.size for s in surveys]
-    share = [s.controlling / s.total if s.total else 0.0 for s in surveys]
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.bar(ks, share, color="#4477aa")
+    total = [s.total for s in surveys]
+    control = [s.controlling for s in surveys]
+    fig = Figure(figsize=(7, 4))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.bar([k - 0.2 for k in ks], total, width=0.4, color="#bbbbbb", label="schemes of K axes")
+    ax.bar([k + 0.2 for k in ks], control, width=0.4, color="#4477aa", label="that control the object")
+    positive = [n for n in total + control if n > 0]
+    log = bool(positive) and max(positive) / min(positive) >= 100
+    top = max(positive, default=1)
+    if log:
+        ax.set_yscale("log")
+        ax.set_ylim(0.5, top * 40)  # room above the bars for their counts
+    else:
+        ax.set_ylim(0, top * 1.35)
+    for k, n in zip(ks, control):
+        if n:
+            ax.annotate(f"{n:,}", (k + 0.2, n), xytext=(0, 2), textcoords="offset points", ha="center", va="bottom",
+                        rotation=90, fontsize=7, color="#224466")
+    fewest = next((s for s in surveys if s.controlling), None)
+    if M is not None:
+        ax.axvline(M, color="0.3", linestyle="--", linewidth=1, label=f"M = {M}, the structural mobility")
+    if fewest is not None:
+        ax.axvline(fewest.size, color="#aa3377", linestyle=":", linewidth=1.5,
+                   label=f"fewest K = {fewest.size}: {fewest.controlling:,} of its {fewest.total:,} schemes control")
     ax.set_xlabel("K, actuated axes")
-    ax.set_ylabel("share of schemes that control")
-    ax.set_ylim(0, 1)
-    ax.set_title(f"{hand.name}: schemes that control the object")
+    ax.set_ylabel("schemes" + (" (log scale)" if log else ""))
+    ax.set_xticks(ks)
+    ax.legend(loc="upper left", fontsize=7.5, framealpha=0.9)
+    ax.set_title(f"{hand.name}: schemes that control the object, by K", fontsize=10)
     fig.tight_layout()
-    with matplotlib.rc_context({"svg.hashsalt": "dexgroup"}):  # stable ids: the same table, the same file
+    with rc_context({"svg.hashsalt": "dexgroup", "svg.fonttype": "none"}):  # stable ids; text stays text
         fig.savefig(path, metadata={"Date": None} if path.endswith(".svg") else None)
-    plt.close(fig)

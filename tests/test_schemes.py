@@ -8,6 +8,7 @@ import tracemalloc
 from itertools import combinations
 from math import comb
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -579,3 +580,24 @@ def test_ctrl_c_during_size_all_and_minimal_keeps_what_is_done_and_exits_130(mon
     monkeypatch.setattr(schemes, "survey", interrupted_at(5))
     code, out, err = _run_cli(["schemes", hand, "--minimal"], monkeypatch, tty=False)
     assert code == 130 and "INTERRUPTED" in out and "interrupted" in err
+
+
+def test_the_sizes_plot_marks_M_and_the_fewest_K_on_a_log_scale(monkeypatch, tmp_path):
+    """3F-3RRR-dclaw: 1 to 126 schemes a size, so the counts span decades and the axis is
+    logarithmic; M and the fewest K that control are marked, each controlling count written
+    over its bar, and the command says where it wrote the file."""
+    plot = tmp_path / "sizes.svg"
+    code, out, err = _run_cli(["schemes", str(HANDS_DIR / "3F-3RRR-dclaw.hand"), "--size", "all", "--plot", str(plot)],
+                              monkeypatch, tty=False)
+    assert code == 0 and err.strip() == f"wrote {plot}"
+    texts = {t.text.strip() for t in ElementTree.parse(plot).getroot().iter("{http://www.w3.org/2000/svg}text")
+             if t.text}
+    assert "schemes (log scale)" in texts
+    assert "M = 6, the structural mobility" in texts
+    assert "fewest K = 6: 81 of its 84 schemes control" in texts
+    assert {"81", "36", "9", "1"} <= texts  # the controlling counts of K = 6 … 9
+    linear = tmp_path / "linear.svg"
+    _run_cli(["schemes", str(HANDS_DIR / "3F-2UR1RR.hand"), "--size", "all", "--plot", str(linear)], monkeypatch,
+             tty=False)
+    assert "schemes" in {t.text.strip() for t in ElementTree.parse(linear).getroot().iter(
+        "{http://www.w3.org/2000/svg}text") if t.text}  # 1 to 70 schemes a size: a linear axis
