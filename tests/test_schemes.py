@@ -587,7 +587,7 @@ def test_the_sizes_plot_marks_M_and_the_fewest_K_on_a_log_scale(monkeypatch, tmp
     logarithmic; M and the fewest K that control are marked, each controlling count written
     over its bar, and the command says where it wrote the file."""
     plot = tmp_path / "sizes.svg"
-    code, out, err = _run_cli(["schemes", str(HANDS_DIR / "3F-3RRR-dclaw.hand"), "--size", "all", "--plot", str(plot)],
+    code, _, err = _run_cli(["schemes", str(HANDS_DIR / "3F-3RRR-dclaw.hand"), "--size", "all", "--plot", str(plot)],
                               monkeypatch, tty=False)
     assert code == 0 and err.strip() == f"wrote {plot}"
     texts = {t.text.strip() for t in ElementTree.parse(plot).getroot().iter("{http://www.w3.org/2000/svg}text")
