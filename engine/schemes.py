@@ -687,7 +687,7 @@ def minimal(hand: Hand, rules=None, progress=None) -> Survey | None:
     return None
 
 
-@single_threaded(uses_scipy=True)
+@single_threaded()
 def certify_failing(s: Survey, progress=None) -> None:
     """Settle each unreduced failing class by the certificate's local analysis at the grasp
     of one of its schemes (every scheme of a class has the same finger constraints, so one

@@ -14,15 +14,12 @@ from __future__ import annotations
 from functools import wraps
 
 
-def single_threaded(uses_scipy: bool = False):
-    """Decorator: run the function with BLAS limited to one thread. With `uses_scipy`,
-    scipy's own LAPACK is loaded first so that the limit covers it too."""
+def single_threaded():
+    """Decorator: run the function with BLAS limited to one thread."""
 
     def wrap(fn):
         @wraps(fn)
         def run(*args, **kwargs):
-            if uses_scipy:
-                import scipy.linalg  # noqa: F401  (its BLAS must be loaded to be limited)
             from threadpoolctl import threadpool_limits
 
             with threadpool_limits(limits=1):  # ~0.1 ms; nested limits restore theirs in turn

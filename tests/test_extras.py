@@ -1,8 +1,13 @@
 """The install: a plain `pip install .` ships every code subpackage of engine/ (the wheel's
-package list is written out in pyproject.toml, so a new subpackage must be added there)."""
+package list is written out in pyproject.toml, so a new subpackage must be added there), and
+the core works without the extras' libraries (simulated: a fresh interpreter that cannot import
+them)."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -15,3 +20,41 @@ def test_every_subpackage_of_engine_is_in_the_wheel_s_package_list():
     found = {"dexgroup" + "".join(f".{part}" for part in p.parent.relative_to(REPO / "engine").parts)
              for p in (REPO / "engine").rglob("__init__.py") if "__pycache__" not in p.parts}
     assert found <= listed, f"pyproject.toml's packages leave out {sorted(found - listed)}"
+
+
+# A library "not installed": a finder ahead of every other that says there is no such module,
+# as Python does for one that is absent.
+ABSENT = """
+import sys
+class _Absent:
+    def find_spec(self, name, path=None, target=None):
+        if name.partition(".")[0] in {blocked!r}:
+            raise ModuleNotFoundError(f"No module named {{name!r}}", name=name)
+sys.meta_path.insert(0, _Absent())
+"""
+
+
+def run_without(blocked: set[str], code: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """`code` in a fresh interpreter where the `blocked` top-level packages cannot be imported."""
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    return subprocess.run([sys.executable, "-c", ABSENT.format(blocked=sorted(blocked)) + code], cwd=cwd,
+                          env=env, capture_output=True, text=True, timeout=300)
+
+
+def test_the_blocker_blocks():
+    done = run_without({"json"}, "import json")
+    assert done.returncode == 1 and "ModuleNotFoundError: No module named 'json'" in done.stderr
+
+
+def test_the_certificate_s_local_analysis_needs_no_scipy():
+    done = run_without({"scipy"}, """
+import numpy as np
+from dexgroup.certificate.higher_order import _stress
+lam, least = _stress(np.array([np.diag([1.0, -1.0]), np.diag([-0.5, 1.0])]))  # the simplex's search
+assert least > 0.05, least
+from dexgroup.cli import main
+main(["analyze", "4F-4RRR-level"])
+""")
+    assert done.returncode == 0, done.stderr
+    assert "at the grasp: a branch point: 2 branches of dimension 2, 2" in done.stdout
+    assert "scipy" not in done.stderr

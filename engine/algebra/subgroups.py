@@ -43,7 +43,7 @@ class Kind:
     algebra: str
 
 
-# In the order of ENGINE.md §8 (and of the docs' table).
+# In the order of the table of Hervé's subgroups in the docs (Mathematics).
 KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("I", "", 0, "the identity", "0"),
     Kind("T", "d", 1, "translations along u", "t(u) = ⟨(0, u)⟩"),

@@ -65,6 +65,7 @@ from ..algebra.terms import Dir
 from ..language.validate import declared_names
 from . import lie
 from .chains import ClosedChain
+from .solve import nelder_mead
 
 MAX_ORDER = 6
 ZERO_TOL = 1e-10  # relative size below which an obstruction is zero at order 2
@@ -272,13 +273,10 @@ def _stress(A: np.ndarray) -> tuple[np.ndarray, float]:
     starts = [s * e for e in np.eye(c) for s in (1, -1)]
     best = max(starts, key=least)
     if c > 1 and least(best) <= 0:
-        from scipy.optimize import minimize
-
         for x0 in starts:
-            res = minimize(lambda l: -least(l) if np.linalg.norm(l) > 1e-12 else 0.0, x0, method="Nelder-Mead",
-                           options={"xatol": 1e-10, "fatol": 1e-14, "maxiter": 400})
-            if least(res.x) > least(best):
-                best = res.x
+            x = nelder_mead(lambda lam: -least(lam) if np.linalg.norm(lam) > 1e-12 else 0.0, x0)
+            if least(x) > least(best):
+                best = x
     best = best / np.linalg.norm(best)
     return best, least(best)
 

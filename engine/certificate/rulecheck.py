@@ -1,4 +1,4 @@
-"""The numeric property check of a rule (ENGINE.md §3): a rule is trusted once it holds.
+"""The numeric property check of a rule (docs: Mathematics, "Rules are theorems"): trusted once it holds.
 
 A rule is a theorem: for every geometry meeting its side conditions, both sides
 agree near the identity. The check instantiates the rule's variables with

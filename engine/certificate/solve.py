@@ -1,4 +1,4 @@
-"""Least squares, in one place: the certificate's solvers of small dense nonlinear systems.
+"""The certificate's solvers of small dense nonlinear systems and searches, in one place.
 
 - `least_squares`: Levenberg–Marquardt, for membership (is a displacement reached by a chain's
   parameters?): a solve that does not reach zero says how far it stayed.
@@ -6,6 +6,8 @@
 - `gauss_newton`: least-norm Gauss–Newton steps with each independent block of the system
   capped, for the witness's relations, whose gauge freedoms (a direction free to turn about a
   palm axis) least-norm steps converge along where trust regions crawl.
+- `nelder_mead`: the downhill simplex, for the local analysis' search of a definite
+  combination of second-order forms (a few variables, a function without a gradient).
 
 Small problems (6 to a few hundred unknowns), solved thousands of times per analysis: a few
 lines of numpy each, where a general solver's set-up per call cost more than the solve.
@@ -118,3 +120,44 @@ def gauss_newton(f, x: np.ndarray, jacobian=None, blocks=None, iterations: int =
             step[cols] /= max(1.0, np.linalg.norm(step[cols]))
         x = x - step
     return x
+
+
+def nelder_mead(f, x0: np.ndarray, xatol: float = 1e-10, fatol: float = 1e-14, maxiter: int = 400) -> np.ndarray:
+    """A local minimum of f near x0 by Nelder and Mead's downhill simplex (Comput. J. 7, 1965),
+    with the usual coefficients: reflect by 1, expand by 2, contract and shrink by 1/2. The first
+    simplex moves each coordinate of x0 in turn by 5 % (to 0.00025 where it is 0). It stops when
+    every point and value of the simplex is within xatol and fatol of its best, or after
+    maxiter − 1 steps, and returns the best point."""
+    x0 = np.asarray(x0, dtype=float)
+    n = x0.size
+    sim = np.array([x0] + [np.where(np.arange(n) == k, x0[k] * 1.05 if x0[k] != 0 else 0.00025, x0)
+                           for k in range(n)])
+    fsim = np.array([f(x) for x in sim])
+    order = np.argsort(fsim)
+    sim, fsim = sim[order], fsim[order]
+    for _ in range(maxiter - 1):
+        if np.max(np.abs(sim[1:] - sim[0])) <= xatol and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol:
+            break
+        centre = np.add.reduce(sim[:-1], 0) / n
+        worst = sim[-1]
+        xr = 2 * centre - worst
+        fr = f(xr)
+        if fr < fsim[0]:
+            xe = 3 * centre - 2 * worst
+            fe = f(xe)
+            sim[-1], fsim[-1] = (xe, fe) if fe < fr else (xr, fr)
+        elif fr < fsim[-2]:
+            sim[-1], fsim[-1] = xr, fr
+        else:
+            outside = fr < fsim[-1]  # contract towards the reflected point, else towards the worst
+            xc = 1.5 * centre - 0.5 * worst if outside else 0.5 * centre + 0.5 * worst
+            fc = f(xc)
+            if (fc <= fr) if outside else (fc < fsim[-1]):
+                sim[-1], fsim[-1] = xc, fc
+            else:  # shrink towards the best point
+                for j in range(1, n + 1):
+                    sim[j] = sim[0] + 0.5 * (sim[j] - sim[0])
+                    fsim[j] = f(sim[j])
+        order = np.argsort(fsim)
+        sim, fsim = sim[order], fsim[order]
+    return sim[0]
