@@ -6,6 +6,7 @@ exclude_docs: |
   /hooks/
 hooks:
   - docs/hooks/reference.py
+  - docs/hooks/lattice.py
 theme:
   name: material
   features:
@@ -47,9 +48,11 @@ nav:
       - Command line: reference/cli.md
       - Python API: reference/api.md
       - Shipped rules: reference/rules.md
+      - The subgroup lattice: reference/lattice.md
       - JSON output: reference/json.md
   - Background:
       - Mathematics: mathematics.md
+      - The subgroup lattice: lattice.md
       - The certificate: certificate.md
       - Where the paper is wrong: paper.md
       - Architecture: architecture.md

@@ -157,6 +157,7 @@ def rules_used(a, steps=None) -> tuple:
     by_id: dict = {}
     for r in a.rules or ():
         by_id.setdefault(r.id, r)  # the first rule of an id is the one the engine takes
+    by_id.update(getattr(getattr(a, "derivation", a), "facts", {}))  # the lattice's facts the steps cite
     out: dict = {}
     for s in a.derivation.steps if steps is None else steps:
         if s.rule in by_id:

@@ -114,7 +114,7 @@ def test_common_factor_proves_eq7_without_the_point_invariants():
     rules = tuple(r for r in default_rules() if r.id != "int-GS-GS")
     d = derive(catalog_hand("2F-2RR"), rules)
     used = [s.rule for s in d.steps if s.label == "P1"]
-    assert used == ["cf-H", "int-GS-S", "abs-G-R"]
+    assert used == ["cf-H", "int-GS-S", "incl-R-G"]
     assert d.status == "proved" and d.result == parse_term("{G(y)}·{R(C2, line(C1,C2))}")
     assert set(certify_derivation(d).values()) == {"holds"}
 

@@ -99,7 +99,7 @@ def equivalent_of(entry: ContactType):
 @pytest.mark.parametrize("entry", ENTRIES)
 def test_the_derivation_reaches_the_catalog_equivalent(entry):
     d = check_contact(bh.derive_contact(entry))
-    rules = {r.id for r in default_rules()}
+    rules = {r.id for r in default_rules()} | set(d.facts)  # the rule files' rules, the lattice's facts
     assert all(s.rule in PRESET_STEPS or s.rule in rules for s in d.steps), [s.rule for s in d.steps]
     assert d.dim == entry.dof
     assert d.steps[-1].rhs == d.equivalent

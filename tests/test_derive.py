@@ -65,7 +65,7 @@ def test_contacts_at_one_level_give_the_papers_p1_star():
 @pytest.mark.parametrize("name", CATALOG)
 def test_every_step_is_justified(name):
     d = derive(catalog_hand(name))
-    ids = {r.id for r in default_rules()}
+    ids = {r.id for r in default_rules()} | set(d.facts)  # the rule files' and the lattice's
     for s in d.steps:
         assert s.rule in ids | PSEUDO_RULES, s
         assert all(p < s.number for p in s.premises)

@@ -38,7 +38,7 @@ def _entry(page: str, rule_id: str) -> str:
 def test_the_rules_page_has_every_shipped_rule_with_its_statement_and_citation():
     page = hook.rules_markdown()
     rules = load_rules()
-    assert len(rules) > 100
+    assert len(rules) > 20
     assert f"{len(rules)} rules in {len(list(data_dir('rules').glob('*.rules')))} files" in page
     for rule in rules:
         entry = _entry(page, rule.id)

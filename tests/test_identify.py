@@ -56,17 +56,23 @@ def test_dimension_zero_is_the_identity():
 
 
 def test_dimension_six_is_d():
-    a = analyze(dexgroup.parse_text(EVERYWHERE, "everywhere.hand"))
-    assert a.derivation.status == "unresolved"  # no rule reduces it today
+    from dexgroup.rulebook.files import default_rules
+
+    # Without the cylindrical joint written out (ins-C-RT, ins-C-TR), no rule reduces finger 2.
+    rules = tuple(r for r in default_rules() if r.id not in ("ins-C-RT", "ins-C-TR"))
+    a = analyze(dexgroup.parse_text(EVERYWHERE, "everywhere.hand"), rules=rules)
+    assert a.derivation.status == "unresolved"
     assert a.status == "identified" and str(a.identification.name) == "{D}"
     assert a.certificate.finite_dim == 6
     assert "not a proof" in a.identification.reason
 
 
 def _without_the_lifted_rule():
+    """The shipped rules but those that prove the lifted finger (gen-GS-TRS in one step;
+    gen-G-TRR after inserting R(C1, y)): as before rules/ had them."""
     from dexgroup.rulebook.files import default_rules
 
-    return tuple(r for r in default_rules() if r.id != "gen-GS-TRS")
+    return tuple(r for r in default_rules() if r.id not in ("gen-GS-TRS", "gen-G-TRR"))
 
 
 @pytest.mark.slow

@@ -77,8 +77,9 @@ def test_a_point_on_an_axis_is_a_position_of_its_own():
 
 def test_a_factor_inside_a_subgroup():
     ctx = context()
-    facts = I.within(parse_term("G(z)·S(C1)"), parse_term("D"), ctx)
-    assert [f.id for f in facts] == ["incl-G-D", "incl-S-D"]
+    assert [f.id for f in I.within(parse_term("G(z)·S(C1)"), parse_term("D"), ctx)] == ["law-whole"]
+    facts = I.within(parse_term("R(A,z)·T(x)"), parse_term("G(z)"), ctx)
+    assert [f.id for f in facts] == ["incl-R-G", "incl-T-G"]
     assert I.within(parse_term("R(A,z)·T(x)"), parse_term("G(z)"), ctx) is not None
     assert I.within(parse_term("R(A,z)·T(z)"), parse_term("G(z)"), ctx) is None
     assert I.within(parse_term("S2(C)"), parse_term("S(C)"), ctx) is not None

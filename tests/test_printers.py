@@ -150,7 +150,7 @@ def test_contact_derivations_end_with_their_rules():
     cited = 0
     for name in load_contacts():
         d = contact(name)
-        used = [s.rule for s in d.steps if s.rule in {r.id for r in d.rules}]
+        used = [s.rule for s in d.steps if s.rule in {r.id for r in d.rules} | set(d.facts)]
         cited += bool(used)
         out = text(d).split("\n")
         if not used:

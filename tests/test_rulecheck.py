@@ -132,7 +132,7 @@ def test_the_shipped_rules_are_not_checked_again(monkeypatch, tmp_path):
     seen = []
     monkeypatch.setattr(rc, "check_rule", lambda r: seen.append(r.id) or rc.RuleCheck(r, "holds", "", 0.0))
     rules = trusted_rules([write(tmp_path, "mine.rules", TRUE)])
-    assert seen == ["aaa-G-3R"] and len(rules) > 100
+    assert seen == ["aaa-G-3R"] and len(rules) > 20
 
 
 def test_the_check_is_seeded():

@@ -129,31 +129,33 @@ def _normal_to_line(u, a, b):
     return move
 
 
+def _across(point, base, u, v):
+    """Put `point` off the axis through `base` along `u`, with line(base, point) ⊥ v (v ⊥ u)."""
+
+    def move(val):
+        w, d = val.directions[u], val.directions[v]
+        val.points[point] = val.points[base] + 0.7 * w + 0.9 * _unit(np.cross(w, d))
+
+    return move
+
+
 # (rule, the condition given up, how the geometry is moved where it fails)
 NEGATIVE = [
     pytest.param("gen-G-3R", "noncollinear", _on_plane("C", "A", "B", "u"), id="gen-G-3R:C-on-the-plane-of-A,B"),
     pytest.param("gen-S-3R", "noncoplanar", _along("w", "u", "v"), id="gen-S-3R:w-in-the-plane-of-u,v"),
     pytest.param("gen-S-RS2", "transversal", _tangent("u", "N"), id="gen-S-RS2:u-tangent-at-N"),
-    pytest.param("gen-P-TT", "nonparallel", _along("v", "u"), id="gen-P-TT:u-parallel-v"),
-    pytest.param("int-G-G", "nonparallel", _along("v", "u"), id="int-G-G:u-parallel-v"),
     pytest.param("int-GS-GS", "nonparallel", _on_axis("B", "A", "u"), id="int-GS-GS:line(A,B)-parallel-u"),
     pytest.param("int-GR-GS", "noncollinear", _on_plane("C", "A", "B", "u"), id="int-GR-GS:C-on-the-plane-of-A,B",
                  marks=pytest.mark.slow),
-    pytest.param("hv-R-S-off", "off-axis", _on_axis("B", "A", "u"), id="hv-R-S-off:B-on-the-axis"),
-    pytest.param("hv-R-S-on", "parallel", None, id="hv-R-S-on:B-off-the-axis"),
-    pytest.param("hv-C-C-par", "off-axis", _on_axis("B", "A", "u"), id="hv-C-C-par:B-on-the-axis",
-                 marks=pytest.mark.slow),
-    pytest.param("hv-C-X", "nonparallel", _along("v", "u"), id="hv-C-X:u-parallel-v"),
-    pytest.param("hv-T-G-perp", "perpendicular", _tilted("v", "u"), id="hv-T-G-perp:v-not-perpendicular"),
-    pytest.param("hv-C-Y-perp", "perpendicular", _tilted("v", "u"), id="hv-C-Y-perp:v-not-perpendicular"),
-    pytest.param("hv-T-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-T-G:u-perpendicular-v"),
-    pytest.param("hv-C-G", "nonperpendicular", _perpendicular("v", "u"), id="hv-C-G:u-perpendicular-v"),
-    pytest.param("abs-T-G", "perpendicular", _tilted("v", "u"), id="abs-T-G:v-not-perpendicular"),
     pytest.param("gen-D-RRRS", "spanning", _on_axis("A", "N", "u"), id="gen-D-RRRS:an-axis-through-N"),
     pytest.param("gen-D-CRS", "spanning-c", _on_axis("B", "N", "v"), id="gen-D-CRS:the-rotation-through-N"),
     *[pytest.param(r, "nonperpendicular", _normal_to_line("u", "A", "B"), id=f"{r}:u-normal-to-line(A,B)")
       for r in ("gen-D-TSS", "gen-D-STS", "gen-D-SST")],
+    *[pytest.param(r, "nonperpendicular", _across("B", "A", "u", "v"), id=f"{r}:line(A,B)-normal-to-v")
+      for r in ("gen-G-TRR", "gen-G-RTR", "gen-G-RRT")],
 ]
+# The two-subgroup facts of the lattice have their special positions checked one by one in
+# tests/test_lattice_pairs.py.
 
 
 @pytest.mark.parametrize("rule_id, violated, move", NEGATIVE)

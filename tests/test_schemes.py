@@ -159,7 +159,7 @@ def test_certify_identifies_what_escapes_when_no_rule_reduces_it():
     from dexgroup.schemes_report import schemes_json, schemes_text
 
     h = dexgroup.parse_text(LIFTED, "lifted.hand")
-    rules = tuple(r for r in default_rules() if r.id != "gen-GS-TRS")
+    rules = tuple(r for r in default_rules() if r.id not in ("gen-GS-TRS", "gen-G-TRR"))  # none proves it
     s = survey(h, 0, rules)
     (c,) = s.classes
     assert c.outcome.status == "unresolved" and c.outcome.identification is None  # without --certify

@@ -21,6 +21,10 @@ from .terms import Cross, Dir, LineDir, Phrase, Pitch, Product, Pt, Sub, Term, m
 
 LAWS = {
     "idempotence": Fact("law-idempotence", "A ∩ A = A", (), ("every set is its own intersection",), "global"),
+    "identity": Fact("law-identity", "{I} ∩ A = {I}", ("A holds the identity",),
+                     ("every product of subgroups holds the identity, and {I} holds nothing else",), "global"),
+    "whole": Fact("law-whole", "D ∩ A = A and A·D = D·A = D", (),
+                  ("D is every displacement: it holds every set, and D·g = D for every g",), "global"),
     "within": Fact("law-within", "A ∩ K = A and A·K = K·A = K", ("every factor of A lies in the subgroup K",),
                    ("a product of elements of a subgroup K lies in K, and K·K = K",), "global"),
 }
@@ -201,7 +205,9 @@ def _within(s: Sub, k: Sub, rel) -> Answer | None:
 
 def within(t: Term, k: Sub, rel) -> tuple[Fact, ...] | None:
     """The inclusion facts that put every factor of t (subgroups, or S2) inside the subgroup k,
-    or None where one does not follow."""
+    or None where one does not follow. Every set lies in D."""
+    if k == Sub("D"):
+        return (LAWS["whole"],)
     fs = t.factors if isinstance(t, Product) else (t,)
     out = []
     for f in fs:

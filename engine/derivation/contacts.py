@@ -99,6 +99,7 @@ class ContactDerivation:
     names: dict = field(default_factory=dict)  # the catalog's letters -> the derivation's names
     assumptions: tuple[str, ...] = ()
     rules: tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
+    facts: dict = field(default_factory=dict)  # id -> the lattice facts its steps cite
 
     def add(self, **kw) -> Step:
         s = Step(number=len(self.steps) + 1, **kw)

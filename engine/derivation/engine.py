@@ -17,7 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import combinations, permutations
 
-from ..algebra.terms import Meet, Sub, Term, factors, has_meet, meet, product
+from ..algebra import instances as lattice
+from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, product
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
 from ..hand.model import Hand
@@ -94,9 +95,53 @@ class Engine:
     def normalize(self, t: Term) -> Term:
         return normalize(t, self.ctx)
 
+    def lattice_product(self, a: Term, b: Term):
+        """(fact, subgroup, assumptions) where the lattice says the product set a·b is a subgroup
+        (two subgroups; or S2 beside a subgroup that holds it), else None. Memoised."""
+        key = ("·", a, b)
+        if key not in self.memo:
+            hit = None
+            if isinstance(a, Sub) and isinstance(b, Sub):
+                if a.is_subgroup and b.is_subgroup:
+                    ans = lattice.product(a, b, self.ctx)
+                    if ans is not None and ans.term is not None:
+                        hit = (ans.fact, self.normalize(ans.term), ans.assumptions)
+                else:
+                    for x, k in ((a, b), (b, a)):
+                        facts = lattice.within(x, k, self.ctx) if k.is_subgroup else None
+                        if facts:
+                            hit = (facts[0], k, ())
+                            break
+            self.memo[key] = hit
+        return self.memo[key]
+
+    def lattice_meet(self, a: Term, b: Term):
+        """(fact, a ∩ b, assumptions) where the lattice reduces the intersection: two subgroups,
+        a set with itself, {I} with a set, a set inside a subgroup (each of its factors); else
+        None."""
+        if a == b:
+            return lattice.LAWS["idempotence"], a, ()
+        if IDENTITY in (a, b):
+            return lattice.LAWS["identity"], IDENTITY, ()
+        if isinstance(a, Sub) and isinstance(b, Sub) and a.is_subgroup and b.is_subgroup:
+            ans = lattice.meet(a, b, self.ctx)
+            return None if ans is None else (ans.fact, self.normalize(ans.term), ans.assumptions)
+        for x, k in ((a, b), (b, a)):
+            facts = lattice.within(x, k, self.ctx) if isinstance(k, Sub) and k.is_subgroup else None
+            if facts:
+                return lattice.LAWS["whole" if k == Sub("D") else "within"], x, ()
+        return None
+
     def product_rewrites(self, t: Term, families) -> list[Rewrite]:
         fs = factors(t)
         out = []
+        if "lattice" in families:  # joins of two adjacent factors, wherever they stand
+            for i in range(len(fs) - 1):
+                hit = self.lattice_product(fs[i], fs[i + 1])
+                if hit is not None:
+                    fact, k, assumptions = hit
+                    out.append(Rewrite(fact, product(fs[i], fs[i + 1]), k, product(*fs[:i], k, *fs[i + 2 :]),
+                                       assumptions))
         index = self.rules.index("product", tuple(families))
         for i in range(len(fs)):
             head = fs[i].kind if isinstance(fs[i], Sub) else "?"
@@ -137,7 +182,7 @@ class Engine:
             if best is None:
                 return t, last
             for rw in best:
-                s = d.add(label=label, lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
+                s = _cite(d, rw.rule).add(label=label, lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
                           premises=tuple(p for p in (last,) if p), assumptions=rw.assumptions,
                           note=f"{rw.window} = {rw.replaced}", window=rw.window, replaced=rw.replaced)
                 last, t = s.number, rw.result
@@ -182,6 +227,15 @@ class Engine:
         return out
 
     def _intersect_pair(self, a: Term, b: Term, families):
+        """The first rule of `families` in table order that reduces a ∩ b, else the lattice (if
+        "lattice" is among them): the shipped rules say only what the lattice cannot, so a rule
+        that applies before it is a user's, taken as the table order says."""
+        hit = self._rule_pair(a, b, families)
+        if hit is None and "lattice" in families:
+            hit = self.lattice_meet(a, b)
+        return hit
+
+    def _rule_pair(self, a: Term, b: Term, families):
         index = self.rules.index("meet", tuple(families))
         heads = {None} | {_head_kind(t) for t in (a, b)}
         candidates = sorted({nr for h in heads for nr in index.get(h, [])}, key=lambda nr: nr[0])
@@ -284,7 +338,7 @@ class Engine:
                 members, (rule, result, assumptions) = group
                 count += 1
                 label = f"P{count}"
-                s = d.add(label=label, lhs=Meet(tuple(r[1] for r in members)), rhs=result, relation="=",
+                s = _cite(d, rule).add(label=label, lhs=Meet(tuple(r[1] for r in members)), rhs=result, relation="=",
                           rule=rule.id, premises=tuple(r[2] for r in members), assumptions=assumptions,
                           note=" ∩ ".join(r[0] for r in members))
                 t, last = self.simplify(d, label, result, s.number)
@@ -295,9 +349,10 @@ class Engine:
             label = f"P{count}"
             lhs, premises = Meet((x[1], y[1])), (x[2], y[2])
             for k, st in enumerate(steps):
-                s = d.add(label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
-                          assumptions=st.assumptions, note=f"{x[0]} ∩ {y[0]}" + (f"; {st.note}" if st.note else "")
-                          if k == 0 else st.note)
+                s = _cite(d, st.rule).add(
+                    label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
+                    assumptions=st.assumptions,
+                    note=f"{x[0]} ∩ {y[0]}" + (f"; {st.note}" if st.note else "") if k == 0 else st.note)
                 lhs, premises = st.result, (s.number,)
             t, last = self.simplify(d, label, steps[-1].result, s.number)
             reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
@@ -347,12 +402,20 @@ class Engine:
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
         t = d.result
         for rw in self.product_rewrites(t, self.schedule.present):
-            d.add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id, premises=(last,),
+            _cite(d, rw.rule).add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id, premises=(last,),
                   assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}", window=rw.window,
                   replaced=rw.replaced)
             d.result = rw.result
             break
         return d
+
+
+def _cite(d, rule):
+    """The derivation, with the lattice fact a step rests on kept beside the rules (printers list
+    both under "rules used")."""
+    if not isinstance(rule, Rule) and hasattr(d, "facts"):
+        d.facts.setdefault(rule.id, rule)
+    return d
 
 
 def _head_kind(t: Term) -> str | None:

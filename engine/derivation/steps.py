@@ -67,6 +67,7 @@ class Derivation:
     # outer bound of its set (a coupled pair of rotations is not a subgroup)
     relation: str = "="
     rule_counts: dict[str, RuleCount] = field(default_factory=dict)  # rule id -> counts, this derivation's work
+    facts: dict = field(default_factory=dict)  # id -> the lattice's facts its steps cite (algebra.lattice.Fact)
 
     def add(self, **kw) -> Step:
         s = Step(number=len(self.steps) + 1, **kw)
