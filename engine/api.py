@@ -228,4 +228,5 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
     footer = (f"Written by dexgroup {version('dexgroup')}. The page fetches nothing: three.js r187 (MIT licence, in "
               "its script's first comment) and the page's own script and style are inlined, the mathematics is MathML.")
     title = f"dexgroup report: {hand.name}"
-    return Page(page(title, header, sections, scene(d), footer), title)
+    view = scene(d)
+    return Page(page(title, header, sections, view, footer), title, analysis=a, scene=view)

@@ -214,6 +214,78 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
     _emit(fmt, "\n".join([f"{output}: {d.title}", *d.notes]), d.to_json())
 
 
+def model_options(command):
+    """The options of how a URDF or MJCF model is read, as `import` takes them (and `report`)."""
+    for option in reversed([
+        click.option("--palm", help="The palm body (default: where the tips' chains meet)."),
+        click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
+                     help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf"
+                          " bodies)."),
+        click.option("--contact", default="point-with-friction", show_default=True,
+                     help="The contact type of every tip."),
+        click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
+                     help="Analyse this one configuration (radians, metres; repeatable); the relations that hold"
+                          " there are kept."),
+        click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005)."),
+    ]):
+        command = option(command)
+    return command
+
+
+def _model_options(palm, tips, contact, at, tol):
+    """The importer's Options from `model_options`."""
+    from .importer import Options
+
+    opts = Options(palm=palm, tips=[_tip(t) for t in tips], contact=contact)
+    if at:
+        opts.at = dict(_assignment(a) for a in at)
+    if tol:
+        try:
+            opts.tol_deg, opts.tol_m = (float(x) for x in tol.split(","))
+        except ValueError:
+            raise click.BadParameter(f"'{tol}': write DEG,METRES, e.g. 0.5,0.0005", param_hint="--tol") from None
+    return opts
+
+
+@cli.command()
+@click.argument("file", type=click.Path())
+@click.option("-o", "--output", required=True, type=click.Path(), help="OUT.html: the page.")
+@click.option("--actuate", help="Comma-separated axes the actuators hold, e.g. A1,B1; what escapes them in red.")
+@model_options
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True,
+              help="What to print besides the file: a line, or what the page holds.")
+@FORCE
+def report(file: str, output: str, actuate: str | None, palm, tips, contact, at, tol, fmt: str, force: bool) -> None:
+    """One self-contained HTML page of FILE (a URDF or MJCF model at its real geometry, read as
+    `import` reads it): an interactive 3-D view of the hand and the object's screws, with a
+    slider per screw, the derivation, the staged graphs, the actuation schemes. The page
+    fetches nothing."""
+    from pathlib import Path
+
+    if Path(output).suffix.lower() not in (".html", ".htm"):  # before any work
+        raise DexgroupError(f"cannot write a report as '{Path(output).suffix}': use .html", path=output,
+                            label="bad-output")
+    model = Path(file).suffix.lower() in MODEL_SUFFIXES
+    given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol),
+                            ("--contact", contact != "point-with-friction")) if v]
+    if given and not model:
+        raise click.BadParameter(f"{', '.join(given)} read a URDF or MJCF model; {file} is a .hand file",
+                                 param_hint=given[0])
+    source = file if model else api.load(file)
+    page = api.report(source, actuate=_axes(actuate),
+                      options=_model_options(palm, tips, contact, at, tol) if model else None)
+    _write_new(output, page.save, force)
+    a, size = page.analysis, len(page.html.encode("utf-8"))
+    scene = page.scene
+    _emit(fmt, f"wrote {output} ({size / 2**20:.1f} MB): hand \"{a.hand.name}\", {a.status}; "
+               f"{len(scene['screws'])} screws, {sum(s['mode'] == 'finite' for s in scene['screws'])} along a finite"
+               " branch",
+          {"written": output, "bytes": size, "hand": a.hand.name, "status": a.status,
+           "screws": [{"title": s["title"], "role": s["role"], "mode": s["mode"]} for s in scene["screws"]]})
+    if not a.ok:
+        sys.exit(DISAGREES)
+
+
 @cli.command()
 @click.argument("file", type=click.Path())
 @click.option("--format", "fmt", type=Choice(["text", "markdown", "json", "latex"]), default="text", show_default=True)
@@ -556,13 +628,7 @@ def verify(file: str, claim: str | None, seed: int, fmt: str) -> None:
 
 @cli.command("import")
 @click.argument("file", type=click.Path())
-@click.option("--palm", help="The palm body (default: where the tips' chains meet).")
-@click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
-              help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf bodies).")
-@click.option("--contact", default="point-with-friction", show_default=True, help="The contact type of every tip.")
-@click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
-              help="Analyse this one configuration (radians, metres; repeatable); the relations that hold there are kept.")
-@click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005).")
+@model_options
 @click.option("-o", "out", type=click.Path(),
               help="Write the .hand file here (never over a different file without --force).")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
@@ -571,17 +637,9 @@ def import_(file: str, palm, tips, contact, at, tol, out, fmt, force) -> None:
     """A URDF or MJCF model FILE as a .hand file: fingers, architectural relations, couplings."""
     from pathlib import Path
 
-    from .importer import Options, import_model
+    from .importer import import_model
 
-    opts = Options(palm=palm, tips=[_tip(t) for t in tips], contact=contact)
-    if at:
-        opts.at = dict(_assignment(a) for a in at)
-    if tol:
-        try:
-            opts.tol_deg, opts.tol_m = (float(x) for x in tol.split(","))
-        except ValueError:
-            raise click.BadParameter(f"'{tol}': write DEG,METRES, e.g. 0.5,0.0005", param_hint="--tol") from None
-    imp = import_model(file, opts)
+    imp = import_model(file, _model_options(palm, tips, contact, at, tol))
     for w in imp.warnings:
         click.echo(f"warning: {w}", err=True)
     if out:

@@ -26,13 +26,16 @@ def browser():
 
 @pytest.fixture(scope="module")
 def pages(tmp_path_factory):
-    """The pages of the acceptance: 2F-2RR (with A1, B1 actuated: free and uncontrolled screws)
-    and the Allegro-like MJCF model, each made once."""
+    """The pages of the acceptance, made by the command line: `dexgroup report 2F-2RR -o …`
+    (with A1, B1 actuated: free and uncontrolled screws) and the same for an Allegro-like MJCF
+    model, each made once."""
+    from dexgroup.cli import main
+
     out = tmp_path_factory.mktemp("report")
     made = {}
-    for key, source, actuate in (("2f", "2F-2RR", ["A1", "B1"]), ("allegro", MODELS / "allegro_like.xml", None)):
+    for key, args in (("2f", ["2F-2RR", "--actuate", "A1,B1"]), ("allegro", [str(MODELS / "allegro_like.xml")])):
         path = out / f"{key}.html"
-        api.report(source if isinstance(source, str) else str(source), actuate=actuate).save(path)
+        main(["report", *args, "-o", str(path)])
         made[key] = path
     return made
 

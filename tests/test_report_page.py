@@ -145,3 +145,40 @@ def test_a_branch_point_gives_first_order_only():
     assert data["screws"] and {s["mode"] for s in data["screws"]} == {"first-order"}
     assert all(s["note"].startswith("first order only") and s["moving"] == [s["moving"][0]] for s in data["screws"])
     assert "branch point" in data["analyses"][0]
+
+
+@pytest.mark.slow
+def test_report_cli(capsys, tmp_path):
+    from dexgroup.cli import main
+
+    out = tmp_path / "r.html"
+    main(["report", "2F-2RR", "-o", str(out), "--format", "json"])
+    data = __import__("json").loads(capsys.readouterr().out)
+    assert data["written"] == str(out) and data["bytes"] == len(out.read_bytes()) < 8 * 2**20
+    assert (data["hand"], data["status"]) == ("2F-2RR", "proved")
+    assert [s["mode"] for s in data["screws"]] == ["finite"] * 4
+    main(["report", "2F-2RR", "-o", str(out)])  # the same page again: left as it is
+    assert capsys.readouterr().out.startswith(f"wrote {out} (0.")
+
+
+@pytest.mark.parametrize("args, label", [
+    (["-o", "r.pdf"], "bad-output"),
+    (["-o", "r.html", "--actuate", "Q7"], "unknown-axis"),
+])
+def test_report_cli_errors(capsys, tmp_path, args, label):
+    from dexgroup.cli import main
+
+    args = [str(tmp_path / a) if a.startswith("r.") else a for a in args]
+    with pytest.raises(SystemExit) as e:
+        main(["report", "2F-2RR", *args, "--format", "json"])
+    assert e.value.code == 2
+    assert __import__("json").loads(capsys.readouterr().out)["error"] == label
+    assert not any(tmp_path.iterdir())
+
+
+def test_model_options_are_for_models(capsys, tmp_path):
+    from dexgroup.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["report", "2F-2RR", "-o", str(tmp_path / "r.html"), "--palm", "base"])
+    assert e.value.code == 2 and "--palm read a URDF or MJCF model" in capsys.readouterr().err

@@ -99,8 +99,9 @@ class Page:
     """A written report page: `.html` (the text), `.save(path)`, and shown inline in Jupyter
     in a sandboxed frame (its scripts run there, under its own policy, apart from the notebook's)."""
 
-    def __init__(self, text: str, title: str):
+    def __init__(self, text: str, title: str, analysis=None, scene: dict | None = None):
         self.html, self.title = text, title
+        self.analysis, self.scene = analysis, scene  # what it shows: the Analysis, and the 3-D view's data
 
     def __repr__(self) -> str:
         return f"<report page {self.title!r}: {len(self.html.encode('utf-8')):,} bytes>"
