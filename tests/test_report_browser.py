@@ -14,7 +14,9 @@ import dexgroup.api as api
 from browser import browser_or_skip
 
 MODELS = Path(__file__).parent / "models"
-pytestmark = pytest.mark.slow  # each page takes a few seconds to make and to load
+# Seconds a page, to make and to load, mostly in Chromium, whose CPU the slow-mark report of
+# conftest.py does not see (a child process still running): slow, whatever that report says.
+pytestmark = pytest.mark.slow
 
 BLUE, RED = (0x1F, 0x77, 0xB4), (0xD6, 0x27, 0x28)
 
