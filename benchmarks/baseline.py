@@ -18,7 +18,7 @@ from dexgroup.certificate import lie
 from dexgroup.derivation.hand_terms import finger_term
 from dexgroup.hand.model import Hand
 from dexgroup.certificate.chains import chain
-from dexgroup.schemes import EIG_TOL
+from dexgroup.actuation.programme import EIG_TOL
 from dexgroup.threads import single_threaded
 from dexgroup.certificate.witness import make_witness
 

@@ -27,7 +27,7 @@ from importlib import resources
 from pathlib import Path
 
 import dexgroup
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify
 from dexgroup.derivation.engine import derive
 
@@ -113,7 +113,8 @@ def _split(path: str) -> None:
     two-way membership by sampling (the identification's, identify._membership, which is part of
     `identify`, and a proved set's, certificate.membership.check_membership, which is not), and the rest
     (derivation, step dimensions, actuation lines)."""
-    from dexgroup import cli, identify, learn  # noqa: F401  (lazy in analyze)
+    from dexgroup import cli  # noqa: F401  (lazy in analyze)
+    from dexgroup.naming import identify, learn
     from dexgroup.certificate import certify as certificate, membership
     from dexgroup.rulebook.files import default_rules
 

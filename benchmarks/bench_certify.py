@@ -23,7 +23,7 @@ import dexgroup
 from dexgroup.certificate.certify import SURVEY_POINTS, closed_chain
 from dexgroup.certificate.higher_order import analyze_chains
 from dexgroup.certificate.numeric import SURVEY_SCALE
-from dexgroup.schemes import certify_failing, survey
+from dexgroup.actuation.schemes import certify_failing, survey
 from dexgroup.certificate.witness import make_witness
 
 HAND = Path(str(resources.files("dexgroup.catalogs.hands"))) / "4F-4RRR-level.hand"

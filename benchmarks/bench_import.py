@@ -14,7 +14,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from dexgroup.importer import import_model
+from dexgroup.models.importer import import_model
 
 REPO = Path(__file__).resolve().parents[1]
 REAL = REPO / "tests" / "models" / "real"  # the real hands' URDFs, with their licences (MANIFEST.md)

@@ -35,7 +35,7 @@ import numpy as np
 
 import dexgroup
 from baseline import numeric_baseline
-from dexgroup.schemes import survey
+from dexgroup.actuation.schemes import survey
 
 HAND = Path(str(resources.files("dexgroup.catalogs.hands"))) / "5F-21axes.hand"
 
@@ -58,7 +58,7 @@ def _best(run, clear, clock=time.process_time) -> tuple[float, object]:
 def _clear() -> None:
     """Forget every per-hand result the survey memoises, but not the witness or the rules."""
     from dexgroup.derivation import hand_terms
-    from dexgroup import schemes
+    from dexgroup.actuation import schemes
 
     for f in (schemes._options, schemes._complement, hand_terms.joint_term, hand_terms.contact_term):
         f.cache_clear()

@@ -20,7 +20,7 @@ parallel), or share the palm's x or y. The corpus is fixed by its seed: hand i i
 from `numpy.random.default_rng((seed, i))`, so a subset is the start of the whole.
 
 Each hand is analysed as `dexgroup analyze` does (derivation, certificate, and where
-no rule proves the set, the identification of `dexgroup.identify`); the script prints the
+no rule proves the set, the identification of `dexgroup.naming.identify`); the script prints the
 share of each status, the median time per hand, and the hands that failed to load.
 Numbers, not assertions: the test suite never runs this.
 """
@@ -122,7 +122,7 @@ def random_hand(seed: int, i: int) -> str:
 
 
 def run(seed: int, count: int, verbose: bool = False, refute: bool = False) -> list[dict]:
-    from dexgroup.analysis import analyze
+    from dexgroup.api import analyze
     from dexgroup.errors import DexgroupError
     from dexgroup.language.parser import parse_text
 

@@ -26,8 +26,8 @@ _EXPORTS = {
     "verify": "api",
     "mobility": "hand.mobility",
     "Mobility": "hand.mobility",
-    "analyze": "analysis",
-    "Analysis": "analysis",
+    "analyze": "api",
+    "Analysis": "api",
     "Hand": "hand.model",
     "DexgroupError": "errors",
 }

@@ -11,21 +11,31 @@ not a command-line option.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
-from .derivation.hand_terms import contact_equivalent, joint_subgroup
+from .algebra.terms import Cross, Dir, LineDir, Pt, args_of
+from .analysis import results
+from .errors import DexgroupError, Note, Span, did_you_mean
 from .hand.mobility import Mobility, mobility
-from .hand.model import Hand
+from .hand.model import DirectionName, Hand
 from .language import parser
+from .language.expressions import parse_term
 from .language.parser import parse_text
+from .language.validate import declared_names, geometry
+from .present import printers, tikz
+from .present.hand import summary_json, summary_text
+from .present.report import report_parts
+from .present.schemes import minimal_text, schemes_text
+from .render.page import Page, page
+from .resources import data_dir
 
-__all__ = ["load", "loads", "parse_text", "catalog", "mobility", "Mobility", "verify", "summary_text", "summary_json"]
+__all__ = ["Analysis", "Mobility", "analyze", "catalog", "load", "loads", "mobility", "parse_text", "report",
+           "summary_json", "summary_text", "verify"]
 
 
 def catalog() -> dict[str, Path]:
     """The catalog's hands, by name (a file's name without `.hand`), in name order."""
-    from .resources import data_dir
-
     return {p.stem: p for p in sorted(data_dir("catalogs").joinpath("hands").glob("*.hand"))}
 
 
@@ -44,15 +54,11 @@ def load(source: str | Path) -> Hand:
         name = source.removesuffix(".hand") if bare else None
         if name in hands:
             return parser.load(hands[name])
-        from .errors import DexgroupError, did_you_mean
-
         raise DexgroupError(f"no such file: {path}" + (f", and no catalog hand is called that{did_you_mean(name, hands)}"
                             " (`dexgroup catalog` lists them)" if bare else ""), path=str(path), label="no-file")
     try:
         return parser.load(path)
     except Exception as err:
-        from .errors import DexgroupError, Note
-
         if isinstance(err, DexgroupError) and path.suffix.lower() in (".urdf", ".xml", ".mjcf"):  # a robot model
             err.notes.append(Note(f"{path.name} looks like a URDF or MJCF model: `dexgroup import {path} -o "
                                   f"{path.stem}.hand` writes it as a .hand file (`draw` takes the model itself)"))
@@ -64,29 +70,85 @@ def loads(text: str, path: str = "<string>") -> Hand:
     return parse_text(text, path)
 
 
+class Analysis(results.Analysis):
+    """The analysis of a hand, as `analyze` returns it: what `analysis.results.Analysis` holds
+    (the derivation, the dimensions, the certificate, step 5 …) and its printers. Jupyter shows
+    it as Markdown, or its steps as LaTeX."""
+
+    def text(self, ascii: bool = False) -> str:
+        return printers.text(self, ascii)
+
+    def markdown(self) -> str:
+        return printers.markdown(self)
+
+    def latex(self, figures: bool = False) -> str:
+        """The LaTeX document; with `figures`, the staged graphs of kinematic constraints as TikZ."""
+        if not figures:
+            return printers.latex(self)
+        return printers.latex(self, preamble=tikz.PREAMBLE, body=(tikz.figures(self.hand, self.derivation),))
+
+    def to_json(self, ascii: bool = False) -> dict:
+        return printers.to_json(self, ascii)
+
+    def draw(self, actuate: list[str] | None = None, at: dict[str, float] | None = None):
+        """The 3-D drawing of the hand and its free motions (a `Drawing`: Jupyter shows it
+        inline as SVG; `.figure()` is the matplotlib Figure, `.save(path)` writes a file)."""
+        from .render.drawing import drawing  # numpy and the witness: not for `check`
+
+        axes = actuate if actuate is not None else (list(self.actuated) or None)
+        return drawing(self.hand, actuate=axes, at=at, analysis=self)
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def _repr_latex_(self) -> str:
+        return printers.latex_body(self)
+
+
+def analyze(
+    hand: Hand,
+    actuate: list[str] | tuple[str, ...] | None = None,
+    certificate: bool = True,
+    certify_steps: bool = False,
+    rules=None,
+    progress=None,
+    suggest: bool = True,
+) -> Analysis:
+    """Derive the object's displacement set (or, with `actuate`, what escapes those
+    actuators), with each step's dimension and, optionally, the numeric certificate.
+
+    Where the certificate disagrees with the derived dimension, the steps are checked in
+    order at the witness and the first that fails is `contradicted_at` (the guard: a
+    derivation that a certificate refutes is never reported as proved). `progress(stage)`,
+    if given, is called as the analysis moves from one stage to the next. With `suggest`, an
+    identified set gets the rule that would prove it (dexgroup.learn: a property check); the
+    `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
+    return _analyze(hand, actuate, certificate, certify_steps, rules, progress, suggest)
+
+
+def _analyze(*args) -> Analysis:
+    from .analysis.pipeline import analyze as run  # numpy: not for `check`
+
+    return run(*args, make=Analysis)
+
+
 def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None):
     """The hand's numeric certificate and, given a claim (an expression in the
     paper's notation), how the claim compares with the object's displacement set.
     Returns (certificate, claim term or None, comparison or None). `progress(stage)`,
     if given, is called at each stage."""
-    from .certificate.certify import certify, object_term
-    from .certificate.compare import compare
-    from .language.expressions import parse_term
+    from .certificate.certify import certify  # numpy: not for `check`
+    from .certificate.compare import verify_claim
+    from .certificate.numeric import NumericLimit
 
     progress = progress or (lambda stage: None)
-    term = None
-    if claim is not None:
-        term = parse_term(claim, path="<claim>")
-        _check_claim_names(hand, term, claim)
-    from .certificate.numeric import NumericLimit
-    from .errors import DexgroupError
-
-    progress("certificate")
-    cert = certify(hand, seeds)
+    if claim is None:
+        progress("certificate")
+        return certify(hand, seeds), None, None
+    term = parse_term(claim, path="<claim>")
+    _check_claim_names(hand, term, claim)
     try:
-        if term is not None:
-            progress("comparing the claim with the displacement set")
-        comparison = compare(object_term(hand), term, hand, seeds) if term is not None else None
+        comparison, cert = verify_claim(hand, term, seeds, progress=progress)
     except NumericLimit as exc:  # e.g. a claim with an intersection inside a product, singular at the grasp
         raise DexgroupError(f"the certificate cannot compare this claim honestly: {exc}", path="<claim>",
                             label="numeric-limit") from None
@@ -96,10 +158,6 @@ def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None)
 def _check_claim_names(hand: Hand, term, text: str) -> None:
     """Every point, direction and named pitch a claim names must be the hand's, and a cross product's
     directions not parallel."""
-    from .algebra.terms import Cross, Dir, LineDir, Pt, args_of
-    from .errors import DexgroupError, Span, did_you_mean
-    from .language.validate import declared_names
-
     points, directions = declared_names(hand)
     pitches = {j.pitch for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)}  # the named ones
 
@@ -113,8 +171,6 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
         for n in names:
             if n not in known:
                 # The name as a whole word: in `{S(C1)}·{S(C)}`, the C after `S(`, not C1's.
-                import re
-
                 m = re.search(rf"(?<![\w]){re.escape(n)}(?![\w]|\s*\()", text)  # not a subgroup S(…)
                 col = (m.start() if m else text.find(n)) + 1
                 raise DexgroupError(
@@ -131,61 +187,11 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
                                 span=Span(line=1, column=col, end_line=1, end_column=col + 4), text=text,
                                 label="degenerate-line")  # as in a .hand file
         if isinstance(a, Cross):  # u × v names a direction only where u ∦ v
-            from .hand.model import DirectionName
-            from .language.validate import geometry
-
             if geometry(hand).parallel(DirectionName(name=a.u), DirectionName(name=a.v)):
                 col = text.find("cross") + 1
                 raise DexgroupError(f"{a} names no direction: {a.u} and {a.v} are parallel in hand \"{hand.name}\"",
                                     path="<claim>", span=Span(line=1, column=col, end_line=1, end_column=col + 5),
                                     text=text, label="bad-expression")
-
-
-def _finger_line(f) -> str:
-    chain = " · ".join([*(joint_subgroup(j) for j in f.joints), contact_equivalent(f.contact)])
-    dof = sum(j.dof for j in f.joints)
-    n = len(f.joints)
-    return f"finger {f.name}: {n} joint{'s' if n != 1 else ''} ({dof} dof), contact {f.contact.name} {f.contact.type}: {chain}"
-
-
-def summary_text(hand: Hand) -> str:
-    m = mobility(hand)
-    lines = [f'hand "{hand.name}" ({hand.path}): {len(hand.fingers)} fingers, ok']
-    lines += ["  " + _finger_line(f) for f in hand.fingers]
-    lines.append(f"  structural mobility, eq. (2): {m}")
-    for a in hand.actuations:
-        lines.append(f"  actuate {a.name + ': ' if a.name else ''}{' '.join(r.text for r in a.axes)}")
-    lines += [f"  {c}" for c in hand.couplings]
-    return "\n".join(lines)
-
-
-def summary_json(hand: Hand) -> dict:
-    from .language.validate import resolve_axis
-
-    return {
-        "hand": hand.name,
-        "file": hand.path,
-        "fingers": [
-            {
-                "name": f.name,
-                "joints": [
-                    {"kind": j.kind, "point": j.point, "directions": [str(d) for d in j.directions],
-                     "subgroup": joint_subgroup(j), "dof": j.dof}
-                    for j in f.joints
-                ],
-                "contact": {"point": f.contact.name, "type": f.contact.type,
-                            "equivalent": contact_equivalent(f.contact)},
-                "axes": [a.name for a in f.axes()],
-            }
-            for f in hand.fingers
-        ],
-        "mobility": mobility(hand).model_dump(),
-        "actuations": [
-            {"name": a.name, "axes": [resolve_axis(hand, r)[0].name for r in a.axes]} for a in hand.actuations
-        ],
-        **({"couplings": [{"axis": c.axis.text, "terms": [{"ratio": r, "axis": ref.text} for r, ref in c.terms]}
-                          for c in hand.couplings]} if hand.couplings else {}),
-    }
 
 
 MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
@@ -196,19 +202,15 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
     model, imported with `options`, an `importer.Options`, and drawn at its real geometry):
     the 3-D view with its screws and sliders, the derivation, the staged graphs, the
     actuation schemes. Returns a `render.page.Page` (`.html`, `.save(path)`; Jupyter shows it)."""
-    from . import schemes_report as rep
-    from .analysis import analyze
-    from .drawing import drawing
-    from .present.html import report_parts
-    from .render.page import Page, page
+    from .actuation.schemes import minimal, survey  # numpy: not for `check`
+    from .render.drawing import drawing
     from .render.scene import scene
-    from .schemes import minimal, survey
 
     geometry = where = None
     if isinstance(source, Hand):
         hand = source
     elif Path(source).suffix.lower() in MODEL_SUFFIXES:  # a robot model: drawn at its real geometry
-        from .importer import Options, import_model
+        from .models.importer import Options, import_model  # numpy
 
         imp = import_model(str(source), options or Options())
         hand, geometry = imp.hand, imp.witness
@@ -220,10 +222,10 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
     d = drawing(hand, actuate=actuate, geometry=geometry, analysis=a, where=where)
     m = mobility(hand)
     fewest = minimal(hand)
-    header, sections = report_parts(a, u, d.geometry, d.notes, rep.schemes_text(hand, survey(hand, m.M), m, a.dim,
+    header, sections = report_parts(a, u, d.geometry, d.notes, schemes_text(hand, survey(hand, m.M), m, a.dim,
                                                                               limit=10),
-                                    rep.minimal_text(hand, fewest, m, a.dim, limit=10))
-    from importlib.metadata import version
+                                    minimal_text(hand, fewest, m, a.dim, limit=10))
+    from importlib.metadata import version  # costs `check` a tenth of its start-up: only here
 
     footer = (f"Written by dexgroup {version('dexgroup')}. The page fetches nothing: three.js r187 (MIT licence, in "
               "its script's first comment) and the page's own script and style are inlined, the mathematics is MathML.")

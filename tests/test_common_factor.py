@@ -11,7 +11,7 @@ import pytest
 
 import dexgroup
 from dexgroup.certificate import lie
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.steps import certify_derivation
 from dexgroup.rulebook.conditions import Context
 from dexgroup.derivation.engine import derive

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify, closed_chain
 from dexgroup.certificate.coupling import fixed_axes
 from dexgroup.errors import DexgroupError
@@ -133,7 +133,7 @@ def test_schemes_drive_coupled_groups():
     stays free: the derivation bounds what escapes by its uncoupled chain (dim 2), and the
     finite survey finds 1: C1 stays on its curve at its distance from C2, so only the
     rotation about the line C1C2 is left."""
-    from dexgroup.schemes import certify_failing, survey
+    from dexgroup.actuation.schemes import certify_failing, survey
 
     hand = coupled("couple B1 = 1.0 * A1")
     s = survey(hand, 2)
@@ -149,7 +149,7 @@ def test_schemes_drive_coupled_groups():
 
 def test_schemes_refuse_a_coupling_across_fingers():
     with pytest.raises(DexgroupError) as exc:
-        from dexgroup.schemes import survey
+        from dexgroup.actuation.schemes import survey
 
         survey(coupled("couple B2 = 1.0 * A1"), 2)
     assert exc.value.label == "cross-finger-coupling" and exc.value.span.line == 13

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.steps import certify_derivation
 from dexgroup.derivation.engine import derive
 from dexgroup.rulebook.files import default_rules
@@ -175,7 +175,7 @@ def test_a_rewrite_inside_a_product_is_certified_by_its_window():
 def test_derived_dim_is_the_analysis_dim(name):
     """`schemes` prints the object's dimension by `derived_dim`, which skips the other steps'
     dimensions and the `actuate` lines: it must be the analysis's own figure."""
-    from dexgroup.analysis import derived_dim
+    from dexgroup.analysis.pipeline import derived_dim
 
     hand = catalog_hand(name)
     assert derived_dim(hand) == analyze(hand, certificate=False).dim

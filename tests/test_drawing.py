@@ -16,10 +16,10 @@ import pytest
 
 import dexgroup
 from dexgroup.algebra.terms import Dir
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.cli import main
 from dexgroup.certificate.witness import make_witness
-from dexgroup.drawing import drawing
+from dexgroup.render.drawing import drawing
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -198,8 +198,8 @@ def test_draw_an_imported_model_at_its_real_geometry(capsys, tmp_path):
     """A URDF is imported and drawn at its real joints: the contact points are the model's
     (the importer's geometry), and a coupled hand's outer bound is drawn by the certificate's
     twists, as many as the coupled set's dimension."""
-    from dexgroup.analysis import analyze
-    from dexgroup.importer import Options, import_model
+    from dexgroup.api import analyze
+    from dexgroup.models.importer import Options, import_model
 
     model = Path(__file__).parent / "models" / "mimic_2f.urdf"
     out = _draw(capsys, str(model), "-o", str(tmp_path / "m.svg"), "--format", "json").out
@@ -224,7 +224,7 @@ def test_the_real_shadow_hands_labels_do_not_overlap():
     """At the scale of a real hand (the Shadow hand's URDF: five fingers, 24 joints), every text
     of the picture, the labels, title and caption alike, keeps clear of every other: measured
     as the text boxes matplotlib lays out, at the resolution the file is written."""
-    from dexgroup.importer import Options, import_model
+    from dexgroup.models.importer import Options, import_model
 
     imp = import_model(Path(__file__).parent / "models" / "real" / "shadow_hand_right.urdf", Options())
     d = drawing(imp.hand, geometry=imp.witness)

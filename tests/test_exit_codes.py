@@ -73,7 +73,7 @@ def test_the_true_rules_are_not_contradicted():
 
 
 def test_a_contradicted_analysis_exits_1(wrong_rules, monkeypatch, capsys):
-    monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: wrong_rules)
+    monkeypatch.setattr("dexgroup.analysis.pipeline.default_rules", lambda: wrong_rules)
     assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
     out, err = capsys.readouterr()
     assert "CONTRADICTED" in out and "DISAGREES with dim 3" in out
@@ -146,7 +146,7 @@ def test_with_certify_steps_a_false_step_of_an_actuate_line_contradicts_it(tmp_p
 
 
 def test_a_contradicted_actuate_line_exits_1(wrong_step_5, monkeypatch, capsys):
-    monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: wrong_step_5)
+    monkeypatch.setattr("dexgroup.analysis.pipeline.default_rules", lambda: wrong_step_5)
     assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
     out, err = capsys.readouterr()
     assert "agrees with dim 4" in out and "CONTRADICTED" in out
@@ -239,7 +239,7 @@ def test_a_wrong_set_of_the_right_dimension_is_contradicted_by_plain_analyze(tmp
     assert a.derivation.status == "proved" and a.agrees is True  # the dimension alone does not tell
     assert a.membership[0] != "holds" and a.status == "contradicted" and not a.ok
     assert a.contradicted_at == last.number
-    monkeypatch.setattr("dexgroup.analysis.default_rules", lambda: rules)
+    monkeypatch.setattr("dexgroup.analysis.pipeline.default_rules", lambda: rules)
     assert exit_code(["analyze", HANDS_DIR / "2F-2RR.hand"]) == 1
     out, err = capsys.readouterr()
     assert "CONTRADICTED" in out and "membership: the derived set FAILS" in out

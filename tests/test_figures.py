@@ -8,11 +8,11 @@ import subprocess
 
 import pytest
 
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.cli import main
 from dexgroup.derivation.engine import derive
 from dexgroup.derivation.stages import stages
-from dexgroup.tikz import PREAMBLE, figures
+from dexgroup.present.tikz import PREAMBLE, figures
 from support import CATALOG, HANDS_DIR, catalog_hand
 
 needs_tex = pytest.mark.skipif(shutil.which("pdflatex") is None or shutil.which("kpsewhich") is None

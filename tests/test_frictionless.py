@@ -11,7 +11,7 @@ catalog's first-order equivalent P(n)·S(C) would absorb T(t) and say 5.
 from __future__ import annotations
 
 import dexgroup
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify
 
 

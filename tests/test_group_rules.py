@@ -3,7 +3,7 @@
 3F-3RR-planar with its proximal axes A1, A2, A3 locked leaves three fingers R(Bi, z)·S(Ci),
 each 4-dimensional (codimension 2): no pair reduces, and the three meet in {I} near the grasp
 at generic geometry (their tangent spaces meet in 0). The certificate identifies {I};
-`dexgroup.learn` proposes the three-part rule, the property check passes it, and with it the
+`dexgroup.naming.learn` proposes the three-part rule, the property check passes it, and with it the
 engine proves the line, each step certified. A false three-part rule fails its check.
 """
 

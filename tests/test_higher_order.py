@@ -13,7 +13,7 @@ import pytest
 from scipy.optimize import least_squares
 
 from dexgroup.certificate import lie
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify, closed_chain
 from dexgroup.certificate.higher_order import analyze_chains, name_span, velocity_series
 from dexgroup.certificate.numeric import generic_dim
@@ -160,7 +160,7 @@ def test_regular_grasps_are_decided_at_first_order(name):
 def test_schemes_certify_settles_every_pair_of_the_level_hand():
     """Each of the 66 pairs is rigid at order 2 (each leaves one first-order motion, off both
     branches): all control the object, none unstable, none by sampling."""
-    from dexgroup.schemes import certify_failing, survey
+    from dexgroup.actuation.schemes import certify_failing, survey
 
     s = survey(catalog_hand(LEVEL), 2)
     certify_failing(s)

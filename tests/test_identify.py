@@ -18,10 +18,10 @@ import pytest
 
 import dexgroup
 from dexgroup.certificate import lie
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.compare import compare
 from dexgroup.certificate.certify import object_term
-from dexgroup.identify import algebra, first_order_picture
+from dexgroup.naming.picture import algebra, first_order_picture
 from dexgroup.language.expressions import parse_term
 from dexgroup.certificate.witness import make_witness
 
@@ -109,7 +109,7 @@ def test_the_shipped_rule_proves_the_lifted_finger():
 
 
 def test_suggestions_are_appended_never_overwritten(tmp_path):
-    from dexgroup.learn import Suggestion, write_suggestions
+    from dexgroup.naming.learn import Suggestion, write_suggestions
 
     path = tmp_path / "mine.rules"
     path.write_text("# my own rules\n", encoding="utf-8")
@@ -165,7 +165,7 @@ def _pitch(xi):
 def test_principal_screws_belong_to_the_system_not_to_its_basis():
     """The same 2- and 3-systems given by other bases have the same principal screws (up to
     sign): the picture does not depend on how an SVD happened to orient a basis."""
-    from dexgroup.identify import principal_screws
+    from dexgroup.naming.picture import principal_screws
 
     rng = np.random.default_rng(5)
     for k in (2, 3):
@@ -233,7 +233,7 @@ def test_a_nearly_singular_finger_does_not_refute_the_set_near_the_identity(monk
     where sampled elements at the sampling scale are not in finger 1's set."""
     import dataclasses
 
-    import dexgroup.identify as identify_module
+    import dexgroup.naming.identify as identify_module
     from dexgroup.derivation.hand_terms import finger_term
     from dexgroup.certificate.chains import chain
 

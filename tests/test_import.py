@@ -26,14 +26,14 @@ import pytest
 
 import dexgroup
 from dexgroup.certificate import lie
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify
 from dexgroup.errors import DexgroupError
 from dexgroup.derivation.hand_terms import finger_term
-from dexgroup.importer import Options, import_model
+from dexgroup.models.importer import Options, import_model
 from dexgroup.hand.mobility import mobility
 from dexgroup.certificate.chains import chain
-from dexgroup.schemes import survey
+from dexgroup.actuation.schemes import survey
 
 REPO = Path(__file__).resolve().parents[1]
 MODELS = Path(__file__).parent / "models"

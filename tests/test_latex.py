@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from dexgroup import api
-from dexgroup.analysis import analyze
-from dexgroup.printers import LatexPrinter, latex
+from dexgroup.api import analyze
+from dexgroup.present.printers import LatexPrinter, latex
 from dexgroup.algebra.latex import tex_name
 from dexgroup.language.expressions import parse_term
 from support import CATALOG, catalog_hand

@@ -1,6 +1,6 @@
 """A learned rule holds where its source hand's geometry is generic, and only there.
 
-The learner (dexgroup.learn) generalises an identified instance to a rule and the property check
+The learner (dexgroup.naming.learn) generalises an identified instance to a rule and the property check
 tries it at random geometry meeting its conditions. Those conditions once said only the source's
 perpendicularities and a few generic facts, so a hand with another special relation among the
 rule's names matched the rule, where it may be false, and was printed `proved`. Now a learned rule
@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.steps import certify_derivation
 from dexgroup.rulebook.conditions import Context
 from dexgroup.certificate.conditions import general_position, incidences

@@ -4,8 +4,8 @@ from dataclasses import dataclass
 
 import pytest
 
-from dexgroup.analysis import analyze
-from dexgroup.printers import STATUS, LatexPrinter, MarkdownPrinter, TextPrinter, UnicodePrinter, rules_used
+from dexgroup.api import analyze
+from dexgroup.present.printers import STATUS, LatexPrinter, MarkdownPrinter, TextPrinter, UnicodePrinter, rules_used
 from dexgroup.algebra.terms import Code
 from dexgroup.algebra.terms import Dir, LineDir, Phrase, Product, Sub
 from dexgroup.language.expressions import parse_term

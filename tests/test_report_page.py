@@ -17,7 +17,7 @@ import pytest
 import dexgroup
 import dexgroup.api as api
 from dexgroup.certificate import lie
-from dexgroup.drawing import drawing
+from dexgroup.render.drawing import drawing
 from dexgroup.render import motion, page as pg
 from dexgroup.render.scene import _follower, scene
 

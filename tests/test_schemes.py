@@ -13,12 +13,12 @@ from xml.etree import ElementTree
 import numpy as np
 import pytest
 
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.certify import certify
 from dexgroup.certificate.compare import verify_claim
 from dexgroup.hand.mobility import mobility
-from dexgroup.schemes import certify_failing, minimal, sizes, survey
-from dexgroup.schemes_report import stream_failing
+from dexgroup.actuation.schemes import certify_failing, minimal, sizes, survey
+from dexgroup.present.schemes import stream_failing
 from dexgroup.language.expressions import parse_term
 from support import HANDS_DIR, catalog_hand
 
@@ -156,7 +156,7 @@ LIFTED = """hand "lifted" {
 def test_certify_identifies_what_escapes_when_no_rule_reduces_it():
     import dexgroup
     from dexgroup.rulebook.files import default_rules
-    from dexgroup.schemes_report import schemes_json, schemes_text
+    from dexgroup.present.schemes import schemes_json, schemes_text
 
     h = dexgroup.parse_text(LIFTED, "lifted.hand")
     rules = tuple(r for r in default_rules() if r.id not in ("gen-GS-TRS", "gen-G-TRR"))  # none proves it
@@ -207,7 +207,7 @@ def test_certify_leaves_a_branch_point_unresolved_with_the_local_dimension():
 
 
 def schemes_json_of(h, s) -> dict:
-    from dexgroup.schemes_report import schemes_json
+    from dexgroup.present.schemes import schemes_json
 
     (failing,) = schemes_json(h, s, mobility(h))["schemes"]["failing"]
     return failing
@@ -299,7 +299,7 @@ def test_progress_bar_on_a_terminal_only(monkeypatch):
 
 
 def test_ctrl_c_prints_the_partial_summary_and_exits_130(monkeypatch):
-    from dexgroup import schemes
+    from dexgroup.actuation import schemes
 
     real = schemes.survey
 
@@ -556,7 +556,7 @@ def test_unknown_actuated_axis_is_an_error():
 
 
 def test_ctrl_c_during_size_all_and_minimal_keeps_what_is_done_and_exits_130(monkeypatch):
-    from dexgroup import schemes
+    from dexgroup.actuation import schemes
 
     real = schemes.survey
 

@@ -1,4 +1,4 @@
-"""The counting programme's linear algebra (`dexgroup.schemes._meet`): a state kept by its
+"""The counting programme's linear algebra (`dexgroup.actuation.programme._meet`): a state kept by its
 complement meets an option exactly as the sum of their projectors would, also where an
 eigenvalue sits next to the tolerance."""
 
@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dexgroup.schemes import EIG_TOL, GRAY, _eigh2, _meet, _paths, survey
+from dexgroup.actuation.programme import EIG_TOL, GRAY, _eigh2, _meet, _paths
+from dexgroup.actuation.schemes import survey
 
 
 def _pairs(seed: int, d: int, C: int = 12, m: int = 40):
@@ -141,7 +142,8 @@ def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, t
     """A real asynchronous interrupt (as Ctrl-C delivers it) lands somewhere inside the
     counting programme of hands of 7 to 9 fingers: the CLI prints the partial summary,
     says so on stderr and exits 130, without a traceback."""
-    from dexgroup import cli, schemes
+    from dexgroup import cli
+    from dexgroup.actuation import schemes
 
     path = tmp_path / "hand.hand"
     path.write_text(scheme_hand(n))
@@ -178,7 +180,8 @@ def test_the_rigid_schemes_are_the_same_whether_or_not_they_are_read_back():
     4 controlling schemes as unreduced intersections, not rigid at first order.)"""
     from support import catalog_hand
 
-    from dexgroup.schemes import _order, _programme, actuable_axes
+    from dexgroup.actuation.programme import _order, _programme
+    from dexgroup.actuation.schemes import actuable_axes
 
     h = catalog_hand("5F-21axes")
     order = _order(h)
@@ -199,7 +202,7 @@ def test_dropping_the_hopeless_states_of_rank_5_changes_no_class(n):
     """Without `keep_rigid` the programme drops at once each state of rank 5 that every
     completion makes rigid (`_hopeful`); with it nothing is dropped. Both must read back
     the same mobile paths, the programme's classes, and count the same rigid schemes."""
-    from dexgroup.schemes import _order, _programme
+    from dexgroup.actuation.programme import _order, _programme
 
     h, k = _hand(n)
     order = _order(h)
@@ -216,7 +219,7 @@ def test_progress_adds_each_class_once(monkeypatch):
     took 7 s for that alone, 28,313 at K = 9 minutes)."""
     from support import catalog_hand
 
-    from dexgroup.schemes import Survey
+    from dexgroup.actuation.schemes import Survey
 
     looked = []
     real = Survey.derived

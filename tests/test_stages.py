@@ -13,7 +13,7 @@ from xml.etree import ElementTree
 
 import pytest
 
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.cli import main
 from dexgroup.derivation.engine import derive
 from dexgroup.derivation.stages import stages
@@ -165,7 +165,7 @@ def test_stages_of_coupled_joints_are_outer_bounds():
     the uncoupled chain), and so does every edge made from it; the other finger's stays exact."""
     from pathlib import Path
 
-    from dexgroup.importer import Options, import_model
+    from dexgroup.models.importer import Options, import_model
 
     hand = import_model(Path(__file__).parent / "models" / "mimic_2f.urdf", Options()).hand
     staged = stages(hand, derive(hand))

@@ -26,7 +26,7 @@ NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
 # dexgroup's own modules that only the certificate, the identification and `--rules` need.
 CERTIFICATE = ("certificate.certify", "certificate.compare", "certificate.membership", "certificate.steps",
-               "certificate.rulecheck", "identify", "learn")
+               "certificate.rulecheck", "naming.identify", "naming.learn")
 
 # Runs each command in this one process, as `dexgroup ARGS` would, then prints the names of
 # every module imported.

@@ -4,7 +4,7 @@ import scipy.linalg  # noqa: F401  (loaded first, so that the user's limit below
 import threadpoolctl
 
 from dexgroup.certificate import certify as certificate
-from dexgroup import schemes
+from dexgroup.actuation import schemes
 from support import catalog_hand
 
 

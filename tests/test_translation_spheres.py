@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import dexgroup
-from dexgroup.analysis import analyze
+from dexgroup.api import analyze
 from dexgroup.certificate.steps import certify_derivation
 
 FINGER = {
@@ -69,7 +69,7 @@ def test_a_translation_normal_to_line_AB_is_not_rewritten(order):
 
 
 def test_the_imported_mjcf_finger_is_proved():
-    from dexgroup.importer import import_model
+    from dexgroup.models.importer import import_model
 
     imp = import_model(Path(__file__).parent / "models" / "kinds.xml")
     a = analyze(imp.hand)

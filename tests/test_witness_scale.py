@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dexgroup.errors import DexgroupError
-from dexgroup.importer import _angle, _angles
+from dexgroup.models.relations import _angle, _angles
 from dexgroup.language.parser import parse_text
 from dexgroup.certificate.witness import _blocks, admits_witness, make_witness
 from dexgroup.certificate.solve import gauss_newton, min_norm_step

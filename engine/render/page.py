@@ -16,6 +16,8 @@ import json
 from functools import cache
 from importlib import resources
 
+from ..errors import DexgroupError
+
 LIMIT = 8 * 1024 * 1024  # the largest page written, in bytes
 THREE = "three.min.js"
 
@@ -88,8 +90,6 @@ def page(title: str, header: str, sections: list[tuple[str, str, str]], scene: d
     ])
     size = len(out.encode("utf-8"))
     if size > LIMIT:
-        from ..errors import DexgroupError
-
         raise DexgroupError(f"the report would be {size / 2**20:.1f} MB, over the {LIMIT // 2**20} MB a page may be",
                             label="too-large")
     return out

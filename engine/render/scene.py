@@ -13,8 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..certificate import lie
-from ..drawing import Drawing, Element, Pose, _axis_rows, hand_elements, object_twists
+from ..certificate.certify import certify_seed, closed_chain
 from . import motion as mo
+from .drawing import Drawing, Element, Pose, _axis_rows, hand_elements, object_twists
 
 DIGITS = 6  # decimals of the coordinates written (the hand's size is about 1, or 0.1 m for a real one)
 
@@ -48,8 +49,6 @@ def hover(e: Element) -> list[str]:
 
 def _follower(d: Drawing, locked: frozenset) -> tuple[mo.Follower, object]:
     """The chain that follows a screw with `locked` held, and the local analysis at the drawn geometry."""
-    from ..certificate.certify import certify_seed, closed_chain
-
     hand, w = d.hand, d.witness
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)

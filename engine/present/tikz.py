@@ -9,10 +9,10 @@ than the text is scaled down to fit (graphicx), so the document has no overfull 
 
 from __future__ import annotations
 
-from .algebra.latex import tex_text
-from .algebra.terms import Term
-from .derivation.stages import Stage, stages
-from .hand.model import Hand
+from ..algebra.latex import tex_text
+from ..algebra.terms import Term
+from ..derivation.stages import Stage, stages
+from ..hand.model import Hand
 from .printers import LatexPrinter
 
 PREAMBLE = (r"\usepackage{graphicx}", r"\usepackage{tikz}")

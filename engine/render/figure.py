@@ -1,4 +1,5 @@
-"""Rendering a `Drawing` with matplotlib, headless (the Agg and SVG canvases, no pyplot).
+"""Rendering a `Drawing` (render/drawing.py) with matplotlib, headless (the Agg and SVG canvases,
+no pyplot).
 
 Only this module imports matplotlib, so the rest of dexgroup starts without it. Every
 label is kept as text in the SVG (`svg.fonttype: none`), and the labels of a PNG or PDF
@@ -12,7 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .drawing import FREE, UNCONTROLLED, Drawing
+from ..errors import DexgroupError
+from .labels import far, place
+
+FREE, UNCONTROLLED = "tab:blue", "tab:red"  # the object's free motions, and those the actuators leave
 
 FORMATS = ("svg", "png", "pdf")
 JOINT, LINK, CONTACT, NORMAL = "tab:gray", "0.25", "black", "tab:green"
@@ -81,7 +85,7 @@ TITLE_Y, CAPTION_Y, FOOT_Y = 0.975, 0.15, 0.012
 TITLE_SIZE, LABEL_SIZE, CAPTION_SIZE = 11.0, 8.0, 8.0
 
 
-def figure(d: Drawing, size=(8.0, 7.0)):
+def figure(d, size=(8.0, 7.0)):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     fig = _figure_class()(figsize=size)
@@ -141,7 +145,7 @@ def figure(d: Drawing, size=(8.0, 7.0)):
     return fig
 
 
-def _words(fig, d: Drawing) -> list:
+def _words(fig, d) -> list:
     """The title (one line: the hand and each result's status word, shrunk to fit), the caption
     (the full expressions, wrapped to the width) and the geometry's line; their boxes, which no
     label may cover."""
@@ -169,7 +173,6 @@ def _place(fig, ax, labels, taken) -> None:
     from matplotlib.lines import Line2D
     from mpl_toolkits.mplot3d import proj3d
 
-    from .render.labels import far, place
 
     renderer = fig.canvas.get_renderer()
     W, H = fig.bbox.width, fig.bbox.height
@@ -204,7 +207,7 @@ def _place(fig, ax, labels, taken) -> None:
         fig.text(0.02, FOOT_Y + 0.025, "\n".join(textwrap.wrap(line, 150)), fontsize=7, color="0.3")
 
 
-def _motions(ax, d: Drawing, L: float, r: float) -> list:
+def _motions(ax, d, L: float, r: float) -> list:
     """The free motions as screw axes: a rotation a long line through its point, a
     translation an arrow, a screw a line with a helix and its pitch; uncontrolled ones red.
     Returns their labels, one per factor, near the end of the line (free) or its start
@@ -235,13 +238,11 @@ def _motions(ax, d: Drawing, L: float, r: float) -> list:
     return out
 
 
-def _metadata_names(d: Drawing) -> str:
+def _metadata_names(d) -> str:
     return "; ".join(dict.fromkeys([d.title, *d.notes, *d.names()]))
 
 
-def save(d: Drawing, path: str) -> None:
-    from .errors import DexgroupError
-
+def save(d, path: str) -> None:
     fmt = Path(path).suffix.lstrip(".").lower()
     if fmt not in FORMATS:
         raise DexgroupError(f"cannot draw as '.{fmt}': use .svg, .png or .pdf", path=path, label="bad-output")
@@ -255,5 +256,5 @@ def save(d: Drawing, path: str) -> None:
         fig.savefig(path, format=fmt, metadata=meta, dpi=110)
 
 
-def svg(d: Drawing) -> str:
+def svg(d) -> str:
     return _figure_svg(figure(d))

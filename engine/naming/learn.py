@@ -22,7 +22,14 @@ from dataclasses import dataclass
 from itertools import combinations
 from pathlib import Path
 
-from .algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
+import numpy as np
+
+from ..algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
+from ..certificate.conditions import Instance, Uninstantiable, general_position, holds, valuation
+from ..certificate.rulecheck import check_rule
+from ..derivation.matching import conditions_hold, hand_context as context
+from ..rulebook.files import parse_rules
+from ..rulebook.ruleset import Condition
 
 
 @dataclass
@@ -85,9 +92,6 @@ def _rename(t: Term, pv: dict, dv: dict) -> str:
 def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     """The rule text generalising `lhs = name`, or None when it cannot be written (an
     intersection inside a part or inside the name) or its conditions do not hold at the hand."""
-    from .certificate.conditions import general_position
-    from .derivation.matching import hand_context as context
-
     if not isinstance(lhs, Meet) or any(has_meet(p) for p in lhs.parts) or has_meet(name):
         return None
     points, dirs = [], []
@@ -119,9 +123,6 @@ def _stated(points, dirs, pv, dv, ctx) -> list[str]:
     `parallel` and `perpendicular` between two directions, or between line(P, Q) and a direction,
     where the relations imply them (the forms the property check can draw), each only where the
     ones before do not already force it. What they do not state, `general` excludes."""
-    from .certificate.conditions import Uninstantiable
-    from .rulebook.ruleset import Condition
-
     out: list = []
     pairs = [((Dir(a), Dir(dv[a])), (Dir(b), Dir(dv[b]))) for a, b in combinations(dirs, 2)]
     pairs += [((LineDir(p, q), LineDir(pv[p], pv[q])), (Dir(d), Dir(dv[d])))
@@ -140,10 +141,6 @@ def _stated(points, dirs, pv, dv, ctx) -> list[str]:
 
 def _forced_by(stated: list, c) -> bool:
     """Does the condition c hold at every random geometry meeting `stated` (two, seeded)?"""
-    import numpy as np
-
-    from .certificate.conditions import Instance, holds, valuation
-
     kinds = {}
     for x in (*stated, c):
         for a in x.args:
@@ -159,9 +156,6 @@ def _forced_by(stated: list, c) -> bool:
 def _applies_to_source(text: str, pv: dict, dv: dict, ctx) -> bool:
     """Do the rule's conditions hold at the hand it was learned from? Where they do not, the hand
     has a special relation among the names that they do not state, and the rule is not proposed."""
-    from .derivation.matching import conditions_hold
-    from .rulebook.files import parse_rules
-
     (rule,) = parse_rules(text, "<learned>")
     binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()}
     return conditions_hold(rule, binding, ctx) is not None
@@ -182,9 +176,6 @@ def _last_pair(d) -> Term | None:
 def suggest(analysis) -> Suggestion | None:
     """Propose and property-check the rule for an identified set whose last step is an
     unreduced intersection (of two parts or more); None where there is nothing to propose."""
-    from .certificate.rulecheck import check_rule
-    from .rulebook.files import parse_rules
-
     ident = analysis.identification
     if ident is None or ident.status != "identified" or ident.name is None:
         return None

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DexgroupError, Span, unreadable
+from ..errors import DexgroupError, Span, unreadable
 
 MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is refused
 
@@ -77,13 +77,6 @@ class Tree:
             if b.parent is not None:
                 out[b.parent].append(b.name)
         return out
-
-    def joint_line(self, name: str) -> int:
-        for b in self.bodies.values():
-            for j in b.joints:
-                if j.name == name:
-                    return j.line
-        return 0
 
 
 def fail(message: str, path: str, text: str | None = None, line: int = 0, column: int = 1, label: str = "bad-model",

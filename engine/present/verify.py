@@ -1,14 +1,18 @@
 """Printers for the certificate: text tables and JSON. They only read results.
 
-(The schemes survey has its own printers, in `schemes_report`.)
+(The schemes survey has its own printers, in `schemes.py`.)
 """
 
 from __future__ import annotations
 
-from .certificate.certify import Certificate
-from .certificate.compare import Comparison
-from .hand.mobility import mobility
-from .hand.model import Hand
+from typing import TYPE_CHECKING
+
+from ..hand.mobility import mobility
+from ..hand.model import Hand
+
+if TYPE_CHECKING:  # annotations only: the certificate's modules need numpy, which `check` does not load
+    from ..certificate.certify import Certificate
+    from ..certificate.compare import Comparison
 
 
 def _claim_verdict(c: Comparison) -> list[str]:

@@ -1,144 +1,26 @@
-"""Step 5 at scale: every actuation scheme of a hand, by its per-finger structure.
+"""Step 5 at scale, stage 1: the counting programme over the fingers (see schemes.py).
 
-A finger's constraint depends only on which of its own axes are locked
-(ENGINE.md §6). The survey has two stages.
-
-1. Counting. A scheme controls the object when the fingers' tangent spaces at
-   the grasp meet only in 0: first-order rigidity, which implies rigidity when
-   each finger's set is a manifold there (checked per finger, see
-   `_excluded`). Equivalently the twists the fingers exclude span all six
-   directions. These excluded spaces depend finger by finger on the locked
-   subset, so a dynamic programme over the fingers carries, for each sum of
-   excluded spaces reached so far, how many locked subsets of each size reach
-   it. Schemes are counted, never iterated. A state is kept by the few twists
-   it does not exclude yet (`_Front`, `_meet`), and dropped as soon as it is
-   rigid or no completion can leave it mobile (`_hopeful`).
-2. Deriving. The schemes that keep a common tangent direction are read back
-   from the programme, not one by one but as products of per-finger options
-   (each finger's locked subsets of one size that exclude the same twists),
-   and derived by the rules per tuple of finger constraints (memoised in
-   `_Rules`, which the surveys of every K share under `--size all` and
-   `--minimal`): what escapes them, proved or kept unreduced. A class is such a
-   product; its schemes are never materialised (`Survey.failing_schemes`
-   streams them).
+Each finger's options (which of its axes an actuator holds) exclude a space of object twists
+at the grasp; the programme walks the fingers in order, keeping the distinct spans of twists
+still free as states (projectors, hashed), and counts the schemes of each size that reach each
+state. A scheme controls the object where its state is the zero space.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
-from itertools import product as cartesian
-from math import comb, prod
+from math import comb
 
 import numpy as np
 
-from .algebra.terms import IDENTITY, Meet, Term, meet
-from .certificate import lie
-from .certificate.chains import chain
-from .certificate.conditions import general_position
-from .derivation.engine import Engine
-from .derivation.steps import Derivation
-from .hand.model import Hand
-from .threads import single_threaded
-
-
-@dataclass
-class Outcome:
-    """What escapes a class of schemes: a term, its dimension and how it is known."""
-
-    term: Term
-    dim: int
-    # "proved" (by the rules), "bound" (by the rules, from coupled fingers' uncoupled chains:
-    # an outer bound, ⊆), "unresolved" (a kept intersection; dim is its tangent space's at the
-    # grasp, an upper bound, unless `tangent` says the local analysis replaced it). With
-    # `--certify` (`certify_failing`): "certified" (dim 0 or a coupled outer bound's dim, from the
-    # local analysis at the grasp), or for a failing unreduced class what the identification
-    # found: "identified" (`identification.name`), "unnamed" or "unresolved".
-    status: str
-    tangent: int | None = None  # where the local analysis gave dim: the tangent dimension it replaced
-    bound: bool = False  # the term is an outer bound (coupled fingers' uncoupled chains), ⊆
-    verdict: str | None = None  # with --certify: what the local analysis showed; else why it could not
-    identification: object | None = None  # with --certify: dexgroup.identify.Identification, for a failing class
-
-    @property
-    def controls(self) -> bool:
-        return self.dim == 0
-
-
-# Schemes rigid at first order at the grasp: the fingers' excluded twists span all
-# six directions, and each finger's set is a manifold there, so nothing escapes.
-RIGID = Outcome(IDENTITY, 0, "rigid")
-
-
-@dataclass
-class SchemeClass:
-    """Schemes whose fingers give the same constraints: one outcome for all of them."""
-
-    outcome: Outcome
-    per_finger: tuple[tuple[frozenset[str], ...], ...]  # for each finger, its locked subsets
-
-    @property
-    def count(self) -> int:
-        return prod(len(s) for s in self.per_finger)
-
-    def schemes(self):
-        for choice in cartesian(*self.per_finger):
-            yield tuple(sorted(a for part in choice for a in part))
-
-    def example(self) -> tuple[str, ...]:
-        return next(self.schemes())
-
-
-@dataclass
-class Survey:
-    hand: Hand
-    size: int
-    total: int
-    rigid: int = 0  # schemes counted as controlling by first-order rigidity (stage 1)
-    classes: list[SchemeClass] = field(default_factory=list)  # the rest, derived (stage 2)
-    complete: bool = True
-    rigid_classes: list[SchemeClass] = field(default_factory=list)  # the rigid ones as classes, on request
-
-    @property
-    def derived(self) -> int:
-        return sum(c.count for c in self.classes)
-
-    @property
-    def controlling(self) -> int:
-        return self.rigid + sum(c.count for c in self.classes if c.outcome.controls)
-
-    def failing(self) -> dict[Term, list[SchemeClass]]:
-        """The failing classes, by what escapes them (largest first, then by name)."""
-        out: dict[Term, list[SchemeClass]] = {}
-        for c in self.classes:
-            if not c.outcome.controls:
-                out.setdefault(c.outcome.term, []).append(c)
-        return dict(sorted(out.items(), key=lambda kv: (-sum(c.count for c in kv[1]), str(kv[0]))))
-
-    @property
-    def failing_total(self) -> int:
-        return sum(c.count for c in self.classes if not c.outcome.controls)
-
-    def controlling_classes(self) -> list[SchemeClass]:
-        """With `survey(..., controlling_classes=True)`: every controlling scheme, in classes."""
-        return self.rigid_classes + [c for c in self.classes if c.outcome.controls]
-
-    def failing_schemes(self):
-        """Every failing scheme and its outcome, one at a time: memory stays that of the classes."""
-        for c in self.classes:
-            if not c.outcome.controls:
-                for x in c.schemes():
-                    yield x, c.outcome
-
-
-class _Scratch(Derivation):
-    """A derivation whose steps are not kept: schemes need only results."""
-
-    def add(self, **kw):
-        from .derivation.steps import Step
-
-        return Step(number=0, **kw)
-
+from ..certificate import lie
+from ..certificate.chains import chain
+from ..certificate.coupling import excluded_twists
+from ..certificate.witness import make_witness
+from ..derivation.hand_terms import finger_term
+from ..hand.couplings import actuable
+from ..hand.model import Hand
 
 # -- stage 1: the counting programme ---------------------------------------------
 
@@ -183,14 +65,9 @@ class _Option:
 
 @lru_cache(maxsize=64)
 def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option]]:
-    from .certificate.witness import make_witness
-    from .derivation.hand_terms import finger_term
-
     w = make_witness(hand, seed)
     rng = np.random.default_rng(seed)
     f = hand.fingers[i]
-    from .certificate.coupling import excluded_twists
-    from .hand.couplings import actuable
 
     names = actuable(hand, f)  # with couplings, an actuator drives its coupled group
     by_key: dict[bytes, _Option] = {}
@@ -536,232 +413,3 @@ def _heads(layers, options, state: int, need: int, i: int, heads: dict) -> list[
     if key not in heads:
         heads[key] = ([()] if need == 0 else []) if i < 0 else list(_paths(layers, options, state, need, i, heads))
     return heads[key]
-
-
-# -- stage 2: the derivation of the schemes that keep a tangent direction -----------
-
-
-class _Rules:
-    """The rules' work on one hand's finger constraints, memoised: per finger and locked
-    subset its constraint, per set of parts and next finger their reduction, per set of
-    parts its outcome. None of it depends on the size of the schemes, so the surveys of
-    every size (`sizes`) share one: the cost follows the distinct problems, not the classes."""
-
-    def __init__(self, hand: Hand, rules=None):
-        self.hand = hand
-        self.engine = Engine(hand, rules, general=general_position)
-        self.finger = lru_cache(maxsize=None)(self._finger)
-        self.add = lru_cache(maxsize=None)(self._add)
-        self.outcome = lru_cache(maxsize=None)(self._outcome)
-        self.bound = lru_cache(maxsize=None)(self._bound)
-        self.groups = lru_cache(maxsize=None)(self._groups)
-        self.reduce = lru_cache(maxsize=None)(self._reduce)
-        self.simplify = lru_cache(maxsize=None)(
-            lambda t: self.engine.simplify(_Scratch(hand=hand), "P", t, None)[0])
-
-    def _finger(self, i: int, mask: int) -> Term:
-        from .certificate.coupling import fixed_axes
-
-        locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
-        return self.engine.serial_reduce(_Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
-
-    def _groups(self, i: int, c: int, k: int, rigid: bool) -> list[tuple[Term | None, tuple[frozenset[str], ...]]]:
-        """Finger i's locked subsets of option c and size k, grouped by the constraint they
-        leave (one group, constraint None, where the schemes are rigid and none is derived)."""
-        names, options = _options(self.hand, i)
-        masks = [m for m in options[c].masks if m.bit_count() == k]
-        if rigid:
-            return [(None, tuple(_locked(names, m) for m in masks))]
-        by_term: dict[Term, list[frozenset[str]]] = {}
-        for m in masks:
-            by_term.setdefault(self.finger(i, m), []).append(_locked(names, m))
-        return [(t, tuple(x)) for t, x in by_term.items()]
-
-    def _reduce(self, constraints: tuple[Term, ...]) -> Outcome:
-        """What escapes fingers with these constraints: their parallel reduction's outcome."""
-        parts: tuple[Term, ...] = ()
-        for t in constraints:
-            parts = self.add(parts, t) if parts else (t,)
-        return self.outcome(parts)
-
-    def _bound(self, i: int, locked: frozenset[str]) -> bool:
-        """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
-        from .certificate.coupling import fixed_axes
-        from .hand.couplings import active_couplings
-
-        axes = {a.name for a in self.hand.fingers[i].axes()}
-        return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
-
-    def _add(self, parts: tuple[Term, ...], t: Term) -> tuple[Term, ...]:
-        """Intersect t into a set of parts no rule reduces further: the parallel
-        reduction, one finger at a time, memoised on (parts so far, next finger)."""
-        engine = self.engine
-        for i, p in enumerate(parts):
-            hit = engine.intersect_pair(p, t)
-            if hit is not None:
-                reduced = self.simplify(hit[1])
-                rest = parts[:i] + parts[i + 1 :]
-                return self.add(rest, reduced) if rest else (reduced,)
-        return tuple(sorted(parts + (t,), key=str))
-
-    def _outcome(self, parts: tuple[Term, ...]) -> Outcome:
-        if len(parts) == 1:
-            return Outcome(parts[0], _proved_dim(parts[0], self.engine), "proved")
-        t = meet(*parts)
-        return Outcome(t, tangent_dim(self.hand, t), "unresolved")
-
-
-@single_threaded()
-def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes: bool = False,
-           memo: _Rules | None = None) -> Survey:
-    """Classify every choice of `size` actuated axes. `progress(done, total)` is
-    called as schemes are accounted for: while counting, batch by batch, as they are
-    known rigid; then class by class. KeyboardInterrupt returns what is done.
-    With `controlling_classes`, the schemes rigid at first order are also read
-    back, as classes (`Survey.rigid_classes`): what `--minimal` lists. `memo`:
-    the rules' memoised work, to share between surveys of one hand (`sizes`)."""
-    from .hand.couplings import check_within_fingers
-
-    check_within_fingers(hand)
-    result = Survey(hand, size, comb(len(actuable_axes(hand)), size))
-    if size > len(actuable_axes(hand)):
-        return result
-    memo = memo if memo is not None else _Rules(hand, rules)
-
-    try:
-        def settled(n: int) -> None:  # an interrupted count keeps the schemes known rigid so far
-            result.rigid = n
-            if progress:
-                progress(n, result.total)
-
-        order = _order(hand)
-        layers, options, result.rigid, rigid_state = _programme(hand, size, order, controlling_classes, settled)
-        if progress:
-            progress(result.rigid, result.total)
-        derived = 0  # a running sum: `result.derived` adds up all the classes each time
-        last, heads = layers[-1], {}
-        for state in np.flatnonzero(last.counts[:, size] > 0):
-            rigid = bool(state == rigid_state)
-            for path in _paths(layers, options, int(state), size, len(layers) - 1, heads):
-                # each finger: its locked subsets of this option and size, grouped by the constraint
-                groups = [None] * len(order)
-                for i, (c, k) in zip(order, path):
-                    groups[i] = memo.groups(i, c, k, rigid)
-                for choice in cartesian(*groups):
-                    if rigid:
-                        result.rigid_classes.append(SchemeClass(RIGID, tuple(x for _, x in choice)))
-                        continue
-                    constraints, per_finger = zip(*choice)
-                    o = memo.reduce(constraints)
-                    if o.status == "proved" and hand.couplings and any(
-                            memo.bound(i, subsets[0]) for i, subsets in enumerate(per_finger)):
-                        o = Outcome(o.term, o.dim, "bound", bound=True)  # derived from uncoupled chains: ⊆
-                    cls = SchemeClass(o, per_finger)
-                    result.classes.append(cls)
-                    derived += cls.count
-                    if progress:
-                        progress(result.rigid + derived, result.total)
-    except KeyboardInterrupt:
-        result.complete = False
-    return result
-
-
-def sizes(hand: Hand, rules=None, progress=None) -> list[Survey]:
-    """The survey for every K from 0 to J (`schemes --size all`)."""
-    out, memo = [], _Rules(hand, rules)
-    for k in range(len(actuable_axes(hand)) + 1):
-        out.append(survey(hand, k, rules, progress, memo=memo))
-        if not out[-1].complete:
-            break
-    return out
-
-
-def minimal(hand: Hand, rules=None, progress=None) -> Survey | None:
-    """The survey at the least K for which some scheme controls the object, with its
-    controlling schemes in classes; None when no K does (the object is never controlled)."""
-    memo = _Rules(hand, rules)
-    for k in range(len(actuable_axes(hand)) + 1):
-        s = survey(hand, k, rules, progress, controlling_classes=True, memo=memo)
-        if s.controlling or not s.complete:
-            return s
-    return None
-
-
-@single_threaded()
-def certify_failing(s: Survey, progress=None) -> None:
-    """Settle each unreduced failing class by the certificate's local analysis at the grasp
-    of one of its schemes (every scheme of a class has the same finger constraints, so one
-    stands for all). A class rigid at second order controls the object after all: its
-    first-order motions do not extend; it becomes "certified". Only an analysis that decides
-    at every seed, and agrees, settles a dimension. A class that still fails is named by the
-    identification (dexgroup.identify) on the same certificate: "identified", "unnamed" or
-    "unresolved", as `analyze` reports a set no rule reduces. A coupled class (an outer bound,
-    ⊆) is not named, as in `analyze`: it is "certified" where the analysis decides. Classes
-    with the same parts have the same set: one certificate and one identification for them."""
-    from .certificate.certify import certify
-    from .identify import identify
-
-    todo = [c for c in s.classes if c.outcome.status in ("unresolved", "bound") and not c.outcome.controls]
-    done: dict[int, Outcome] = {}  # by the unreduced outcome, shared by classes with the same parts
-    for n, c in enumerate(todo):
-        o = c.outcome
-        if id(o) in done:
-            c.outcome = done[id(o)]
-            continue
-        locked = frozenset(c.example())
-        cert = certify(s.hand, locked=locked)
-        decided = not cert.unstable and all(r.local.decided for r in cert.seeds)
-        why = cert.local.describe() if decided else ("; ".join(cert.explain().values()) or cert.local.describe())
-        if decided and (cert.finite_dim == 0 or o.bound):
-            new = Outcome(o.term, cert.finite_dim, "certified", tangent=o.dim, bound=o.bound, verdict=why)
-        elif o.bound:
-            new = Outcome(o.term, o.dim, o.status, bound=True, verdict=why)
-        else:
-            ident = identify(s.hand, cert, locked)
-            known = decided or ident.status != "unresolved"  # a name, or the search, rests on the finite dim
-            new = Outcome(o.term, cert.finite_dim if known else o.dim, ident.status,
-                          tangent=o.dim if known and cert.finite_dim != o.dim else None, verdict=why,
-                          identification=ident)
-        done[id(o)] = c.outcome = new
-        if progress:
-            progress(n + 1, len(todo))
-
-
-def actuable_axes(hand: Hand) -> list[str]:
-    """The axes an actuator can drive: with couplings, a follower moves with its leaders."""
-    from .hand.couplings import actuable
-
-    return [a for f in hand.fingers for a in actuable(hand, f)]
-
-
-def _proved_dim(t: Term, engine: Engine) -> int:
-    """The dimension by the survey's own rules (the engine's), or numerically."""
-    from .certificate.dims import term_dim
-
-    return term_dim(t, engine.hand, engine)[0]
-
-
-@lru_cache(maxsize=None)
-def _complement(hand: Hand, part: Term) -> np.ndarray:
-    """Rows spanning the twists that a part's tangent space at the grasp excludes
-    (none claimed where the part is singular at the grasp, or is a product with
-    an intersection inside, whose tangent cone the spans do not bound)."""
-    from .certificate.witness import make_witness
-
-    if _has_meet(part):
-        return np.zeros((0, 6))
-    return _excluded(chain(part, make_witness(hand, 0)), np.random.default_rng(0))
-
-
-def _has_meet(t: Term) -> bool:
-    return isinstance(t, Meet) or any(_has_meet(f) for f in getattr(t, "factors", ()))
-
-
-def tangent_dim(hand: Hand, t: Term) -> int:
-    """Dimension of an unreduced intersection's tangent space at the grasp, at the
-    witness: 6 minus the rank of the parts' excluded twists. Zero means first-order
-    rigid, hence rigid: the scheme controls the object although no rule reduced the
-    intersection to {I}. A positive value is an upper bound at a branch point; the
-    finite survey (`verify`) says what the set does nearby."""
-    parts = t.parts if isinstance(t, Meet) else (t,)
-    return 6 - lie.rank(np.vstack([_complement(hand, p) for p in parts]))

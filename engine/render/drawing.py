@@ -28,12 +28,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .algebra.terms import Dir, LineDir, Sub, Term, factors, has_meet
-from .certificate import lie
-from .derivation.hand_terms import contact_term, joint_term
-from .hand.model import Hand
-
-FREE, UNCONTROLLED = "tab:blue", "tab:red"
+from ..algebra.terms import Dir, LineDir, Sub, Term, factors, has_meet
+from ..analysis.pipeline import analyze
+from ..certificate import lie
+from ..certificate.certify import closed_chain
+from ..certificate.chains import chain, generators
+from ..certificate.witness import make_witness
+from ..derivation.hand_terms import contact_term, joint_term
+from ..errors import DexgroupError
+from ..hand.model import AxisRef, Hand
+from ..language.validate import no_axis, resolve_axis
+from . import figure as backend
 
 
 @dataclass(frozen=True)
@@ -102,19 +107,13 @@ class Drawing:
 
     # -- rendering ------------------------------------------------------------
     def figure(self, size: tuple[float, float] = (8.0, 7.0)):
-        from .render3d import figure
-
-        return figure(self, size)
+        return backend.figure(self, size)
 
     def save(self, path: str) -> None:
-        from .render3d import save
-
-        save(self, path)
+        backend.save(self, path)
 
     def _repr_svg_(self) -> str:
-        from .render3d import svg
-
-        return svg(self)
+        return backend.svg(self)
 
 
 # -- configuration --------------------------------------------------------------
@@ -128,9 +127,6 @@ class Pose:
     links before them, contact points and frames by the fingertips."""
 
     def __init__(self, hand: Hand, w, Theta: np.ndarray | None = None):
-        from .certificate.certify import closed_chain
-        from .certificate.chains import chain
-
         self.hand, self.w = hand, w
         self.cc = closed_chain(hand, w)
         self.Theta = np.zeros(self.cc.n) if Theta is None else Theta  # ψ, with coupled joints
@@ -192,8 +188,6 @@ def _twist_direction(xi: np.ndarray) -> np.ndarray:
 def axis_index(hand: Hand, w) -> dict[str, int]:
     """Where each named axis's parameter sits in the closed chain's Θ (fingers in order,
     each joint's generators in its axes' order, then the contact's)."""
-    from .certificate.chains import chain
-
     index, k = {}, 0
     for f in hand.fingers:
         for j in f.joints:
@@ -214,8 +208,6 @@ def object_twists(hand: Hand, w, Theta: np.ndarray, locked=frozenset()) -> np.nd
     """A basis of the object's twists at configuration Θ with the `locked` axes held: the
     first finger's twists over the velocities that keep the chain closed and the locked
     axes still (coupled joints move together through the chain's parameter map)."""
-    from .certificate.certify import closed_chain
-
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)
     A = np.vstack([cc.constraint_matrix(Theta), *(P[index[a]][None, :] for a in locked)])
@@ -228,11 +220,6 @@ def configuration(hand: Hand, w, at: dict[str, float]) -> np.ndarray:
     """Θ with the named axes at the given values (radians, or lengths for slides) and
     the rest of the closed chain following, as near the grasp as the closure allows
     (least-norm Gauss–Newton). A value the chain cannot reach is an error."""
-    from .certificate.certify import closed_chain
-    from .errors import DexgroupError
-    from .hand.model import AxisRef
-    from .language.validate import no_axis, resolve_axis
-
     cc = closed_chain(hand, w)
     index, P = _axis_rows(hand, w, cc)
     rows, values = [], []
@@ -305,8 +292,6 @@ def _motions(t: Term, pose: Pose, center: np.ndarray, role: str, basis: np.ndarr
              box: tuple, L: float) -> list[Element]:
     """The screws that draw a term's factors at the pose, each checked against the
     certificate's twist space `basis` (None: not checked)."""
-    from .certificate.chains import generators
-
     def checked(xi) -> bool | None:
         if basis is None:
             return None
@@ -405,8 +390,6 @@ def _set(a) -> str:
 def _analysis(hand: Hand, actuate=None):
     """The analysis whose result is drawn, with the status `analyze` prints: where no rule proves
     the set, the certificate's identification says what it is (identified, unnamed or unresolved)."""
-    from .analysis import analyze
-
     a = analyze(hand, actuate=actuate, certificate=False)
     return a if a.derivation.status == "proved" else analyze(hand, actuate=actuate)
 
@@ -472,8 +455,6 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
     with `actuate` what those actuators leave uncontrolled. `geometry` replaces the
     witness (e.g. an imported model's real geometry, `Imported.witness`), and `where`
     says what it is."""
-    from .certificate.witness import make_witness
-
     w = geometry if geometry is not None else make_witness(hand, 0, layout="hand")
     where = where or ("generic geometry satisfying the relations, drawn about the places of a hand (witness seed 0,"
                       " layout 'hand')" if geometry is None else "the geometry given")

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import json
 
-from .hand.model import Hand
+from ..errors import DexgroupError
+from ..hand.model import Hand
 
 LIMIT = 20  # classes printed by default (`--limit N`)
 
@@ -241,8 +242,6 @@ def sizes_plot(hand: Hand, surveys, path: str, M: int | None = None) -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ImportError:
-        from .errors import DexgroupError
-
         raise DexgroupError("--plot needs matplotlib: pip install 'dexgroup[draw]'", path=path,
                             label="no-matplotlib") from None
     ks = [s.size for s in surveys]

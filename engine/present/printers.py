@@ -15,9 +15,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .algebra import latex, terms
-from .algebra.latex import TEX_SYMBOL, tex_text
-from .algebra.terms import Code, Meet, Phrase, Product
+from ..algebra import latex, terms
+from ..algebra.latex import TEX_SYMBOL, tex_text
+from ..algebra.terms import Code, Meet, Phrase, Product
 
 # -- statuses ------------------------------------------------------------------------------
 # How a status reads, by status: a phrase, or a function giving one of what has the status
@@ -186,7 +186,7 @@ def content(a) -> Content:
                           s.relation, contact, _why(a, s)))
     ident = ()
     if a.identification is not None:
-        from .identify import status_text
+        from ..naming.identify import status_text
 
         ident = tuple(Phrase(x) for x in status_text(a.identification))
     return Content(a.hand.name, a.hand.path, tuple(lines), _headline(a), _mobility(a), _actuation(a), rules_used(a),

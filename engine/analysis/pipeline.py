@@ -1,0 +1,136 @@
+"""The pipeline of one hand: the derivation (steps 1, 3, 4), each step's dimension, step 2's
+mobility, the `actuate` lines (step 5), and the certificate with the guard it keeps over the
+derivation; where no rule proves the set, its identification.
+
+`analyze(hand)` returns the `results.Analysis`; `dexgroup.analyze` returns the public one,
+with its printers. The certificate, the identification and the property check of a learned
+rule are imported where they are used: `analyze --no-certificate` needs none of them.
+"""
+
+from __future__ import annotations
+
+from ..certificate.conditions import general_position
+from ..certificate.coupling import fixed_axes
+from ..certificate.dims import term_dim
+from ..derivation.engine import Engine
+from ..errors import DexgroupError
+from ..hand.mobility import mobility
+from ..hand.model import AxisRef, Hand
+from ..language.validate import no_axis, resolve_axis
+from ..rulebook.files import default_rules
+from ..threads import single_threaded
+from .results import Actuation, Analysis
+
+
+@single_threaded()
+def derived_dim(hand: Hand, rules=None) -> int:
+    """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
+    without the other steps' dimensions and the analyses of the file's `actuate` lines."""
+    engine = Engine(hand, rules if rules is not None else default_rules(), general=general_position)
+    d = engine.derive(fixed_axes(hand, frozenset()))
+    return term_dim(d.steps[-1].rhs, hand, engine)[0]
+
+
+@single_threaded()
+def analyze(
+    hand: Hand,
+    actuate: list[str] | tuple[str, ...] | None = None,
+    certificate: bool = True,
+    certify_steps: bool = False,
+    rules=None,
+    progress=None,
+    suggest: bool = True,
+    make: type[Analysis] = Analysis,
+) -> Analysis:
+    """Derive the object's displacement set (or, with `actuate`, what escapes those
+    actuators), with each step's dimension and, optionally, the numeric certificate.
+
+    Where the certificate disagrees with the derived dimension, the steps are checked in
+    order at the witness and the first that fails is `contradicted_at` (the guard: a
+    derivation that a certificate refutes is never reported as proved). `progress(stage)`,
+    if given, is called as the analysis moves from one stage to the next. With `suggest`, an
+    identified set gets the rule that would prove it (dexgroup.learn: a property check); the
+    `actuate` lines' rules are made on demand, `Actuation.suggestion()`. `make` is the class
+    of the result (and of the `actuate` lines' analyses): a subclass of `Analysis`."""
+    progress = progress or (lambda stage: None)
+    rules = rules if rules is not None else default_rules()
+    locked = frozenset()
+    if actuate:
+        names = []
+        for a in actuate:
+            axis, candidates = resolve_axis(hand, AxisRef(text=a))
+            if axis is None:
+                raise DexgroupError(
+                    (no_axis(hand, a) if not candidates else f"no joint axis is called '{a}'" +
+                    f"; '{a}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
+                    path="<actuate>", label="unknown-axis")
+            names.append(axis.name)
+        locked = frozenset(names)
+
+    progress("deriving")
+    engine = Engine(hand, rules, general=general_position)
+    d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
+    dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
+    a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
+    if not actuate:
+        for act in hand.actuations:
+            axes = [resolve_axis(hand, r)[0].name for r in act.axes]
+            # With the certificate, each line has its own, and the same guard as the analysis
+            # (with `certify_steps`, a step of its derivation that fails contradicts it too).
+            sub = analyze(hand, actuate=axes, certificate=certificate, certify_steps=certify_steps, rules=rules,
+                          progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"),
+                          suggest=False, make=make)
+            a.actuation.append(Actuation(act.name, tuple(sorted(axes)), sub.result, sub.dim, sub.status,
+                                       sub.derivation.relation, sub.identification, sub.contradicted_at,
+                                       sub.agrees, sub))
+    if certificate:
+        from ..certificate.certify import certify
+        from ..certificate.membership import check_membership
+
+        progress("certificate")
+        a.certificate = certify(hand, locked=locked)
+        if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
+            _identify(a, suggest)
+        elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:
+            progress("membership")
+            a.membership = check_membership(a.result, hand, locked)
+    if certify_steps or a.agrees is False or (a.membership is not None and a.membership[0] != "holds"):
+        _guard(a, certify_steps, progress)
+    return a
+
+
+def _guard(a: Analysis, certify_steps: bool, progress) -> None:
+    """With `certify_steps`, every step's verdict at the witness; else, where the certificate
+    disagrees with the derivation, the first step whose two sides it tells apart."""
+    from ..certificate.steps import certify_derivation, step_verdicts
+
+    d = a.derivation
+    if certify_steps:
+        a.step_certificates = certify_derivation(d, progress=progress)
+        a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"), None)
+    elif a.agrees is False:
+        # The guard: the first step whose two sides the certificate tells apart. A step
+        # fails on dimensions or tangent spaces alone (SVD ranks), so no sampling is needed.
+        verdicts = step_verdicts(d, samples=0, progress=progress)
+        a.contradicted_at = next((n for n, v in verdicts if v == "fails"), None)
+    else:
+        # The set has the right dimension but is not the hand's: the first step whose two sides
+        # differ, by ranks or (as the membership did) by sampled elements.
+        verdicts = list(step_verdicts(d, progress=progress))
+        a.contradicted_at = next((n for n, v in verdicts if v == "fails"),
+                                 next((n for n, v in verdicts if v != "holds"), None))
+
+
+def _identify(a: Analysis, suggest: bool = True) -> None:
+    """Where no rule proved the set: name it from the certificate, or say why not; with
+    `suggest`, propose the rule that would prove an identified set."""
+    from ..certificate.certify import certify
+    from ..naming.identify import identify
+
+    if a.certificate is None:
+        a.certificate = certify(a.hand, locked=frozenset(a.actuated))
+    a.identification = identify(a.hand, a.certificate, frozenset(a.actuated))
+    if suggest and a.identification.status == "identified":
+        from ..naming.learn import suggest as propose
+
+        a.identification.suggestion = propose(a)  # the rule that would prove it, property-checked

@@ -1,0 +1,64 @@
+"""`check`, `catalog` and `contacts`: a hand as its file states it, the catalog's hands, and the
+contact types with their derived equivalents."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+
+import click
+
+from .. import api
+from ..hand.catalog import load_contacts
+from .common import FORMATS, _emit
+
+
+@click.command()
+@click.argument("file", type=click.Path())
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+def check(file: str, fmt: str) -> None:
+    """Parse and validate FILE; one line per finger, and the structural mobility."""
+    hand = api.load(file)
+    # Only the format asked for: on a 1 MB file each costs a fifth of a second or more.
+    click.echo(json.dumps(api.summary_json(hand), indent=2, ensure_ascii=False) if fmt == "json"
+               else api.summary_text(hand))
+
+
+@click.command()
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+def catalog(fmt: str) -> None:
+    """The catalog's hands: each name, which any command takes in place of a FILE."""
+    rows = []
+    for name, path in api.catalog().items():
+        hand = api.load(path)
+        rows.append({"name": name, "file": str(path), "fingers": len(hand.fingers), "axes": len(hand.axes()),
+                     "M": api.mobility(hand).M, "description": _leading_comment(path)})
+    width = max(len(r["name"]) for r in rows)
+    text = "\n".join(f"{r['name']:<{width}}  {r['fingers']} fingers, {r['axes']:>2} axes, M = {r['M']:<2}  {r['description']}"
+                     for r in rows)
+    _emit(fmt, text, {"hands": rows})
+
+
+def _leading_comment(path, width: int = 64) -> str:
+    """A file's opening comment, shortened at a word to `width` characters."""
+    words = []
+    for line in path.read_text(encoding="utf-8").split("\n"):
+        if not line.startswith("#"):
+            break
+        words.append(line.lstrip("#").strip())
+    return textwrap.shorten(" ".join(words), width, placeholder=" …")
+
+
+@click.command()
+@click.argument("name", required=False)
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+def contacts(name: str | None, fmt: str, ascii: bool) -> None:
+    """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
+    from ..certificate.contacts import contact  # numpy: not for `check`
+    from ..present import contacts as printed
+
+    names = [name] if name else list(load_contacts())
+    found = [contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)
+    _emit(fmt, "\n\n".join(printed.text(d, ascii) for d in found),
+          {"contacts": [printed.to_json(d, ascii) for d in found]})

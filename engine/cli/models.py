@@ -1,0 +1,93 @@
+"""`import`: a URDF or MJCF model as a `.hand` file; and the options of how a model is read, which
+`report` takes too."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import click
+
+from .common import FORCE, FORMATS, _write_new
+
+
+def model_options(command):
+    """The options of how a URDF or MJCF model is read, as `import` takes them (and `report`)."""
+    for option in reversed([
+        click.option("--palm", help="The palm body (default: where the tips' chains meet)."),
+        click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
+                     help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf"
+                          " bodies)."),
+        click.option("--contact", default="point-with-friction", show_default=True,
+                     help="The contact type of every tip."),
+        click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
+                     help="Analyse this one configuration (radians, metres; repeatable); the relations that hold"
+                          " there are kept."),
+        click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005)."),
+    ]):
+        command = option(command)
+    return command
+
+
+def _model_options(palm, tips, contact, at, tol):
+    """The importer's Options from `model_options`."""
+    from ..models.importer import Options  # numpy: not for `check`
+
+    opts = Options(palm=palm, tips=[_tip(t) for t in tips], contact=contact)
+    if at:
+        opts.at = dict(_assignment(a) for a in at)
+    if tol:
+        try:
+            opts.tol_deg, opts.tol_m = (float(x) for x in tol.split(","))
+        except ValueError:
+            raise click.BadParameter(f"'{tol}': write DEG,METRES, e.g. 0.5,0.0005", param_hint="--tol") from None
+    return opts
+
+
+@click.command("import")
+@click.argument("file", type=click.Path())
+@model_options
+@click.option("-o", "out", type=click.Path(),
+              help="Write the .hand file here (never over a different file without --force).")
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+@FORCE
+def import_(file: str, palm, tips, contact, at, tol, out, fmt, force) -> None:
+    """A URDF or MJCF model FILE as a .hand file: fingers, architectural relations, couplings."""
+    from ..models.importer import import_model  # numpy, and mujoco for MJCF: not for `check`
+
+    imp = import_model(file, _model_options(palm, tips, contact, at, tol))
+    for w in imp.warnings:
+        click.echo(f"warning: {w}", err=True)
+    if out:
+        _write_new(out, lambda tmp: Path(tmp).write_text(imp.text, encoding="utf-8"), force)
+    if fmt == "json":
+        click.echo(json.dumps({**imp.report, "hand": imp.text, **({"written": out} if out else {})}, indent=2,
+                              ensure_ascii=False))
+    elif not out:
+        click.echo(imp.text, nl=False)
+    else:
+        click.echo(f"wrote {out}: {len(imp.hand.fingers)} fingers, {len(imp.report['relations'])} relations,"
+                   f" {len(imp.report['couplings'])} couplings")
+
+
+def _tip(text: str):
+    import numpy as np  # not for `check`
+
+    body, _, at = text.partition("@")
+    if not at:
+        return body, None
+    try:
+        xyz = np.array([float(v) for v in at.split(",")])
+    except ValueError:
+        xyz = np.zeros(0)
+    if xyz.size != 3:
+        raise click.BadParameter(f"'{text}': write BODY@x,y,z with three numbers", param_hint="--tip")
+    return body, xyz
+
+
+def _assignment(text: str):
+    name, _, value = text.partition("=")
+    try:
+        return name, float(value)
+    except ValueError:
+        raise click.BadParameter(f"'{text}': write JOINT=VALUE, e.g. joint_1=0.3", param_hint="--at") from None

@@ -1,0 +1,111 @@
+"""`schemes`: step 5 for every actuation scheme of a hand, of one size, every size, or the fewest."""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from .. import api
+from ..errors import DexgroupError
+from ..present import schemes as rep
+from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new
+
+
+class _Size(click.ParamType):
+    name = "K|all"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, int) or value == "all":
+            return value
+        try:
+            return int(value)
+        except ValueError:
+            self.fail(f"{value!r} is neither a number of axes nor 'all'", param, ctx)
+
+
+@click.command()
+@click.argument("file", type=click.Path())
+@click.option("--size", type=_Size(),
+              help="How many axes each scheme actuates (default: the structural mobility M); 'all': every K.")
+@click.option("--minimal", is_flag=True, help="The least K for which some scheme controls the object, and those schemes.")
+@click.option("--certify", is_flag=True,
+              help="Settle each unreduced failing class by the local analysis of one of its schemes, and name what still escapes.")
+@click.option("--list", "list_", is_flag=True, help="Stream every failing scheme as JSON Lines instead of the summary.")
+@click.option("--limit", type=click.IntRange(min=0), default=None,
+              help="How many classes to print (default 20); the rest are counted.")
+@click.option("--plot", type=click.Path(), help="With --size all: draw the table, e.g. sizes.svg.")
+@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+@FORCE
+def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: int | None, plot: str | None,
+            fmt: str, ascii: bool, force: bool) -> None:
+    """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
+    from ..actuation.schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey  # numpy
+
+    hand = api.load(file)
+    m = api.mobility(hand)
+    n_axes = len(actuable_axes(hand))  # a coupled follower is driven by its leaders' actuator
+    if plot and size != "all":
+        raise click.BadParameter("--plot draws the table of --size all", param_hint="--plot")
+    if minimal and size is not None:
+        raise click.BadParameter("--minimal finds the least K itself; leave out --size", param_hint="--size")
+    for flag, given in (("--certify", certify), ("--list", list_)):
+        if given and (minimal or size == "all"):
+            raise click.BadParameter(f"{flag} goes with one size of scheme, not with "
+                                     f"{'--minimal' if minimal else '--size all'}", param_hint=flag)
+    if limit is not None and (list_ or size == "all"):
+        raise click.BadParameter(f"--limit counts the classes printed, which {'--list' if list_ else '--size all'}"
+                                 " does not print", param_hint="--limit")
+    if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
+        raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
+    limit = rep.LIMIT if limit is None else limit
+
+    def object_dim() -> int:
+        """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""
+        from ..analysis.pipeline import derived_dim
+        from ..certificate.certify import certify
+
+        return derived_dim(hand) if not hand.couplings else certify(hand).finite_dim
+
+    if minimal or size == "all":
+        with _progress("schemes", fmt) as progress:
+            if minimal:
+                s = fewest(hand, progress=progress)
+                done = s is None or s.complete
+                obj = object_dim()
+                _emit(fmt, _plain(rep.minimal_text(hand, s, m, obj, limit), ascii), rep.minimal_json(hand, s, m, obj))
+            else:
+                table = sizes(hand, progress=progress)
+                done = table[-1].complete
+                if plot:
+                    _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp, m.M), force)
+                    click.echo(f"wrote {plot}", err=True)
+                _emit(fmt, _plain(rep.sizes_text(hand, table, m), ascii), rep.sizes_json(hand, table, m, object_dim()))
+        if not done:
+            click.echo("interrupted: the answer above covers the sizes surveyed so far", err=True)
+            sys.exit(130)
+        return
+    k = m.M if size is None else size
+    if size is None and k > n_axes:  # the user never asked for this K: say why it cannot be
+        click.echo(_plain(f'hand "{hand.name}": {rep.too_few_axes(hand, k, n_axes)}', ascii))
+        return
+    if not 0 <= k <= n_axes:
+        raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
+    with _progress("schemes", "json" if list_ else fmt) as progress:
+        result = survey(hand, k, progress=progress)
+    if certify and result.complete:
+        with _progress("finite surveys", fmt) as progress:
+            try:
+                certify_failing(result, progress=progress)
+            except KeyboardInterrupt:  # what is certified so far stays, the rest stays unreduced
+                click.echo("interrupted: some unreduced classes were not surveyed", err=True)
+    if list_:
+        rep.stream_failing(result, sys.stdout.write, ascii)
+    else:
+        obj = object_dim()
+        _emit(fmt, _plain(rep.schemes_text(hand, result, m, obj, ascii, limit), ascii),
+              rep.schemes_json(hand, result, m, obj, ascii))
+    if not result.complete:
+        click.echo("interrupted: the summary above covers the schemes classified so far", err=True)
+        sys.exit(130)
