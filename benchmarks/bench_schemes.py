@@ -71,7 +71,7 @@ from hands import scheme_hand
 import dexgroup
 h = dexgroup.loads(scheme_hand({n}))
 k = dexgroup.mobility(h).M
-from dexgroup.schemes import survey
+from dexgroup.actuation.schemes import survey
 from dexgroup.rulebook.files import default_rules
 from dexgroup.certificate.witness import make_witness
 default_rules(), make_witness(h, 0)
