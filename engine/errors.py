@@ -153,3 +153,22 @@ def unreadable(path, exc: OSError | None = None) -> DexgroupError:
     if os.path.isdir(path):  # checked, not inferred from the error: Windows says "permission denied"
         return DexgroupError(f"{path} is a directory, not a file", path=str(path), label="unreadable")
     return DexgroupError(f"cannot read {path}: {exc}", path=str(path), label="unreadable")
+
+
+# The optional libraries, each with the extra that installs it (pyproject.toml).
+EXTRAS = {"mujoco": "mjcf", "matplotlib": "draw"}
+
+
+def require(library: str, needed_for: str, path: str = "<command line>") -> None:
+    """Import an optional library where it is needed, or fail for people: which extra installs it
+    (exit code 2 from the command line). A library that is there but broken keeps its own error."""
+    from importlib import import_module
+
+    try:
+        import_module(library)
+    except ModuleNotFoundError as exc:
+        if (exc.name or "").partition(".")[0] != library:
+            raise
+        extra = EXTRAS[library]
+        raise DexgroupError(f"{needed_for} needs {library}, which is not installed: pip install 'dexgroup[{extra}]'",
+                            path=str(path), label="missing-extra") from None

@@ -58,3 +58,45 @@ main(["analyze", "4F-4RRR-level"])
     assert done.returncode == 0, done.stderr
     assert "at the grasp: a branch point: 2 branches of dimension 2, 2" in done.stdout
     assert "scipy" not in done.stderr
+
+
+def _cli(argv: list[str]) -> str:
+    return f"from dexgroup.cli import main\nmain({argv!r})\n"
+
+
+def test_pip_install_without_extras_analyses_and_imports_urdf(tmp_path):
+    urdf = REPO / "tests" / "models" / "real" / "robel_dclaw.urdf"
+    done = run_without({"mujoco", "matplotlib", "scipy"}, _cli(["analyze", "2F-2RR"]), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "displacement set of the object: {G(y)}·{R(C1, line(C1,C2))} (dim 4; proved)" in done.stdout
+    done = run_without({"mujoco", "matplotlib", "scipy"}, _cli(["import", str(urdf), "-o", "d.hand"]), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "d.hand").exists()
+
+
+def test_an_mjcf_model_without_mujoco_says_which_extra_to_install(tmp_path):
+    model = REPO / "tests" / "models" / "tendon_2f.xml"
+    for argv in (["import", str(model)], ["draw", str(model), "-o", "t.svg"], ["report", str(model), "-o", "t.html"]):
+        done = run_without({"mujoco"}, _cli(argv), cwd=tmp_path)
+        assert done.returncode == 2, (argv, done.stdout, done.stderr)
+        assert done.stderr.strip() == (f"{model}: error[missing-extra]: reading MJCF needs mujoco, which is not "
+                                       "installed: pip install 'dexgroup[mjcf]'"), argv
+        assert "Traceback" not in done.stderr
+
+
+def test_drawing_without_matplotlib_says_which_extra_to_install(tmp_path):
+    for argv, out in ((["draw", "2F-2RR", "-o", "h.svg"], "h.svg"),
+                      (["schemes", "3F-2UR1RR", "--size", "all", "--plot", "s.svg"], "s.svg")):
+        done = run_without({"matplotlib"}, _cli(argv), cwd=tmp_path)
+        assert done.returncode == 2, (argv, done.stdout, done.stderr)
+        assert "needs matplotlib, which is not installed: pip install 'dexgroup[draw]'" in done.stderr, argv
+        assert "Traceback" not in done.stderr and not (tmp_path / out).exists()
+    done = run_without({"matplotlib"}, """
+import dexgroup
+from dexgroup.errors import DexgroupError
+try:
+    dexgroup.analyze(dexgroup.load("2F-2RR")).draw().figure()
+except DexgroupError as err:
+    print(err.label, err.message)
+""")
+    assert done.stdout.startswith("missing-extra ") and "pip install 'dexgroup[draw]'" in done.stdout, done.stderr

@@ -1,7 +1,7 @@
 """Step 5 at scale: every actuation scheme of a hand, by its per-finger structure.
 
 A finger's constraint depends only on which of its own axes are locked
-(ENGINE.md §6). The survey has two stages.
+(docs: Mathematics, "Step 5, finger by finger"). The survey has two stages.
 
 1. Counting. A scheme controls the object when the fingers' tangent spaces at
    the grasp meet only in 0: first-order rigidity, which implies rigidity when

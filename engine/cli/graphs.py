@@ -13,7 +13,7 @@ from .. import api
 from ..derivation.engine import derive
 from ..derivation.graph import constraint_graph
 from ..derivation.stages import stages as reductions
-from ..errors import DexgroupError
+from ..errors import DexgroupError, require
 from ..present import graph as gr, stages as st
 from .common import FORCE, FORMATS, MODEL_SUFFIXES, Choice, _axes, _emit, _plain, _write_new
 
@@ -73,6 +73,7 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
     if Path(output).suffix.lstrip(".").lower() not in DRAWN:  # before any work
         raise DexgroupError(f"cannot draw as '{Path(output).suffix}': use .svg, .png or .pdf", path=output,
                             label="bad-output")
+    require("matplotlib", "dexgroup draw", output)
     geometry = where = None
     if Path(file).suffix.lower() in MODEL_SUFFIXES:  # a URDF or MJCF model: drawn at its real geometry
         from ..models.importer import Options, import_model  # numpy

@@ -1,6 +1,6 @@
 """The `dexgroup` command: a thin layer over the Python API, one module per family of commands.
 
-Every command takes `--format`; JSON keys are documented in the README and
+Every command takes `--format`; JSON keys are documented in the docs (Reference: JSON output) and
 kept stable. Exit codes: 0 when everything agrees, 1 when a claim or a rule
 fails or the certificate contradicts the derivation, 2 for bad input (one
 located message per error on stderr, no traceback), 130 when interrupted.

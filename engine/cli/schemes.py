@@ -7,7 +7,7 @@ import sys
 import click
 
 from .. import api
-from ..errors import DexgroupError
+from ..errors import DexgroupError, require
 from ..present import schemes as rep
 from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new
 
@@ -59,6 +59,8 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
                                  " does not print", param_hint="--limit")
     if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
         raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
+    if plot:  # before the survey
+        require("matplotlib", "--plot", plot)
     limit = rep.LIMIT if limit is None else limit
 
     def object_dim() -> int:

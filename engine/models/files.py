@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DexgroupError, Span, unreadable
+from ..errors import DexgroupError, Span, require, unreadable
 
 MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is refused
 
@@ -270,10 +270,8 @@ def _mjcf(root, text: str, path: str) -> Tree:
             line = text.count("\n", 0, at) + 1
             raise fail(f"<{tag}> is refused: import reads one file and runs nothing from it", path, text, line,
                        at - text.rfind("\n", 0, at), label="unsafe-xml", length=len(tag) + 1)
-    try:
-        import mujoco
-    except ImportError:  # pragma: no cover - a dependency
-        raise DexgroupError("reading MJCF needs the `mujoco` package", path=path, label="missing-library") from None
+    require("mujoco", "reading MJCF", path)
+    import mujoco
     try:
         spec = mujoco.MjSpec.from_string(text)
         for g in list(spec.geoms):  # geometry is not kinematics, and its files may be missing

@@ -1,4 +1,4 @@
-"""Naming a set that no rule reduces (ENGINE.md §7): `identified`, `unnamed`, `unresolved`.
+"""Naming a set that no rule reduces: `identified`, `unnamed`, `unresolved` (docs: Mathematics).
 
 Where the rules leave the object's displacement set unreduced, the certificate still
 knows its tangent space T at the grasp (as twists) and its dimension nearby. This module

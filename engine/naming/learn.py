@@ -1,4 +1,4 @@
-"""From an identified set to the rule that would prove it (ENGINE.md §7, "from an instance to a rule").
+"""From an identified set to the rule that would prove it (docs: Mathematics, "Naming a set no rule reduces").
 
 Where the last step of a derivation is an intersection `X ∩ Y` (or `X ∩ Y ∩ W` …) of finger
 constraints that no rule reduces, and the certificate's search identified the set as Z, the

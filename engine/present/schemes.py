@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 
-from ..errors import DexgroupError
+from ..errors import require
 from ..hand.model import Hand
 
 LIMIT = 20  # classes printed by default (`--limit N`)
@@ -237,13 +237,10 @@ def sizes_plot(hand: Hand, surveys, path: str, M: int | None = None) -> None:
     PDF): on a log scale where the counts span decades (a fewest K of 4 controlling schemes in
     116,280 has no height on a linear one), each controlling count written over its bar, the
     structural mobility M and the fewest K that control marked."""
-    try:
-        from matplotlib import rc_context
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError:
-        raise DexgroupError("--plot needs matplotlib: pip install 'dexgroup[draw]'", path=path,
-                            label="no-matplotlib") from None
+    require("matplotlib", "--plot", path)
+    from matplotlib import rc_context
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
     ks = [s.size for s in surveys]
     total = [s.total for s in surveys]
     control = [s.controlling for s in surveys]

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DexgroupError
+from ..errors import DexgroupError, require
 from .labels import far, place
 
 FREE, UNCONTROLLED = "tab:blue", "tab:red"  # the object's free motions, and those the actuators leave
@@ -86,6 +86,7 @@ TITLE_SIZE, LABEL_SIZE, CAPTION_SIZE = 11.0, 8.0, 8.0
 
 
 def figure(d, size=(8.0, 7.0)):
+    require("matplotlib", "drawing", "<drawing>")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     fig = _figure_class()(figsize=size)
