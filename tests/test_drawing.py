@@ -191,7 +191,12 @@ def test_analysis_draw_in_jupyter():
     assert {"C1", "C2", "A1", "B2"} <= {(t.text or "").strip() for t in root.iter(SVG + "text")}
     from matplotlib.figure import Figure
 
-    assert isinstance(d.figure(), Figure)
+    fig = d.figure()
+    assert isinstance(fig, Figure)
+    # Jupyter shows the figure as its picture, not as `<Figure size 800x700 with 1 Axes>`
+    inline = ElementTree.fromstring(fig._repr_svg_())
+    assert {"C1", "C2"} <= {(t.text or "").strip() for t in inline.iter(SVG + "text")}
+    assert fig._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_draw_an_imported_model_at_its_real_geometry(capsys, tmp_path):
