@@ -98,6 +98,13 @@ class Analysis(results.Analysis):
         axes = actuate if actuate is not None else (list(self.actuated) or None)
         return drawing(self.hand, actuate=axes, at=at, analysis=self)
 
+    def report(self, actuate: list[str] | None = None):
+        """The report page (`dexgroup report`): Jupyter shows it inline, its 3-D view to turn, with
+        a slider per screw; `.save(path)` writes the HTML file. An analysis of an actuation
+        reports the hand with those axes actuated."""
+        axes = actuate if actuate is not None else (list(self.actuated) or None)
+        return report(self.hand, actuate=axes, analysis=self)
+
     def _repr_markdown_(self) -> str:
         return self.markdown()
 

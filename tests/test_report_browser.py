@@ -209,7 +209,14 @@ def test_the_policy_blocks_any_other_script(browser, pages, tmp_path):
 
 
 def test_jupyter_shows_the_page_inline_in_a_sandboxed_frame(browser, pages, tmp_path):
-    report = api.report("2F-2RR")
+    """`a.report()` in a notebook: its HTML is a frame whose scripts run apart from the notebook's
+    page, under the report's own policy; Chromium draws it there."""
+    import dexgroup
+
+    a = dexgroup.analyze(dexgroup.load("2F-2RR"), actuate=["A1", "B1"])
+    report = a.report()
+    assert report.analysis is not a and report.analysis.hand is a.hand  # the free motions' analysis
+    assert {s["role"] for s in report.scene["screws"]} == {"free", "uncontrolled"}
     snippet = report._repr_html_()
     assert snippet.startswith("<iframe") and 'sandbox="allow-scripts"' in snippet
     notebook = tmp_path / "notebook.html"

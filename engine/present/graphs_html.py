@@ -11,31 +11,14 @@ from __future__ import annotations
 
 from ..derivation.stages import Stage, stages
 from .html import MATHML, esc, math
+from .stages import layout
 
 UNIT = 62.0  # pixels per unit of the layout
 R = 13.0  # a body's radius
 
 
-def _layout(stage: Stage) -> dict[str, tuple[float, float]]:
-    """Positions in layout units: the written graph finger by finger, a reduced one palm over object."""
-    if stage.letter != "a":
-        return {"palm": (0.0, 0.0), "object": (0.0, 3.2)}
-    fingers: list[str] = []
-    for e in stage.edges:
-        if e.finger not in fingers:
-            fingers.append(e.finger)
-    depth = {f: 0 for f in fingers}
-    at = {"palm": (0.0, 0.0)}
-    for e in stage.edges:
-        if e.kind == "joint":
-            depth[e.finger] += 1
-            at[e.target] = ((fingers.index(e.finger) - (len(fingers) - 1) / 2) * 3.0, 1.6 * depth[e.finger])
-    at["object"] = (0.0, 1.6 * (max(depth.values(), default=0) + 1))
-    return at
-
-
 def svg(stage: Stage) -> str:
-    at = _layout(stage)
+    at = layout(stage)
     xs = [x for x, _ in at.values()]
     x0, width = min(xs) - 1.6, max(xs) - min(xs) + 3.2
     height = max(y for _, y in at.values()) + 1.2

@@ -9,6 +9,28 @@ from ..errors import DexgroupError
 from ..hand.model import Hand
 
 
+def layout(stage: Stage) -> dict[str, tuple[float, float]]:
+    """Where the paper's figures put each body (x, y; y downwards, about a node's spacing as the
+    unit): the palm at (0, 0) at the top, the object at the bottom; in the written graph the
+    fingers left to right in file order, 3 apart, a link every 1.6; a reduced graph palm over
+    object. TikZ (y upwards) and the report's SVG draw from it."""
+    if stage.letter != "a":
+        return {"palm": (0.0, 0.0), "object": (0.0, 3.2)}
+    fingers: list[str] = []
+    for e in stage.edges:
+        if e.finger not in fingers:
+            fingers.append(e.finger)
+    depth = dict.fromkeys(fingers, 0)
+    at = {"palm": (0.0, 0.0)}
+    for e in stage.edges:
+        if e.kind == "joint":
+            depth[e.finger] += 1
+            column = fingers.index(e.finger) - (len(fingers) - 1) / 2
+            at[e.target] = (3.0 * column, 1.6 * depth[e.finger])
+    at["object"] = (0.0, 1.6 * (max(depth.values(), default=0) + 1))
+    return at
+
+
 def header(hand: Hand, nodes) -> str:
     by_kind = {n.kind: n.number for n in nodes}
     return f'graph of kinematic constraints of "{hand.name}": palm = node {by_kind["palm"]}, object = node {by_kind["object"]}'

@@ -14,6 +14,7 @@ from ..algebra.terms import Term
 from ..derivation.stages import Stage, stages
 from ..hand.model import Hand
 from .printers import LatexPrinter
+from .stages import layout
 
 PREAMBLE = (r"\usepackage{graphicx}", r"\usepackage{tikz}")
 
@@ -51,20 +52,9 @@ def picture(stage: Stage) -> str:
     """One stage as a tikzpicture."""
     num = {n.id: n.number for n in stage.nodes}
     lines = [r"\begin{tikzpicture}" + STYLE]
+    at = {k: (x, -y) for k, (x, y) in layout(stage).items()}  # TikZ's y points up
+    lines += _nodes(stage, at)
     if stage.letter == "a":
-        fingers: list[str] = []
-        for e in stage.edges:
-            if e.finger not in fingers:
-                fingers.append(e.finger)
-        depth = {f: 0 for f in fingers}
-        at = {"palm": (0.0, 0.0)}
-        for e in stage.edges:
-            if e.kind == "joint":
-                depth[e.finger] += 1
-                i = fingers.index(e.finger)
-                at[e.target] = ((i - (len(fingers) - 1) / 2) * 3.0, -1.6 * depth[e.finger])
-        at["object"] = (0.0, -1.6 * (max(depth.values(), default=0) + 1))
-        lines += _nodes(stage, at)
         for e in stage.edges:
             style = "[dashed]" if e.kind == "contact" else ""
             # labels away from the palm's and the object's fans, where the edges crowd
@@ -72,7 +62,6 @@ def picture(stage: Stage) -> str:
             lines.append(rf"\draw{style} (n{num[e.source]}) -- node[lab, pos={pos}] {{${_math(e.subgroup)}$}} "
                          rf"(n{num[e.target]});")
     else:
-        lines += _nodes(stage, {"palm": (0.0, 0.0), "object": (0.0, -3.2)})
         n = len(stage.edges)
         for k, e in enumerate(stage.edges):
             dx = (k - (n - 1) / 2) * 1.6
