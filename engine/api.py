@@ -50,11 +50,11 @@ def load(source: str | Path) -> Hand:
         exists = True
     if not exists:
         hands = catalog()
-        bare = isinstance(source, str) and path.name == source  # a name, not a path with folders
-        name = source.removesuffix(".hand") if bare else None
-        if name in hands:
+        name = source.removesuffix(".hand") if isinstance(source, str) and path.name == source else None
+        bare = name is not None  # a name, not a path with folders
+        if name is not None and name in hands:
             return parser.load(hands[name])
-        raise DexgroupError(f"no such file: {path}" + (f", and no catalog hand is called that{did_you_mean(name, hands)}"
+        raise DexgroupError(f"no such file: {path}" + (f", and no catalog hand is called that{did_you_mean(name or '', hands)}"
                             " (`dexgroup catalog` lists them)" if bare else ""), path=str(path), label="no-file")
     try:
         return parser.load(path)
@@ -168,6 +168,7 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
     points, directions = declared_names(hand)
     pitches = {j.pitch for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)}  # the named ones
 
+    known: dict | set
     for a in args_of(term):
         if isinstance(a, (Pt, LineDir)):
             names, known, kind = [a.name] if isinstance(a, Pt) else [a.p, a.q], points, "point"

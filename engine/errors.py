@@ -61,14 +61,14 @@ class DexgroupError(Exception):
     text: str | None = None
     label: str = "error"
     notes: list[Note] = field(default_factory=list)
-    also: list["DexgroupError"] = field(default_factory=list)
+    also: list[DexgroupError] = field(default_factory=list)
     stopped: bool = False
 
     def __str__(self) -> str:
         return self.render()
 
     @classmethod
-    def several(cls, errors: list["DexgroupError"], stopped: bool = False) -> "DexgroupError":
+    def several(cls, errors: list[DexgroupError], stopped: bool = False) -> DexgroupError:
         """One error that carries them all, the first in the text first."""
         first, *rest = sorted(errors, key=lambda e: (e.span.line < 1, e.span.line, e.span.column))
         first.also, first.stopped = rest, stopped

@@ -241,23 +241,25 @@ def _meet(N: np.ndarray, OP: np.ndarray, OR: np.ndarray, last: bool):
     after[at] = (lam <= EIG_TOL).sum(axis=1)
     doubt = ((lam > EIG_TOL) & (lam <= GRAY)).any(axis=1)
     gray = np.flatnonzero(doubt) if todo is None else todo[doubt]
-    new, basis = [], []
+    new: list = []
+    basis: list = []
     if len(gray):
         Nd = N[gray // C]
         lam_M, V_M = np.linalg.eigh(np.eye(6) - Nd @ Nd.transpose(0, 2, 1) + OP[gray % C])
         after[gray] = (lam_M <= EIG_TOL).sum(axis=1)
         new, basis = [gray[after[gray] > 0]], [V_M[after[gray] > 0][:, :, :d]]
-    if last or d == 1 and not len(gray):
+    if last or (d == 1 and not len(gray)):
         return after.reshape(m, C), none, np.zeros((0, 6, d))
     if d > 1:
+        assert todo is not None and V is not None  # (d > 1, not the last finger: the states to do, their eigenvectors)
         shrink = ~doubt & (after[todo] > 0) & (after[todo] < d)
         new.append(todo[shrink])
         basis.append(N[todo[shrink] // C] @ V[shrink])
     if not new:
         return after.reshape(m, C), none, np.zeros((0, 6, d))
-    new, basis = np.concatenate(new), np.concatenate(basis)
-    order = np.argsort(new)
-    return after.reshape(m, C), new[order], basis[order]
+    states, bases = np.concatenate(new), np.concatenate(basis)
+    order = np.argsort(states)
+    return after.reshape(m, C), states[order], bases[order]
 
 
 def _weights(size: int, L: int, rem: int) -> np.ndarray:
@@ -295,7 +297,7 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
         pools = [[front.N[d]] for d in range(7)]  # bases of the states after: old rows, then new ones
         n_pool = [len(front.N[d]) for d in range(7)]
         none = np.zeros(0, dtype=np.int64)
-        kept = ([none], [none], [np.zeros((0, L), dtype=np.int64)],  # parent, option, reach,
+        kept: tuple[list, ...] = ([none], [none], [np.zeros((0, L), dtype=np.int64)],  # parent, option, reach,
                 [np.zeros((0, 2), dtype=np.int64)] if not last else [none.astype(bool)], [none], [none])
         # then hashes, dim and row of the state after; at the last finger, whether it is rigid
         for d in range(7):

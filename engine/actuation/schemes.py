@@ -26,7 +26,7 @@ A finger's constraint depends only on which of its own axes are locked
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache, lru_cache
 from itertools import product as cartesian
 from math import comb, prod
 
@@ -239,12 +239,13 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
         if progress:
             progress(result.rigid, result.total)
         derived = 0  # a running sum: `result.derived` adds up all the classes each time
-        last, heads = layers[-1], {}
+        last = layers[-1]
+        heads: dict = {}
         for state in np.flatnonzero(last.counts[:, size] > 0):
             rigid = bool(state == rigid_state)
             for path in _paths(layers, options, int(state), size, len(layers) - 1, heads):
                 # each finger: its locked subsets of this option and size, grouped by the constraint
-                groups = [None] * len(order)
+                groups: list = [None] * len(order)
                 for i, (c, k) in zip(order, path):
                     groups[i] = memo.groups(i, c, k, rigid)
                 for choice in cartesian(*groups):
@@ -331,10 +332,11 @@ def actuable_axes(hand: Hand) -> list[str]:
 
 def _proved_dim(t: Term, engine: Engine) -> int:
     """The dimension by the survey's own rules (the engine's), or numerically."""
+    assert engine.hand is not None  # the survey's engine is over its hand
     return term_dim(t, engine.hand, engine)[0]
 
 
-@lru_cache(maxsize=None)
+@cache
 def _complement(hand: Hand, part: Term) -> np.ndarray:
     """Rows spanning the twists that a part's tangent space at the grasp excludes
     (none claimed where the part is singular at the grasp, or is a product with

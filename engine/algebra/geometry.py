@@ -67,7 +67,7 @@ class Geometry:
     _perp_roots: frozenset = frozenset()
 
     @classmethod
-    def palm(cls) -> "Geometry":
+    def palm(cls) -> Geometry:
         g = cls()
         for a, b in combinations(PALM, 2):
             g.add_perpendicular(DirectionName(name=a), DirectionName(name=b), frozenset({PALM_FRAME}))
@@ -107,7 +107,7 @@ class Geometry:
         """The reasons along one chain of parallel facts from a to b."""
         if a == b:
             return frozenset()
-        came = {a: None}
+        came: dict = {a: None}
         frontier = [a]
         while frontier and b not in came:  # breadth first: a shortest chain of facts
             nxt = []
@@ -229,7 +229,7 @@ class Geometry:
                     self.terms[f.a], self.terms[f.b], f.reasons | self.explain_parallel(f.a, f.b)
                 )
 
-    def freeze(self) -> "Geometry":
+    def freeze(self) -> Geometry:
         """Close the base once and for all (see the module's docstring); returns it."""
         if self._frozen:
             return self

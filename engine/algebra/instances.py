@@ -43,7 +43,7 @@ class Answer:
     term: Term | None
     fact: Fact
     assumptions: tuple[Phrase, ...] = ()
-    generated: Sub | None = None
+    generated: Term | None = None
     dim: int | None = None
 
 

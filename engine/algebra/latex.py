@@ -9,8 +9,8 @@ import unicodedata
 from .terms import Sub, UnicodePrinter
 
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "%": r"\%", "#": r"\#",
-                "_": r"\_\allowbreak{}", "^": r"\^{}", "~": r"\~{}", "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}",
-                '"': "''"}
+                "_": r"\_\allowbreak{}", "^": r"\^{}", "~": r"\~{}", "<": r"\textless{}", ">": r"\textgreater{}",
+                "|": r"\textbar{}", '"': "''"}
 _LIGATURE = "-'`!?<>,"  # a character TeX joins with the next one (-- ?` ,,): kept apart when doubled
 # Prose symbols, in math.
 TEX_SYMBOL = {"·": r"\cdot", "∩": r"\cap", "∦": r"\nparallel", "∥": r"\parallel", "≠": r"\neq", "⊆": r"\subseteq",
@@ -44,13 +44,13 @@ def _tex_char(c: str) -> str:
     g = _greek(c)
     if g is not None:
         return f"${g}$"
-    base, *marks = unicodedata.normalize("NFD", c)
+    base, *marks = list(unicodedata.normalize("NFD", c))
     if base.isascii() and marks and all(m in _ACCENT for m in marks):
         out = base if base not in "ij" else "\\" + base
         for m in marks:
             out = "\\" + _ACCENT[m] + "{" + out + "}"
         return out
-    return r"\texttt{[U+%04X]}" % ord(c)  # no glyph in pdflatex's default fonts
+    return rf"\texttt{{[U+{ord(c):04X}]}}"  # no glyph in pdflatex's default fonts
 
 
 def tex_text(s: str) -> str:
@@ -73,7 +73,8 @@ def tex_code(s: str) -> str:
         elif c == " ":
             out.append(r"\ ")
         elif c.isascii() and c.isprintable():
-            out.append("{\\char%d}" % {"'": 13, "`": 18}.get(c, ord(c)))
+            code = {"'": 13, "`": 18}.get(c, ord(c))
+            out.append(f"{{\\char{code}}}")
             if c in "_/":  # a long identifier or path may break after these
                 out.append(r"\allowbreak{}")
         else:
@@ -100,6 +101,7 @@ def tex_name(n: str) -> str:
 def _kind(kind: str) -> str:
     """A subgroup's letter in bold, its digit as a subscript: T3 -> \\mathbf{T}_3."""
     m = re.fullmatch(r"([A-Z]+)(\d*)", kind)
+    assert m is not None, kind  # a kind is capitals and digits (terms.SIGNATURES)
     return r"\mathbf{" + m.group(1) + "}" + (f"_{m.group(2)}" if m.group(2) else "")
 
 

@@ -27,6 +27,7 @@ the ones the answer needs.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cache
 
@@ -60,7 +61,7 @@ class Position:
 
     def swapped(self) -> Position:
         flip = {"on-A": "on-B", "on-B": "on-A"}
-        return replace(self, points=flip.get(self.points, self.points))
+        return replace(self, points=flip.get(self.points or "", self.points))
 
 
 def _has(kind: str, arg: str) -> bool:
@@ -72,6 +73,7 @@ def positions(k1: str, k2: str) -> tuple[Position, ...]:
     dirs = ("general", "perpendicular", "parallel") if _has(k1, "d") and _has(k2, "d") else (None,)
     out = []
     for d in dirs:
+        points: tuple[str | None, ...]
         if not (_has(k1, "p") and _has(k2, "p")):
             points = (None,)
         elif d == "parallel":
@@ -145,7 +147,7 @@ class Inclusion:
     big: str
     condition: str  # over the template names, "" when always
     proof: str
-    when: object = None  # Position -> bool; None: always
+    when: Callable[[Position], bool] | None = None  # None: always
 
     @property
     def id(self) -> str:
@@ -314,7 +316,7 @@ STATE = {("dirs", "perpendicular"): "u ⊥ v", ("points", "on-A"): "M on the axi
 
 def _merge(pos: Position):
     """The renaming from the general templates to those of `pos` (names it merges)."""
-    names = {}
+    names: dict = {}
     if pos.dirs == "parallel":
         names[Dir("v")] = Dir("u")
     if pos.points == "same":
@@ -432,6 +434,7 @@ def fact(op: str, k1: str, k2: str, pos: Position) -> Fact:
         return Fact(fid, f"{a}·{b} is not a subgroup; it generates {jtext}", tuple(conds),
                     e.join_proof + (f"{dims} < {j.dim if j is not None else 3}: a subgroup holding A and B holds "
                                     f"{jtext}, so the product is a proper part of it",), "global")
+    assert j is not None  # a product that is a subgroup generates itself
     if _abelian(j) or _normal(a, j) or _normal(b, j) or _orbit(a, b, j):
         why = ("J is abelian, so A·B = B·A is a subgroup" if _abelian(j) else
                "one factor is normal in J, so A·B = B·A is a subgroup" if _normal(a, j) or _normal(b, j) else

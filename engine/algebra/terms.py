@@ -15,13 +15,19 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Callable, Iterator, Union
+from typing import ClassVar
 
 
 class _Kept:
     """A term's hash and text, kept beside its fields once computed: terms key the rules'
     memos and are sorted by their text throughout step 5, and both walk the whole tree."""
+
+    __dataclass_fields__: ClassVar[dict]
+
+    def render(self, ascii: bool = False) -> str:
+        raise NotImplementedError
 
     def __hash__(self) -> int:
         h = self.__dict__.get("_hash")
@@ -117,7 +123,7 @@ class Pitch:
         return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-Arg = Union[Pt, Dir, LineDir, Cross, Pitch]
+Arg = Pt | Dir | LineDir | Cross | Pitch
 
 # name: (argument kinds, dimension). P(u) is the planar translation ⊥ u (the
 # paper's name); S2(N) is the named non-subgroup factor of two rotations about
@@ -220,7 +226,7 @@ class Var:
         return self.name
 
 
-Term = Union[Sub, Product, Meet]
+Term = Sub | Product | Meet
 
 
 class Phrase(str):

@@ -54,15 +54,15 @@ def analyze(
     of the result (and of the `actuate` lines' analyses): a subclass of `Analysis`."""
     progress = progress or (lambda stage: None)
     rules = rules if rules is not None else default_rules()
-    locked = frozenset()
+    locked: frozenset[str] = frozenset()
     if actuate:
         names = []
-        for a in actuate:
-            axis, candidates = resolve_axis(hand, AxisRef(text=a))
+        for name in actuate:
+            axis, candidates = resolve_axis(hand, AxisRef(text=name))
             if axis is None:
                 raise DexgroupError(
-                    (no_axis(hand, a) if not candidates else f"no joint axis is called '{a}'" +
-                    f"; '{a}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
+                    (no_axis(hand, name) if not candidates else f"no joint axis is called '{name}'" +
+                    f"; '{name}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
                     path="<actuate>", label="unknown-axis")
             names.append(axis.name)
         locked = frozenset(names)

@@ -18,6 +18,8 @@ from ..hand.model import Hand
 
 if TYPE_CHECKING:
     from ..certificate.certify import Certificate
+    from ..naming.identify import Identification
+    from ..rulebook.ruleset import RuleSet
 
 
 @dataclass(frozen=True)
@@ -30,10 +32,10 @@ class Actuation:
     dim: int
     status: str
     relation: str = "="  # "⊆" with coupled joints: the result is an outer bound
-    identification: object | None = None  # dexgroup.identify's findings, where no rule proved it
+    identification: Identification | None = None  # naming.identify's findings, where no rule proved it
     contradicted_at: int | None = None  # the first step of its derivation its own certificate refutes
     agrees: bool | None = None  # the certificate's dimension with those axes locked is the derived one; None without
-    analysis: "Analysis | None" = field(default=None, repr=False, compare=False)  # the analysis with those axes locked
+    analysis: Analysis | None = field(default=None, repr=False, compare=False)  # the analysis with those axes locked
 
     @property
     def ok(self) -> bool:
@@ -58,9 +60,9 @@ class Analysis:
     step_certificates: dict[int, str] = field(default_factory=dict)  # step -> verdict
     actuated: tuple[str, ...] = ()
     actuation: list[Actuation] = field(default_factory=list)  # step 5 for the file's `actuate` lines
-    rules: tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
+    rules: RuleSet | tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
     contradicted_at: int | None = None  # the first step its own certificate refutes, where one does
-    identification: object | None = None  # dexgroup.identify.Identification, where no rule proved the set
+    identification: Identification | None = None  # where no rule proved the set
     membership: tuple[str, str] | None = None  # (verdict, detail) of a proved set's two-way membership check
 
     def __repr__(self) -> str:
@@ -70,6 +72,7 @@ class Analysis:
 
     @property
     def result(self) -> Term:
+        assert self.derivation.result is not None  # a derivation ends with its result
         return self.derivation.result
 
     @property

@@ -70,7 +70,7 @@ class Certificate:
         return self.value("finite_dim")
 
     @property
-    def local(self) -> Local:
+    def local(self) -> Local | None:
         return self.seeds[0].local
 
     @property
@@ -225,7 +225,7 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
             idle[f.name] = M.shape[1] - lie.rank(C.T @ M)
     local = analyze_chains(cc.chains, cc.params)
     dims: list[int] = []
-    if local.decided:
+    if local.decided and local.dim is not None:
         # The finite motions are decided at the grasp; the idle motions of each finger
         # (constant rank, so a fibre over its set) add to the chain's.
         finite = local.dim
@@ -258,7 +258,9 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
 
 
 def _value(r: SeedReport, name: str):
-    return r.local.key() if name == "verdict" else getattr(r, name)
+    if name == "verdict":
+        return r.local.key() if r.local is not None else None
+    return getattr(r, name)
 
 
 @single_threaded()

@@ -76,17 +76,19 @@ def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples
         dl, dr = generic_dim(lhs, w, rng), generic_dim(rhs, w, rng)
         same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
 
-        def inside(a, b):
-            a, b = germ(a, w), germ(b, w)
-            for _ in range(samples):
-                path = sample_path(a, w, rng)
-                if path is not None and not contains(b, path, w, rng):
-                    return False
-            return True
-
-        results.append((dl, dr, same, inside(lhs, rhs), inside(rhs, lhs)))
+        results.append((dl, dr, same, _inside(lhs, rhs, w, rng, samples), _inside(rhs, lhs, w, rng, samples)))
     first = results[0]
     return Comparison(*first, seeds=list(seeds), unstable=any(r != first for r in results))
+
+
+def _inside(a: Term, b: Term, w, rng, samples: int) -> bool:
+    """Are the sampled elements of a (as a germ at the identity) in b?"""
+    a, b = germ(a, w), germ(b, w)
+    for _ in range(samples):
+        path = sample_path(a, w, rng)
+        if path is not None and not contains(b, path, w, rng):
+            return False
+    return True
 
 
 def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:

@@ -21,6 +21,7 @@ rule's conditions, and general position.
 from __future__ import annotations
 
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
@@ -109,7 +110,7 @@ def _layout(n_dirs: int, n_tangents: int, n_points: int):
     triples = list(combinations(range(g), 3))  # three directions in a plane
     triples += [(a, b, k) for a, b in combinations(range(g), 2) for k in line.values()]  # two axes in a plane
     for p in range(n_points):
-        at = [line[tuple(sorted((p, q)))] for q in range(n_points) if q != p]
+        at = [line[(min(p, q), max(p, q))] for q in range(n_points) if q != p]
         triples += [(a, k, m) for a in range(g) for k, m in combinations(at, 2)]  # a plane of three points ∥ u
         triples += list(combinations(at, 3))  # four points in a plane
     coarse = np.concatenate([np.ones(len(lines), bool), (pairs[1] < n_dirs), (pairs[1] < n_dirs),
@@ -186,13 +187,13 @@ def _forced(this, others: tuple, s2: frozenset) -> tuple:
     hold at every geometry meeting `others`? Yes where it is zero at FORCED_DRAWS random ones,
     drawn as the property check draws them (seeded by the conditions: the same answer every run).
     Raises rulecheck.Uninstantiable where no geometry meets `others`."""
-    kinds = {}
+    kinds: dict[str, str] = {}
     for c in (this, *others):
         for a in c.args:
             note_names(a, kinds)
-    inst = Instance(None, None, kinds, list(others))
+    inst = Instance(None, None, kinds, list(others))  # no sides: only the geometry is drawn
     rng = np.random.default_rng(zlib.crc32(f"{this}; {', '.join(map(str, others))}".encode()))
-    forced = None
+    forced: np.ndarray | None = None
     for _ in range(FORCED_DRAWS):
         for _ in range(ATTEMPTS):  # a draw with an incidence near zero but not zero tells nothing
             x = _measures(valuation(inst, rng), this.args, this.args, s2)
@@ -202,6 +203,7 @@ def _forced(this, others: tuple, s2: frozenset) -> tuple:
             raise Uninstantiable(f"no random geometry meeting the other conditions put {this} clear of its "
                                  f"incidences in {ATTEMPTS} draws", this.name)
         forced = (x <= EXACT) if forced is None else forced & (x <= EXACT)
+    assert forced is not None  # FORCED_DRAWS ≥ 1
     return tuple(bool(z) for z in forced)
 
 
@@ -241,7 +243,7 @@ def _listed(xs) -> list:
 
 # -- the measures, by condition --------------------------------------------------------------
 
-MEASURES = {
+MEASURES: dict[str, Callable[..., bool]] = {
     "parallel": lambda val, u, v: _sine(vector(u, val), vector(v, val)) < EXACT,
     "perpendicular": lambda val, u, v: _cosine(vector(u, val), vector(v, val)) < EXACT,
     "nonparallel": lambda val, u, v: _sine(vector(u, val), vector(v, val)) > MARGIN,
@@ -313,10 +315,11 @@ class RuleValuation(Valuation):
 
 @dataclass
 class Instance:
-    """A rule's two sides with term variables replaced, and what their names mean."""
+    """A rule's two sides with term variables replaced, and what their names mean (no sides where
+    only its geometry is drawn)."""
 
-    lhs: Term
-    rhs: Term
+    lhs: Term | None
+    rhs: Term | None
     kinds: dict[str, str]  # variable -> point, direction, pitch
     conditions: list[Condition] = field(default_factory=list)  # on the geometry
     terms: dict[str, Term] = field(default_factory=dict)  # term variable -> the term it stands for
@@ -334,10 +337,12 @@ def instance(rule: Rule, rng, conditions=None) -> Instance:
     about_terms = [c for c in conditions if c.name in CONDITIONS and CONDITIONS[c.name].about_terms]
     for c in about_terms:
         for a in c.args:
-            if kinds.get(getattr(a, "name", None)) != "term":
+            if kinds.get(getattr(a, "name", "")) != "term":
                 raise Uninstantiable(f"condition {c} must name a term variable", c.name)
             wants_subgroup.add(a.name)
-    binding, fresh, terms = {}, {}, {}
+    binding: dict = {}
+    fresh: dict[str, str] = {}
+    terms: dict[str, Term] = {}
     for name, kind in kinds.items():
         if kind == "term":
             pool = SUBGROUP_TEMPLATES if name in wants_subgroup else TERM_TEMPLATES

@@ -86,6 +86,8 @@ def check_contact(d: ContactDerivation, path: Path | None = None, rules=None) ->
 
     path = path or data_file("catalogs", "contacts.toml")
     entry = d.entry
+    derived = d.derived
+    assert derived is not None, "derive_contact first"
     target, d.names = catalog_term(entry, path)
     ctx = context(d.joints)
     # The catalog's form, in the same canonical form as the derivation's (its own steps are not kept).
@@ -98,7 +100,7 @@ def check_contact(d: ContactDerivation, path: Path | None = None, rules=None) ->
         if d.derived == target:
             d.relation = "="
         else:
-            dl, dr, same = first_order(d.derived, target, vals)
+            dl, dr, same = first_order(derived, target, vals)
             if entry.equality == "first-order" and same and dl == dr:
                 d.relation = FIRST_ORDER
                 d.add(label=entry.name, lhs=d.derived, rhs=target, relation=FIRST_ORDER, rule="first-order",
@@ -120,7 +122,7 @@ def check_contact(d: ContactDerivation, path: Path | None = None, rules=None) ->
                              f"contact '{entry.name}': the Bruyninckx–Hunt chain of {_a(entry.fingertip)} fingertip on "
                              f"{_a(entry.object)} object with friction {entry.friction} gives {d.derived}, not the "
                              f"catalog's {shown}: {how}{hint}")
-        d.dim, d.dim_how = _dim(d.derived, vals)
+        d.dim, d.dim_how = _dim(derived, vals)
     except ValueError as exc:
         raise catalog_error(entry, path, "equivalent", f"contact '{entry.name}': {exc}") from None
     if d.dim != entry.dof:

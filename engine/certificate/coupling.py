@@ -93,6 +93,7 @@ def excluded_twists(hand: Hand, f, locked: frozenset[str], w, rng) -> np.ndarray
     fixed = fixed_axes(hand, locked)
     J = chain(finger_term(f, fixed), w)
     M = parameter_map(hand, [finger_rows(f, fixed, J.shape[0])], fixed)
+    assert M is not None  # (a coupled finger: the hand has couplings)
     M = M[:, np.any(M != 0, axis=0)]
     if M.shape[1] == 0:
         return np.eye(6)

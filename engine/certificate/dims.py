@@ -19,10 +19,11 @@ def term_dim(t: Term, hand: Hand, engine: Engine) -> tuple[int, str]:
     if isinstance(t, Sub):
         return t.dim, "definition"
     fs = factors(t)
-    if isinstance(t, Product) and len(fs) == 2 and all(isinstance(f, Sub) and f.is_subgroup for f in fs):
-        hit = engine.intersect_pair(fs[0], fs[1])
+    a, b = fs if len(fs) == 2 else (None, None)
+    if isinstance(t, Product) and isinstance(a, Sub) and isinstance(b, Sub) and a.is_subgroup and b.is_subgroup:
+        hit = engine.intersect_pair(a, b)
         if hit is not None and isinstance(hit[1], Sub):
-            d = fs[0].dim + fs[1].dim - hit[1].dim
+            d = a.dim + b.dim - hit[1].dim
             return d, f"dim A·B = dim A + dim B − dim(A ∩ B), A ∩ B = {hit[1]} by {hit[0].id}"
     return _numeric_dim(t, hand), "numeric (certificate)"
 

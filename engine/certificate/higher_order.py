@@ -92,8 +92,8 @@ def velocity_series(X: np.ndarray, d: np.ndarray) -> np.ndarray:
         a = np.zeros((K, 6))
         a[0] = X[j]
         for k in range(K - 1):
-            a[k + 1] = sum(bracket(W[l], a[k - l]) for l in range(k + 1)) / (k + 1)
-        W = W + np.array([sum(a[l] * d[k - l, j] for l in range(k + 1)) for k in range(K)])
+            a[k + 1] = sum(bracket(W[i], a[k - i]) for i in range(k + 1)) / (k + 1)
+        W = W + np.array([sum(a[i] * d[k - i, j] for i in range(k + 1)) for k in range(K)])
     return W
 
 
@@ -200,7 +200,8 @@ class _Loops:
         J = self.cc.constraint_matrix(np.zeros(self.n))
         self.J = J
         if J.shape[0] == 0:
-            self.K, self.U, self.R, self.rowspace, self.kappa = np.eye(self.n), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((self.n, 0)), 1.0
+            self.K, self.U, self.R = np.eye(self.n), np.zeros((0, 0)), np.zeros((0, 0))
+            self.rowspace, self.kappa = np.zeros((self.n, 0)), 1.0
             return
         U, s, Vt = np.linalg.svd(J)
         r = int(np.sum(s > lie.RANK_RTOL * max(s[0], 1.0)))
@@ -269,7 +270,10 @@ def _stress(A: np.ndarray) -> tuple[np.ndarray, float]:
         a = A[:, 0, 0]
         size = float(np.linalg.norm(a))
         return (a / size if size else np.eye(c)[0]), size
-    least = lambda lam: np.linalg.eigvalsh(np.tensordot(lam / np.linalg.norm(lam), A, 1))[0]
+
+    def least(lam):
+        return np.linalg.eigvalsh(np.tensordot(lam / np.linalg.norm(lam), A, 1))[0]
+
     starts = [s * e for e in np.eye(c) for s in (1, -1)]
     best = max(starts, key=least)
     if c > 1 and least(best) <= 0:
@@ -309,7 +313,7 @@ def _chain_verdict(loops: _Loops, singular: list[int]) -> Local:
         return Local("finite", 1, m, branches=[Branch(m, T)], reason="order 1: the loop closure is a submersion", **base)
     A = loops.forms()
     scale = max(1.0, float(np.max(np.abs(A))) if A.size else 0.0)
-    lam, least = _stress(A)
+    _, least = _stress(A)
     numbers = {"stress_eigenvalue": least, "kappa": loops.kappa}
     if least > ZERO_TOL * scale * (1 + loops.kappa):  # rounding in K and U grows with the conditioning
         if m == 1:

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..algebra.terms import Term, has_meet
 from . import lie
-from .chains import SAMPLE_SCALE, Linkage, Numbers, chain, closed_chain, nested, parts
+from .chains import SAMPLE_SCALE, ClosedChain, Linkage, Numbers, chain, closed_chain, nested, parts
 from .higher_order import analyze_chains
 from .solve import least_squares
 
@@ -58,6 +58,7 @@ def generic_dim(t: Term, w: Numbers, rng, samples: int = 4) -> int:
     identity decides it without sampling (`higher_order`); only where it cannot
     is the closure variety surveyed, which near a singular point may land on
     parts of the variety that do not pass through the identity."""
+    link: Linkage | ClosedChain
     if nested(t):
         link = Linkage(t, w)
         tangent, size = link.tangent, link.n
@@ -66,7 +67,7 @@ def generic_dim(t: Term, w: Numbers, rng, samples: int = 4) -> int:
         if len(cc.chains) == 1:
             return max(lie.rank(lie.spatial_jacobian(cc.chains[0], rng.uniform(-1, 1, cc.sizes[0]))) for _ in range(samples))
         local = analyze_chains(cc.chains)
-        if local.decided:
+        if local.decided and local.dim is not None:
             return local.dim
         link, tangent, size = cc, cc.object_tangent, sum(cc.sizes)
     dims = []
@@ -138,25 +139,28 @@ def contains(t: Term, g, w: Numbers, rng, starts: int = 4) -> bool:
                 return False
             continue
 
-        def solve(h, x0):
-            def f(theta):
-                g, J = lie.forward(C, theta)
-                gi = lie.inverse(g)
-                # The Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution).
-                return lie.log(gi @ h), -lie.adjoint(gi) @ J
-
-            return least_squares(f, x0)
-
         theta = np.zeros(C.shape[0])
         for h in path:
-            theta, best = solve(h, theta)
+            theta, best = _reach(C, h, theta)
         for _ in range(starts):
             if best < MEMBER_TOL:
                 break
-            best = min(best, solve(target, rng.uniform(-1, 1, C.shape[0]))[1])
+            best = min(best, _reach(C, target, rng.uniform(-1, 1, C.shape[0]))[1])
         if best >= MEMBER_TOL:
             return False
     return True
+
+
+def _reach(C: np.ndarray, h: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float]:
+    """Least squares for the chain C's parameters whose displacement is h, from x0."""
+
+    def f(theta):
+        g, J = lie.forward(C, theta)
+        gi = lie.inverse(g)
+        # The Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution).
+        return lie.log(gi @ h), -lie.adjoint(gi) @ J
+
+    return least_squares(f, x0)
 
 
 def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool:

@@ -26,7 +26,7 @@ from ..algebra.terms import Sub
 from ..errors import DexgroupError, Note
 from ..resources import data_dir
 from ..rulebook.files import load_rules
-from ..rulebook.ruleset import Rule
+from ..rulebook.ruleset import Rule, RuleSet
 from . import lie
 from .compare import Comparison, compare_at
 from .conditions import Instance, Uninstantiable, instance, valuation
@@ -115,6 +115,7 @@ class RuleCheck:
 def _evidence(rule: Rule, trial: Trial, k: int) -> str:
     """What the numbers say at a geometry where the rule does not hold."""
     inst, val, cmp = trial.instance, trial.valuation, trial.comparison
+    assert inst.lhs is not None and inst.rhs is not None  # an instance of a rule has its sides
     tl, tr = tangent_at_identity(inst.lhs, val), tangent_at_identity(inst.rhs, val)
     common = lie.intersect(tl, tr).shape[1] if tl.shape[1] and tr.shape[1] else 0
     out = [f"at random geometry {k + 1} of {VALUATIONS} meeting its conditions"]
@@ -177,7 +178,7 @@ def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
                          notes=notes)
 
 
-def trusted_rules(paths) -> tuple[Rule, ...]:
+def trusted_rules(paths) -> RuleSet:
     """The shipped tables and the rules of `paths`, once every rule of `paths` holds.
 
     The shipped rules are checked by the test-suite; a user's rules are checked

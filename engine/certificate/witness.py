@@ -288,7 +288,7 @@ def _blocks(free_roots, perps, lines, g: Geometry, index, at) -> list[tuple[np.n
             k = parent[k]
         return k
 
-    rows: list[tuple] = []  # the unknowns of each residual row, in `residuals`' order
+    rows: list[list] = []  # the unknowns of each residual row, in `residuals`' order
     rows += [[("d", r)] for r in free_roots]
     rows += [[("d", r) for r in pair if r in index] for pair in perps]
     for k in lines:

@@ -69,7 +69,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     if suggest_file:
         from ..naming.learn import write_suggestions  # numpy
 
-        found = [s for s in [a.identification and a.identification.suggestion,
+        found = [s for s in [a.identification.suggestion if a.identification is not None else None,
                              *(x.suggestion() for x in a.actuation)] if s is not None]
         written = write_suggestions(suggest_file, found)
         click.echo(f"{suggest_file}: " + (f"appended {', '.join(written)} (checked, not proved)" if written else

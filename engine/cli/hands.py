@@ -28,12 +28,12 @@ def check(file: str, fmt: str) -> None:
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def catalog(fmt: str) -> None:
     """The catalog's hands: each name, which any command takes in place of a FILE."""
-    rows = []
+    rows: list[dict] = []
     for name, path in api.catalog().items():
         hand = api.load(path)
         rows.append({"name": name, "file": str(path), "fingers": len(hand.fingers), "axes": len(hand.axes()),
                      "M": api.mobility(hand).M, "description": _leading_comment(path)})
-    width = max(len(r["name"]) for r in rows)
+    width = max(len(str(r["name"])) for r in rows)
     text = "\n".join(f"{r['name']:<{width}}  {r['fingers']} fingers, {r['axes']:>2} axes, M = {r['M']:<2}  {r['description']}"
                      for r in rows)
     _emit(fmt, text, {"hands": rows})

@@ -16,7 +16,8 @@ import click
 from ..errors import DexgroupError
 from . import analyze, graphs, hands, models, report, schemes, verify
 
-API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>")  # where an API error stands, given as an option here
+# Where an API error stands (its `path`), which the command line gives as an option.
+API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})

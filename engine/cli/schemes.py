@@ -30,7 +30,8 @@ class _Size(click.ParamType):
               help="How many axes each scheme actuates (default: the structural mobility M); 'all': every K.")
 @click.option("--minimal", is_flag=True, help="The least K for which some scheme controls the object, and those schemes.")
 @click.option("--certify", is_flag=True,
-              help="Settle each unreduced failing class by the local analysis of one of its schemes, and name what still escapes.")
+              help="Settle each unreduced failing class by the local analysis of one of its schemes, and name what"
+                   " still escapes.")
 @click.option("--list", "list_", is_flag=True, help="Stream every failing scheme as JSON Lines instead of the summary.")
 @click.option("--limit", type=click.IntRange(min=0), default=None,
               help="How many classes to print (default 20); the rest are counted.")

@@ -31,7 +31,7 @@ from pathlib import Path
 
 from ..algebra.geometry import Geometry
 from ..algebra.terms import IDENTITY, Cross, Dir, LineDir, Pt, Sub, Term, factors, has_meet, map_args, product
-from ..errors import DexgroupError, Note
+from ..errors import NOWHERE, DexgroupError, Note
 from ..hand.catalog import ContactType, _field_span, _table_line
 from ..hand.model import DirectionName, Line
 from ..language.expressions import parse_term
@@ -141,13 +141,15 @@ def _curvature(joints: list[Joint], side: str, shape: str) -> tuple[str, list[st
         joints[k] = new
     finite = list(dict.fromkeys(j.centre for j in joints if j.side == side and j.centre not in (None, "C")))
     if finite:
-        assumptions.append(f"{', '.join(finite)} on the normal at C, {'distinct from each other and ' if len(finite) > 1 else ''}not at C")
+        apart = "distinct from each other and " if len(finite) > 1 else ""
+        assumptions.append(f"{', '.join(finite)} on the normal at C, {apart}not at C")
     return why.format(r=r_place, R=R_place, w=f"w_{s.lower()}"), changes, assumptions
 
 
 def _friction(joints: list[Joint], mode: str) -> tuple[list[str], list[str]]:
     """Lock the resistant joints (in place), as catalogs/contacts.toml defines the modes."""
-    changes, assumptions = [], []
+    changes: list[str] = []
+    assumptions: list[str] = []
     if mode == "none":
         return changes, assumptions
     for k, j in enumerate(joints):
@@ -205,6 +207,7 @@ def derive_contact(entry: ContactType, rules=None) -> ContactDerivation:
     label = entry.name
     joints = list(bruyninckx_hunt())
     t = chain_term(joints)
+    last: int | None
     last = d.add(label=label, lhs=t, rhs=t, relation="=", rule="bruyninckx-hunt",
                  note="eq. (3): the fingertip's joints at A_R, A_r, the normal's at C, the object's at B_r, B_R").number
 
@@ -273,8 +276,8 @@ def catalog_error(entry: ContactType, path: Path, field_name: str, message: str)
     if text is not None:
         line = _table_line(text, entry.name)
         span = _field_span(text, line, field_name) if line else None
-    kw = {"span": span} if span is not None else {}
-    return DexgroupError(message, path=str(path), text=text, label="catalog-mismatch", **kw)
+    return DexgroupError(message, path=str(path), span=span if span is not None else NOWHERE, text=text,
+                         label="catalog-mismatch")
 
 
 def catalog_term(entry: ContactType, path: Path) -> tuple[Term, dict[str, str]]:

@@ -37,7 +37,7 @@ from .matching import (
     normalize,
 )
 from .schedule import SCHEDULE, Schedule
-from .steps import Derivation, RuleCount
+from .steps import Derivation, RuleCount, Steps
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,11 @@ class Engine:
         self.hand = hand
         self.rules = rule_set(rules)
         self.schedule = schedule
-        self.ctx = ctx if ctx is not None else hand_context(hand, general)
+        if ctx is None:
+            if hand is None:
+                raise ValueError("an Engine needs a hand, or the context of its names")
+            ctx = hand_context(hand, general)
+        self.ctx = ctx
         self.memo: dict = {}
         self.counts: dict[str, RuleCount] = {}
 
@@ -125,7 +129,7 @@ class Engine:
             return lattice.LAWS["identity"], IDENTITY, ()
         if isinstance(a, Sub) and isinstance(b, Sub) and a.is_subgroup and b.is_subgroup:
             ans = lattice.meet(a, b, self.ctx)
-            return None if ans is None else (ans.fact, self.normalize(ans.term), ans.assumptions)
+            return None if ans is None or ans.term is None else (ans.fact, self.normalize(ans.term), ans.assumptions)
         for x, k in ((a, b), (b, a)):
             facts = lattice.within(x, k, self.ctx) if isinstance(k, Sub) and k.is_subgroup else None
             if facts:
@@ -144,7 +148,8 @@ class Engine:
                                        assumptions))
         index = self.rules.index("product", tuple(families))
         for i in range(len(fs)):
-            head = fs[i].kind if isinstance(fs[i], Sub) else "?"
+            f = fs[i]
+            head = f.kind if isinstance(f, Sub) else "?"
             for _, r in index.get(head, []) + index.get(None, []):
                 pats = factors(r.lhs)
                 k = len(pats)
@@ -164,20 +169,22 @@ class Engine:
                 out.append(Rewrite(r, window, rhs, product(*fs[:i], rhs, *fs[i + k :]), assumptions))
         return out
 
-    def simplify(self, d: Derivation, label: str, t: Term, premise: int | None) -> tuple[Term, int | None]:
+    def simplify(self, d: Steps, label: str, t: Term, premise: int | None) -> tuple[Term, int | None]:
         """Rewrite t with the schedule's product rules while that makes it simpler; record each step."""
         sch = self.schedule
         last = premise
         for _ in range(sch.budget):
             best = None
             for rw in self.product_rewrites(t, sch.simplify):
-                if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), rw.rule.id) < (cost(best[-1].result), best[-1].rule.id)):
+                if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), rw.rule.id)
+                                                  < (cost(best[-1].result), best[-1].rule.id)):
                     best = [rw]
             if best is None:
                 # A lookahead rewrite makes the word longer; take it only if a rule then makes it simpler.
                 for ins in self.product_rewrites(t, sch.lookahead):
                     for rw in self.product_rewrites(ins.result, sch.simplify):
-                        if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), ins.rule.id, rw.rule.id) < (cost(best[-1].result), best[0].rule.id, best[-1].rule.id)):
+                        if cost(rw.result) < cost(t) and (best is None or (cost(rw.result), ins.rule.id, rw.rule.id)
+                                                          < (cost(best[-1].result), best[0].rule.id, best[-1].rule.id)):
                             best = [ins, rw]
             if best is None:
                 return t, last
@@ -208,7 +215,7 @@ class Engine:
         key = ("∩ steps", a, b)
         if key in self.memo:
             return self.memo[key]
-        out = None
+        out: tuple[PairStep, ...] | None = None
         for families in self.schedule.intersect:
             hit = self._intersect_pair(a, b, families)
             if hit is None:
@@ -218,8 +225,9 @@ class Engine:
             at = next((i for i, f in enumerate(fs) if isinstance(f, Meet) and len(f.parts) == 2), None)
             out = (PairStep(rule, result, assumptions, "the common factor comes out" if at is not None else ""),)
             # The inner intersection has one factor fewer than a ∩ b: the recursion ends.
-            inner = self.pair_steps(*fs[at].parts) if at is not None else None
-            if inner:
+            part = fs[at] if at is not None else None
+            inner = self.pair_steps(*part.parts) if isinstance(part, Meet) else None
+            if inner and at is not None:
                 out += tuple(PairStep(st.rule, self.normalize(product(*fs[:at], st.result, *fs[at + 1 :])),
                                       st.assumptions, f"inside: {fs[at]} = {st.result}") for st in inner)
             break
@@ -276,7 +284,7 @@ class Engine:
                 count.tried += 1
                 b: dict | None = {}
                 for pat, t in zip(r.lhs.parts, order):
-                    b = match_whole(pat, t, b, self.ctx)
+                    b = match_whole(pat, t, b, self.ctx) if b is not None else None
                     if b is None:
                         break
                 if b is None:
@@ -291,7 +299,7 @@ class Engine:
         self.memo[key] = hit
         return hit
 
-    def serial_reduce(self, d: Derivation, f, locked: frozenset[str]) -> tuple[str, Term, int]:
+    def serial_reduce(self, d: Derivation, f, locked: frozenset[str]) -> tuple[str, Term, int | None]:
         """Serial reduction of one finger, palm to fingertip: (label, constraint, last step)."""
         label = f"S{f.name}"
         raw = finger_term(f, locked, finite=True)  # a contact's finite model (hand_terms.FINITE_CONTACTS)
@@ -302,7 +310,7 @@ class Engine:
             note += ("; coupled (" + "; ".join(c[0] for c in coupled) + "), so its set is only contained in"
                      " the uncoupled chain's, an outer bound")
         s = d.add(label=label, lhs=raw, rhs=raw, relation="⊆" if coupled else "=", rule="serial", note=note)
-        last = s.number
+        last: int | None = s.number
         norm = self.normalize(raw)
         if norm != raw:
             last = d.add(label=label, lhs=raw, rhs=norm, relation="=", rule="relations", premises=(last,),
@@ -311,7 +319,7 @@ class Engine:
         d.fingers[f.name] = t
         return label, t, last
 
-    def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int]]) -> int:
+    def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int | None]]) -> int | None:
         """Intersect finger constraints two at a time, pairs in a canonical order so that
         the result does not depend on the order of the fingers. A pair that reduces to a
         term without intersections is taken first; only where there is none, a pair whose
@@ -347,7 +355,8 @@ class Engine:
             i, x, j, y, steps = found
             count += 1
             label = f"P{count}"
-            lhs, premises = Meet((x[1], y[1])), (x[2], y[2])
+            lhs: Term = Meet((x[1], y[1]))
+            premises: tuple = (x[2], y[2])
             for k, st in enumerate(steps):
                 s = _cite(d, st.rule).add(
                     label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
@@ -380,6 +389,8 @@ class Engine:
 
     def derive(self, locked: frozenset[str] = frozenset()) -> Derivation:
         hand = self.hand
+        if hand is None:
+            raise ValueError("an Engine without a hand simplifies terms, it derives nothing")
         self.counts = {}  # this derivation's work (a memoised pair is not tried again)
         d = Derivation(hand=hand, locked=locked, rule_counts=self.counts)
         catalog = contact_names(load_contacts())
@@ -401,7 +412,7 @@ class Engine:
 
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
         t = d.result
-        for rw in self.product_rewrites(t, self.schedule.present):
+        for rw in self.product_rewrites(t, self.schedule.present) if t is not None else ():
             _cite(d, rw.rule).add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id, premises=(last,),
                   assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}", window=rw.window,
                   replaced=rw.replaced)

@@ -8,7 +8,7 @@ argument by argument (`map_args`), never by rewriting text.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache, lru_cache
 
 from ..algebra.terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, product, sub
 from ..hand.catalog import contact_names, joint_kinds, load_contacts
@@ -16,7 +16,7 @@ from ..hand.model import Contact, Finger, Joint, Line
 from ..language.expressions import parse_term
 
 
-@lru_cache(maxsize=None)
+@cache
 def template(text: str) -> Term:
     """A catalog template as a term over its placeholder names."""
     return parse_term(text)
@@ -42,7 +42,9 @@ def _direction(d):
 @lru_cache(maxsize=4096)
 def joint_term(j: Joint) -> Term:
     """`R(A1, u1)` for `revolute A1 along u1`, from the joint catalog's template."""
-    values = {"P": Pt(j.point or "?"), "p": Pitch(j.pitch)}
+    values: dict[str, object] = {"P": Pt(j.point or "?")}
+    if j.pitch is not None:
+        values["p"] = Pitch(j.pitch)
     values.update(zip("uv", map(_direction, j.directions)))
     return _fill(template(joint_kinds()[j.kind].subgroup), values)
 
@@ -51,7 +53,7 @@ def joint_term(j: Joint) -> Term:
 def contact_term(c: Contact) -> Term:
     """`S(C1)` for `contact C1 point-with-friction`, from the contact catalog."""
     entry = contact_names(load_contacts())[c.type]
-    values = {"C": Pt(c.name)}
+    values: dict[str, object] = {"C": Pt(c.name)}
     if c.normal is not None:
         values["v"] = Dir(c.normal.name)
     if c.along is not None:
@@ -89,7 +91,7 @@ def finite_contact_term(c: Contact) -> Term:
     entry = contact_names(load_contacts())[c.type]
     if entry.name not in FINITE_CONTACTS:
         return contact_term(c)
-    values = {"C": Pt(c.name)}
+    values: dict[str, object] = {"C": Pt(c.name)}
     if c.normal is not None:
         values["v"] = Dir(c.normal.name)
     return _fill(template(FINITE_CONTACTS[entry.name]), values)

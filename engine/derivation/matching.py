@@ -41,26 +41,28 @@ def match_sub(pat, t, b: dict, ctx: Context) -> dict | None:
     if not isinstance(t, Sub) or pat.kind != t.kind:
         return None
     for pa, ta in zip(pat.args, t.args):
+        nb: dict | None
         if isinstance(pa, Pt):
-            b = _bind_pt(pa, ta, b)
+            nb = _bind_pt(pa, ta, b)
         elif isinstance(pa, Pitch):
             if isinstance(pa.value, str):  # a pitch variable never matches a zero pitch
-                b = b if b.get(pa.value, ta) == ta and not ta.zero else None
-                b = b and {**b, pa.value: ta}
+                nb = {**b, pa.value: ta} if b.get(pa.value, ta) == ta and not ta.zero else None
             else:
-                b = b if pa == ta else None
+                nb = b if pa == ta else None
         else:
-            b = _bind_dir(pa, ta, b, ctx)
-        if b is None:
+            nb = _bind_dir(pa, ta, b, ctx)
+        if nb is None:
             return None
+        b = nb
     return b
 
 
 def match_word(pats, ts, b: dict, ctx: Context) -> dict | None:
     for p, t in zip(pats, ts):
-        b = match_sub(p, t, b, ctx)
-        if b is None:
+        nb = match_sub(p, t, b, ctx)
+        if nb is None:
             return None
+        b = nb
     return b
 
 
@@ -73,8 +75,8 @@ def match_whole(pat: Term, t: Term, b: dict, ctx: Context) -> dict | None:
     pats, fs = factors(pat), factors(t)
     if len(pats) > 1 and isinstance(pats[-1], Var) and len(fs) >= len(pats):
         k = len(pats) - 1
-        b = match_word(pats[:k], fs[:k], b, ctx)
-        return b if b is None else match_sub(pats[-1], product(*fs[k:]), b, ctx)
+        nb = match_word(pats[:k], fs[:k], b, ctx)
+        return nb if nb is None else match_sub(pats[-1], product(*fs[k:]), nb, ctx)
     if len(pats) != len(fs):
         return None
     return match_word(pats, fs, b, ctx)

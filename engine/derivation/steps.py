@@ -4,6 +4,7 @@ what each rule was tried on."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from ..algebra.terms import Term, factors, product
 from ..hand.model import Hand
@@ -86,3 +87,9 @@ class Derivation:
             c = c or RuleCount()
             out.append({"id": r.id, "file": r.path, "line": r.line, "used": r.id in used, **c.to_json()})
         return out
+
+
+class Steps(Protocol):
+    """What records steps: a `Derivation`, or a contact type's (derivation.contacts)."""
+
+    def add(self, **kw) -> Step: ...

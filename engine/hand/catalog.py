@@ -11,9 +11,9 @@ import dataclasses
 import tomllib
 import typing
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
-from typing import Literal
+from typing import Any, ClassVar, Literal, TypeVar
 
 from ..errors import DexgroupError, Span
 from ..resources import data_file, read_cache, write_cache
@@ -23,7 +23,10 @@ from ..resources import data_file, read_cache, write_cache
 class _Entry:
     """A catalog entry: its table's fields, checked against the annotations by pydantic."""
 
-    __pydantic_config__ = {"extra": "forbid"}  # a misspelt field is an error, not ignored
+    __pydantic_config__: ClassVar[dict] = {"extra": "forbid"}  # a misspelt field is an error, not ignored
+
+
+E = TypeVar("E", bound=_Entry)  # an entry type
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -97,7 +100,7 @@ def _adapter(model: type[_Entry]):
     return TypeAdapter(model)
 
 
-def _validate(model: type[_Entry], text: str, data: dict, path: Path) -> dict[str, _Entry]:
+def _validate(model: type[E], text: str, data: dict, path: Path) -> dict[str, E]:
     """Every table of the file as an entry, checked by pydantic against the entry's annotations;
     the first refusal becomes a located error."""
     import json
@@ -105,7 +108,8 @@ def _validate(model: type[_Entry], text: str, data: dict, path: Path) -> dict[st
     from pydantic import ValidationError
 
     adapter = _adapter(model)
-    entries = {}
+    entries: dict[str, E] = {}
+    loc: tuple
     for key, value in data.items():
         line = _table_line(text, key)
         span = Span(line=line, column=1, end_line=line, end_column=len(key) + 3)
@@ -134,7 +138,7 @@ def _validate(model: type[_Entry], text: str, data: dict, path: Path) -> dict[st
     return entries
 
 
-def _revive(model: type[_Entry], data: dict) -> _Entry:
+def _revive(model: type[E], data: dict) -> E:
     """An entry from its cached fields (validated when cached): lists back to tuples, tables
     back to entries."""
     hints = _hints(model)
@@ -142,18 +146,23 @@ def _revive(model: type[_Entry], data: dict) -> _Entry:
     for name, value in data.items():
         args = typing.get_args(hints[name])
         if isinstance(value, list):
-            inner = args[0] if args else None
+            inner: Any = args[0] if args else None
             value = tuple(_revive(inner, v) if isinstance(v, dict) else v for v in value)
         out[name] = value
     return model(**out)
 
 
-@lru_cache(maxsize=None)
+_HINTS: dict[type, dict] = {}  # the entry classes' fields and types, as typing reads them
+
+
 def _hints(cls: type) -> dict:
-    return typing.get_type_hints(cls)
+    hints = _HINTS.get(cls)
+    if hints is None:
+        hints = _HINTS[cls] = typing.get_type_hints(cls)
+    return hints
 
 
-def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
+def _load(path: Path, model: type[E]) -> dict[str, E]:
     try:
         text = path.read_text(encoding="utf-8")
     except (UnicodeDecodeError, OSError) as exc:
@@ -185,12 +194,12 @@ def _load(path: Path, model: type[_Entry]) -> dict[str, _Entry]:
     return entries
 
 
-@lru_cache(maxsize=None)
+@cache
 def joint_kinds() -> dict[str, JointKind]:
     return _load(data_file("catalogs", "joints.toml"), JointKind)
 
 
-@lru_cache(maxsize=None)
+@cache
 def load_contacts(path: Path | None = None) -> dict[str, ContactType]:
     return _load(path or data_file("catalogs", "contacts.toml"), ContactType)
 

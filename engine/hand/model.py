@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Literal, Union
+from typing import Literal
 
 from ..errors import NOWHERE, Span
 from .catalog import joint_kinds
@@ -68,7 +68,7 @@ class Line(Frozen):
         return ("line",) + tuple(sorted((self.p, self.q)))
 
 
-Direction = Union[DirectionName, Line]
+Direction = DirectionName | Line
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -92,7 +92,7 @@ class Joint(Frozen):
 
     kind: Literal["revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"]
     point: str | None
-    directions: tuple[Direction, ...] = ()
+    directions: tuple[DirectionName, ...] = ()  # the language names a joint's directions
     pitch: float | str | None = None
     span: Span = NOWHERE
     point_span: Span = NOWHERE  # the point's name; the joint's span when it has none

@@ -3,7 +3,8 @@ sides, the catalogs' templates), by the grammar `grammar/terms.lark`."""
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
+from typing import NoReturn
 
 from lark import Lark, Transformer
 from lark.exceptions import UnexpectedInput, VisitError
@@ -13,7 +14,7 @@ from ..errors import DexgroupError, Span
 from .grammars import parser
 
 
-@lru_cache(maxsize=None)
+@cache
 def _parser() -> Lark:
     return parser("terms", propagate_positions=True)
 
@@ -30,7 +31,7 @@ class _ToTerm(Transformer):
         return meet(*c)
 
     def product(self, c):
-        return product(*[x for x in c if not isinstance(x, str) or not x in "·*."])
+        return product(*[x for x in c if not isinstance(x, str) or x not in "·*."])
 
     def subgroup(self, c):
         name, *args = c
@@ -72,12 +73,13 @@ class _ToTerm(Transformer):
 def parse_term(text: str, path: str = "<expression>", line: int = 1, column: int = 1) -> Term:
     """Parse an expression such as `{G(y)}·{S(C1)}`; errors point into `text`."""
 
-    def fail(message, token=None, col=None):
+    def fail(message, token=None, col=None) -> NoReturn:
         col = token.column if token is not None and getattr(token, "column", None) else (col or 1)
         raise DexgroupError(
             message,
             path=path,
-            span=Span(line=line, column=column + col - 1, end_line=line, end_column=column + col - 1 + (len(str(token)) if token else 1)),
+            span=Span(line=line, column=column + col - 1, end_line=line,
+                                      end_column=column + col - 1 + (len(str(token)) if token else 1)),
             text="\n" * (line - 1) + " " * (column - 1) + text,
             label="bad-expression",
         )

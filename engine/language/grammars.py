@@ -5,9 +5,10 @@ needs would add a quarter to its cold start. Lark's own cache would keep the tab
 pickle in the shared temporary directory, where another user could plant one that runs code
 when loaded. Here the tables are data instead: `grammar/NAME.lark.json`, Lark's own
 serialisation (`Lark.memo_serialize`, as `lark.tools.serialize` writes it), made by
-`python -m dexgroup.language.grammars` and shipped with the package. Each records the hash of its grammar's text and options and the Lark version that
-made it; when either differs from what is installed (a grammar edited, another Lark), the
-grammar is compiled from its text instead, so stale tables cost time, never correctness.
+`python -m dexgroup.language.grammars` and shipped with the package. Each records the hash of
+its grammar's text and options and the Lark version that made it; when either differs from
+what is installed (a grammar edited, another Lark), the grammar is compiled from its text
+instead, so stale tables cost time, never correctness.
 `tests/test_grammars.py` checks that the shipped tables are fresh.
 """
 

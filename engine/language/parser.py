@@ -10,7 +10,7 @@ import gc
 import re
 import unicodedata
 from contextlib import contextmanager
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from lark import Lark, Token
@@ -51,7 +51,7 @@ class _WholeWords(PostLex):
         return stream
 
 
-@lru_cache(maxsize=None)
+@cache
 def hand_parser() -> Lark:
     """The `.hand` parser; its callbacks build the models as the parser reduces (no parse tree)."""
     return parser("hand", postlex=_WholeWords(), transformer=_ToModel())

@@ -11,7 +11,7 @@ not run.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import cache
 
 from ..algebra.geometry import PALM, Contradiction, Geometry
 from ..errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
@@ -37,7 +37,7 @@ class _Checker:
     def fail(self, label: str, message: str, span: Span, notes=()) -> DexgroupError:
         return DexgroupError(message, path=self.path, span=span, text=self.text, label=label, notes=list(notes))
 
-    def unit(self) -> "_Unit":
+    def unit(self) -> _Unit:
         """One independent check: the error that ends it is kept, and checking goes on."""
         return self._unit
 
@@ -191,9 +191,9 @@ def declared_names(hand: Hand) -> tuple[dict[str, Span], dict[str, Span]]:
                 directions.setdefault(d.name, d.span)
         c = f.contact
         points.setdefault(c.name, c.name_span)
-        for d in (c.normal, c.along):
-            if d is not None:
-                directions.setdefault(d.name, d.span)
+        for n in (c.normal, c.along):
+            if n is not None:
+                directions.setdefault(n.name, n.span)
     return points, directions
 
 
@@ -264,7 +264,7 @@ def _relation_note(r: Relation) -> Note:
     return Note(f"`{r}`", r.span)
 
 
-@lru_cache(maxsize=None)
+@cache
 def geometry(hand: Hand) -> Geometry:
     """The closed knowledge base of the hand's declared relations (and implied ones)."""
     g = Geometry.palm()
@@ -273,13 +273,13 @@ def geometry(hand: Hand) -> Geometry:
             for d in j.directions:
                 g.add_term(d)
         c = f.contact
-        for d in (c.normal, c.along):
-            if d is not None:
-                g.add_term(d)
+        for n in (c.normal, c.along):
+            if n is not None:
+                g.add_term(n)
         if c.normal is not None and c.along is not None:
             # A contact line lies in the common tangent plane.
-            g.add_perpendicular(c.along, c.normal, frozenset({Note(f"contact {c.name}: its line lies in the tangent plane", c.span)}),
-                                close=False)
+            why = frozenset({Note(f"contact {c.name}: its line lies in the tangent plane", c.span)})
+            g.add_perpendicular(c.along, c.normal, why, close=False)
     for r in hand.relations:
         why = frozenset({_relation_note(r)})
         first, *rest = r.terms
@@ -398,12 +398,14 @@ def no_axis(hand: Hand, text: str) -> str:
 def _check_couplings(check: _Checker, hand: Hand, couplings: tuple[Coupling, ...]) -> tuple[Coupling, ...]:
     """Each follower is coupled once, to leaders that are not followers themselves (so
     there is no cycle), with nonzero ratios; axes are stored by their full names."""
-    resolved, followers = [], {}
+    resolved: list[Coupling] = []
+    followers: dict = {}
     for c in couplings:
         follower = _axis(check, hand, c.axis).name
         check.once(followers, follower, c, "duplicate-coupling", f"axis {follower} is coupled twice", c.axis.span,
                    "first coupled here", lambda d: d.span)
-        terms, seen = [], {}
+        terms: list = []
+        seen: dict = {}
         for ratio, ref in c.terms:
             leader = _axis(check, hand, ref).name
             if leader == follower:

@@ -303,7 +303,9 @@ def _line_of(text: str, tag: str, name: str) -> int:
 
 
 def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None) -> Tree:
-    name_of = lambda kind, i: mujoco.mj_id2name(m, kind, i) or f"{kind.name[6:].lower()}{i}"  # unnamed: geom3
+    def name_of(kind, i) -> str:
+        return mujoco.mj_id2name(m, kind, i) or f"{kind.name[6:].lower()}{i}"  # unnamed: geom3
+
     OBJ = mujoco.mjtObj
     bodies: dict[str, Body] = {}
     kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): "revolute", int(mujoco.mjtJoint.mjJNT_SLIDE): "prismatic",
@@ -349,16 +351,16 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None) -> Tre
             tree.notes.append(f"{ename}: inactive at start, ignored")
             continue
         if kind == int(mujoco.mjtEq.mjEQ_JOINT):
-            a, b = joint_names[m.eq_obj1id[e]], (joint_names[m.eq_obj2id[e]] if m.eq_obj2id[e] >= 0 else None)
+            ja, jb = joint_names[m.eq_obj1id[e]], (joint_names[m.eq_obj2id[e]] if m.eq_obj2id[e] >= 0 else None)
             coef = m.eq_data[e][:5]
-            line = _line_eq(text, "joint", a)
-            if b is None:  # joint1 held at a constant: a lock
-                tree.couplings.append(CouplingSpec(a, [], "joint equality (held constant)", line))
+            line = _line_eq(text, "joint", ja)
+            if jb is None:  # joint1 held at a constant: a lock
+                tree.couplings.append(CouplingSpec(ja, [], "joint equality (held constant)", line))
                 continue
             if np.any(np.abs(coef[2:]) > 0):
-                raise fail(f"the joint equality {a} = polynomial({b}) is not linear (polycoef {list(coef)}): only linear"
+                raise fail(f"the joint equality {ja} = polynomial({jb}) is not linear (polycoef {list(coef)}): only linear"
                            " couplings are supported", path, text, line, label="unsupported-coupling")
-            tree.couplings.append(CouplingSpec(a, [(float(coef[1]), b)], "joint equality", line))
+            tree.couplings.append(CouplingSpec(ja, [(float(coef[1]), jb)], "joint equality", line))
         elif kind == int(mujoco.mjtEq.mjEQ_TENDON):
             t1 = m.eq_obj1id[e]
             line = _line_eq(text, "tendon", tendon_names[t1])

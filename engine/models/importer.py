@@ -22,6 +22,7 @@ import numpy as np
 from ..certificate.witness import Witness, admits_witness
 from ..errors import DexgroupError, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
+from ..hand.model import Hand
 from ..language.parser import parse_text
 from ..language.validate import declared_names, geometry
 from .files import JointSpec, Tree, fail, read
@@ -81,8 +82,8 @@ class Finger:
 @dataclass
 class Imported:
     text: str  # the .hand file
-    hand: object  # its parsed Hand
-    witness: object  # the real geometry at the grasp configuration, for the certificate
+    hand: Hand  # its parsed Hand
+    witness: Witness  # the real geometry at the grasp configuration, for the certificate
     report: dict  # what was found, kept, skipped: the JSON of `import --format json`
     warnings: list[str]
 
@@ -189,7 +190,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         configs = [_random_config(finger_joints, rng) for _ in range(opts.samples)]
         report["configuration"] = {"how": f"random within the joint limits (seed {opts.seed}); the first of the"
                                           f" {opts.samples} configurations the relations are checked at",
-                                   "values": {k: float(v) if np.ndim(v) == 0 else list(map(float, v))
+                                   "values": {k: float(v) if np.ndim(v) == 0 else [float(x) for x in np.ravel(v)]
                                               for k, v in configs[0].items()}}
     reference = {j.name: j.ref for j in finger_joints}
 

@@ -40,7 +40,8 @@ def _motion(j: JointSpec, q) -> np.ndarray:
 
 def kinematics(tree: Tree, order: list[str], q: dict) -> tuple[dict, dict]:
     """World poses of the bodies and world lines (point, unit direction) of the joints at q."""
-    T, lines = {}, {}
+    T: dict = {}
+    lines: dict = {}
     for name in order:
         b = tree.bodies[name]
         G = (T[b.parent] if b.parent is not None else np.eye(4)) @ b.origin
@@ -69,8 +70,10 @@ def _random_config(joints: list[JointSpec], rng) -> dict:
 
 def _path_up(tree: Tree, body: str) -> list[str]:
     out = [body]
-    while tree.bodies[out[-1]].parent is not None:
-        out.append(tree.bodies[out[-1]].parent)
+    parent = tree.bodies[body].parent
+    while parent is not None:
+        out.append(parent)
+        parent = tree.bodies[parent].parent
     return out  # body first, root last
 
 
@@ -154,8 +157,9 @@ def _first_moving_parent(tree: Tree, tip: str) -> str:
     """With one tip, the palm is the body above its chain's first moving joint."""
     up = _path_up(tree, tip)
     for b in reversed(up):
-        if _moving(tree.bodies[b]):
-            return tree.bodies[b].parent
+        parent = tree.bodies[b].parent
+        if _moving(tree.bodies[b]) and parent is not None:  # (a moving body has a joint to its parent)
+            return parent
     return tree.root
 
 
@@ -190,13 +194,15 @@ def _angles(geos, names) -> tuple[np.ndarray, np.ndarray]:
     the geometries, as arrays (name, name). The same arithmetic as `_angle`, hence the same
     numbers: `vecdot` takes the dot product that `a.dot(b)` takes (BLAS's), where `U @ U.T`
     would sum in another order and change the last bits of the residuals printed."""
-    lo = hi = None
+    lo: np.ndarray | None = None
+    hi: np.ndarray | None = None
     for g in geos:
         U = np.array([g[1][n] for n in names], float)
         norm = np.sqrt(np.vecdot(U, U))
         c = np.abs(np.vecdot(U[:, None], U[None])) / (norm[:, None] * norm[None])
         A = np.degrees(np.arccos(np.minimum(1.0, c)))
-        lo, hi = (A, A) if lo is None else (np.minimum(lo, A), np.maximum(hi, A))
+        lo, hi = (A, A) if lo is None or hi is None else (np.minimum(lo, A), np.maximum(hi, A))
+    assert lo is not None and hi is not None, "no geometry"
     return lo, hi
 
 
@@ -239,7 +245,10 @@ def _relations(fingers, samples, reference, opts, warnings):
     # the worst over the members of two classes, for every two classes
     order = [i for c in classes for i in c]
     starts = np.cumsum([0] + [len(c) for c in classes[:-1]])
-    worst = lambda M: np.maximum.reduceat(np.maximum.reduceat(M[np.ix_(order, order)], starts, axis=0), starts, axis=1)
+
+    def worst(M):
+        return np.maximum.reduceat(np.maximum.reduceat(M[np.ix_(order, order)], starts, axis=0), starts, axis=1)
+
     perp_c, par_c, perp_ref_c, par_ref_c = worst(perp), worst(par), worst(90.0 - ref_angle), worst(ref_angle)
     first = [dirs[c[0]] for c in classes]
     candidates = np.minimum(np.minimum(perp_c, perp_ref_c), par_ref_c) <= tol
@@ -269,10 +278,9 @@ def _relations(fingers, samples, reference, opts, warnings):
         for p, q in pairs:
             if min(np.linalg.norm(g[0][q] - g[0][p]) for g in samples) < opts.tol_m:
                 continue
-            line = lambda g: g[0][q] - g[0][p]
             for d in own:
-                par = max(_angle(line(g), g[1][d]) for g in samples)
-                perp = max(90.0 - _angle(line(g), g[1][d]) for g in samples)
+                par = max(_angle(g[0][q] - g[0][p], g[1][d]) for g in samples)
+                perp = max(90.0 - _angle(g[0][q] - g[0][p], g[1][d]) for g in samples)
                 if par <= opts.tol_deg:
                     kept.append((f"parallel line({p}, {q}) {d}", par, "angle"))
                 elif perp <= opts.tol_deg:

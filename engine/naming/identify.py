@@ -34,6 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations, permutations
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -53,6 +54,9 @@ from ..certificate.numeric import (
 from ..certificate.witness import Witness, make_witness
 from ..hand.model import Hand
 from .picture import Screw, _contained, algebra, first_order_picture, subgroups_in
+
+if TYPE_CHECKING:
+    from .learn import Suggestion
 
 MAX_FACTORS = 3  # products of at most this many subgroups
 BUDGET = 24  # candidates decided by finite membership, at most
@@ -82,7 +86,7 @@ class Identification:
     reason: str  # what is certified, or why nothing is
     drift: str | None = None  # the certified "not a subgroup", with its numbers
     tried: list[str] = field(default_factory=list)  # candidates decided by membership, and how
-    suggestion: object | None = None  # a learned rule (dexgroup.learn.Suggestion), when one holds
+    suggestion: Suggestion | None = None  # a learned rule, when one holds
     moved: list[Screw] | None = None  # the picture moved back from a finite motion, where it drifts
 
     def to_json(self) -> dict:
@@ -261,7 +265,9 @@ def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budg
                               f"{why}: tangent space {tangent}-dimensional, the set {dim}-dimensional nearby, so the "
                               "tangent space at the grasp does not name the set")
     rng = np.random.default_rng(11)
-    tried, inconclusive, looked, decided = [], [], 0, 0
+    tried: list[str] = []
+    inconclusive: list[str] = []
+    looked, decided = 0, 0
     for t, looked in candidates(T, dim, hand, w, rng):
         if decided >= budget:
             return Identification("unresolved", None, picture,
@@ -314,6 +320,7 @@ def status_text(ident: Identification) -> list[str]:
     elif sug is not None:
         out.append(f"the rule that would prove it does not pass the property check ({sug.verdict}: {sug.evidence})")
     if ident.moved:
-        out.append(f"moved back to the identity from a finite motion of the hand (seed 0, size about {DRIFT_SCALE}), it drifts to:")
+        out.append(f"moved back to the identity from a finite motion of the hand (seed 0, size about {DRIFT_SCALE}),"
+                   " it drifts to:")
         out += [f"  {s.describe()}" for s in ident.moved]
     return out

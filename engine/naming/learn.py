@@ -94,7 +94,8 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     intersection inside a part or inside the name) or its conditions do not hold at the hand."""
     if not isinstance(lhs, Meet) or any(has_meet(p) for p in lhs.parts) or has_meet(name):
         return None
-    points, dirs = [], []
+    points: list[str] = []
+    dirs: list[str] = []
     for t in (*lhs.parts, name):
         _names(t, points, dirs)
     pv = {p: f"N{k + 1}" for k, p in enumerate(points)}
@@ -124,6 +125,7 @@ def _stated(points, dirs, pv, dv, ctx) -> list[str]:
     where the relations imply them (the forms the property check can draw), each only where the
     ones before do not already force it. What they do not state, `general` excludes."""
     out: list = []
+    pairs: list[tuple[tuple[Dir | LineDir, Dir | LineDir], tuple[Dir, Dir]]]
     pairs = [((Dir(a), Dir(dv[a])), (Dir(b), Dir(dv[b]))) for a, b in combinations(dirs, 2)]
     pairs += [((LineDir(p, q), LineDir(pv[p], pv[q])), (Dir(d), Dir(dv[d])))
               for p, q in combinations(points, 2) for d in dirs]
@@ -179,7 +181,8 @@ def suggest(analysis) -> Suggestion | None:
     ident = analysis.identification
     if ident is None or ident.status != "identified" or ident.name is None:
         return None
-    text = propose(_last_pair(analysis.derivation), ident.name, analysis.hand, f"hand {analysis.hand.name}")
+    pair = _last_pair(analysis.derivation)
+    text = propose(pair, ident.name, analysis.hand, f"hand {analysis.hand.name}") if isinstance(pair, Meet) else None
     if text is None:
         return None
     (rule,) = parse_rules(text, "<suggested>")

@@ -64,7 +64,7 @@ def _named_geometry(hand: Hand, w: Witness) -> Named:
             add(Cross(u.name, v.name), c)
     pitches = sorted({(Pitch(k), val) for k, val in w.pitches.items()}, key=lambda x: str(x[0]))
     numeric = {j.pitch for f in hand.fingers for j in f.joints if isinstance(getattr(j, "pitch", None), float)}
-    pitches += [(Pitch(float(h)), float(h)) for h in sorted(numeric)]
+    pitches += [(Pitch(float(h)), float(h)) for h in sorted(numeric)]  # type: ignore[arg-type, type-var]
     return Named(points, dirs, pitches)
 
 
@@ -81,7 +81,7 @@ def algebra(s: Term, w) -> np.ndarray:
     return lie.span(C.T) if C.size else np.zeros((6, 0))
 
 
-def subgroups_in(T: np.ndarray, hand: Hand, w: Witness, kinds: str | None = None) -> list[Sub]:
+def subgroups_in(T: np.ndarray, hand: Hand, w: Witness, kinds: tuple[str, ...] | None = None) -> list[Sub]:
     """Hervé's subgroups over the named geometry whose Lie algebra lies in T, without repeats
     (two names of one subgroup, such as R(C1, line(C1,C3)) and R(C3, line(C1,C3)), count once;
     the first name, in the order below, is kept)."""
@@ -139,7 +139,7 @@ class Screw:
         d = ", ".join(f"{x:.3f}" for x in self.direction)
         if self.pitch is None:
             return f"translation along ({d}) at the witness"
-        p = ", ".join(f"{x:.3f}" for x in self.point)
+        p = ", ".join(f"{x:.3f}" for x in self.point or ())
         what = "rotation" if abs(self.pitch) < 1e-9 else f"screw of pitch {self.pitch:.4g}"
         return f"{what} about the axis through ({p}) along ({d}) at the witness"
 
@@ -152,8 +152,8 @@ def _screw(xi: np.ndarray) -> tuple[float | None, np.ndarray | None, np.ndarray]
     k = int(np.argmax(np.abs(xi)))
     xi = xi if xi[k] > 0 else -xi  # one sign for a line: its largest component positive
     w, v = xi[:3], xi[3:]
-    nw = np.linalg.norm(w)
-    if nw < 1e-9 * max(np.linalg.norm(v), 1.0):
+    nw = float(np.linalg.norm(w))
+    if nw < 1e-9 * max(float(np.linalg.norm(v)), 1.0):
         return None, None, v / np.linalg.norm(v)
     return float(w @ v / nw**2), np.cross(w, v) / nw**2, w / nw
 
@@ -162,7 +162,10 @@ def _partial_name(h, p, d, named: Named) -> str | None:
     """A screw off the named lines, named as far as its axis allows: a named point on it, or
     its direction, with the rest in coordinates at the witness."""
     dn = _direction_name(d, named)
-    coords = lambda v: "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
+
+    def coords(v) -> str:
+        return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
+
     if h is None:
         return f"translation along {dn}" if dn is not None else None
     what = "rotation" if abs(h) < 1e-9 else f"screw of pitch {h:.4g}"

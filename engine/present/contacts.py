@@ -21,6 +21,7 @@ def _why(s: Step) -> str:
 
 def text(d: ContactDerivation, ascii: bool = False) -> str:
     e = d.entry
+    assert d.derived is not None and d.equivalent is not None, "a checked derivation (certificate.contacts)"
     aka = f" (also {', '.join(e.aliases)})" if e.aliases else ""
     out = [f"{e.name}{aka}: {e.fingertip} fingertip, {e.object} object, friction {e.friction}"]
     for s in d.steps:
@@ -41,6 +42,7 @@ def text(d: ContactDerivation, ascii: bool = False) -> str:
 
 def to_json(d: ContactDerivation, ascii: bool = False) -> dict:
     e = d.entry
+    assert d.derived is not None and d.equivalent is not None, "a checked derivation (certificate.contacts)"
     return {
         "name": e.name, "aliases": list(e.aliases), "fingertip": e.fingertip, "object": e.object,
         "friction": e.friction,

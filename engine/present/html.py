@@ -66,6 +66,7 @@ class MathMLPrinter(UnicodePrinter):
 
     def _print_Sub(self, s: Sub) -> str:
         m = re.fullmatch(r"([A-Z]+)(\d*)", s.kind)
+        assert m is not None, s.kind  # a kind is capitals and digits (terms.SIGNATURES)
         letter = f'<mi mathvariant="normal">{esc(m.group(1))}</mi>'
         kind = f"<msub>{letter}<mn>{m.group(2)}</mn></msub>" if m.group(2) else letter
         return f"<mrow>{self.mo('{')}{kind}{self._args(s.args) if s.args else ''}{self.mo('}')}</mrow>"

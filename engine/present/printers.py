@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..algebra import latex, terms
+from ..algebra import latex as latex_terms, terms
 from ..algebra.latex import TEX_SYMBOL, tex_text
 from ..algebra.terms import Code, Meet, Phrase, Product
 
@@ -184,7 +184,7 @@ def content(a) -> Content:
         one = contact or (opens and s.lhs == s.rhs)
         lines.append(Line(s.number, s.label if opens else None, None if one or not opens else s.lhs, s.rhs,
                           s.relation, contact, _why(a, s)))
-    ident = ()
+    ident: tuple[Phrase, ...] = ()
     if a.identification is not None:
         from ..naming.identify import status_text
 
@@ -269,7 +269,7 @@ class MarkdownPrinter(UnicodePrinter):
         return "\n".join(out) + "\n"
 
 
-class LatexPrinter(latex.LatexPrinter, UnicodePrinter):
+class LatexPrinter(latex_terms.LatexPrinter, UnicodePrinter):
     """The analysis in LaTeX: its steps as an align block, justifications, result and rules."""
 
     # Width of one line of an equation, labels included, in characters of the Unicode
@@ -332,7 +332,7 @@ class LatexPrinter(latex.LatexPrinter, UnicodePrinter):
             head = (self.label(ln.label) + " ") if ln.label is not None else ""
             rel = TEX_SYMBOL.get(ln.relation, ln.relation)
             if ln.contact:  # in the right column, so that the contact's name does not widen the left one
-                step = self.rows(rf"&{head}\colon ", self.pieces(ln.rhs), budget, 2 + len(ln.label))
+                step = self.rows(rf"&{head}\colon ", self.pieces(ln.rhs), budget, 2 + len(ln.label or ""))
             elif ln.lhs is not None:
                 step = self.rows(f"{head}&= ", self.pieces(ln.lhs), budget)
                 step += self.rows(rf"&{rel} ", self.pieces(ln.rhs), budget)

@@ -112,7 +112,8 @@ def schemes_text(hand: Hand, s, m, obj: int | None = None, ascii: bool = False, 
         count = sum(c.count for c in classes)
         o = classes[0].outcome
         verb = "leaves" if count == 1 else "leave"
-        out.append(f"    {plural(count, 'scheme')} {verb} {'at most ' if o.bound else ''}{term.render(ascii)} uncontrolled (dim {o.dim}, {_how(o)}); "
+        bound = "at most " if o.bound else ""
+        out.append(f"    {plural(count, 'scheme')} {verb} {bound}{term.render(ascii)} uncontrolled (dim {o.dim}, {_how(o)}); "
                    f"e.g. {_actuating(classes[0].example())}")
     if len(items) > limit:
         rest = items[limit:]

@@ -18,12 +18,12 @@ def layout(stage: Stage) -> dict[str, tuple[float, float]]:
         return {"palm": (0.0, 0.0), "object": (0.0, 3.2)}
     fingers: list[str] = []
     for e in stage.edges:
-        if e.finger not in fingers:
+        if e.finger is not None and e.finger not in fingers:  # (a written edge is a finger's)
             fingers.append(e.finger)
     depth = dict.fromkeys(fingers, 0)
     at = {"palm": (0.0, 0.0)}
     for e in stage.edges:
-        if e.kind == "joint":
+        if e.kind == "joint" and e.finger is not None:
             depth[e.finger] += 1
             column = fingers.index(e.finger) - (len(fingers) - 1) / 2
             at[e.target] = (3.0 * column, 1.6 * depth[e.finger])
@@ -99,7 +99,8 @@ def to_dot(hand: Hand, staged: list[Stage]) -> str:
             label = str(n.number) if n.kind == "link" else f"{n.number}\\n{n.kind}"
             out.append(f"    {_q(st.letter + ':' + n.id)} [label=\"{label}\"{shape}];")
         for e in st.edges:
-            style = ", style=dashed" if e.kind == "contact" else ", color=red3, fontcolor=red3" if e.status == "unresolved" else ""
+            style = (", style=dashed" if e.kind == "contact" else
+                     ", color=red3, fontcolor=red3" if e.status == "unresolved" else "")
             out.append(f"    {_q(st.letter + ':' + e.source)} -- {_q(st.letter + ':' + e.target)} "
                        f"[label={_q(edge_label(e))}{style}];")
         out.append("  }")

@@ -25,7 +25,8 @@ def _claim_verdict(c: Comparison) -> list[str]:
     if not c.same_tangent:
         out.append("  their tangent spaces at the grasp differ")
     if not c.rhs_in_lhs:
-        out.append("  the claim contains displacements the hand does not allow (a sampled element of the claim is not in the set)")
+        out.append("  the claim contains displacements the hand does not allow (a sampled element of the claim is not in"
+                   " the set)")
     if not c.lhs_in_rhs:
         out.append("  the hand allows displacements outside the claim (a sampled element of the set is not in the claim)")
     return out

@@ -15,7 +15,8 @@ import numpy as np
 from ..certificate import lie
 from ..certificate.certify import certify_seed, closed_chain
 from . import motion as mo
-from .drawing import Drawing, Element, Pose, _axis_rows, hand_elements, object_twists
+from .drawing import Drawing, Element, hand_elements
+from .pose import Pose, _axis_rows, object_twists
 
 DIGITS = 6  # decimals of the coordinates written (the hand's size is about 1, or 0.1 m for a real one)
 
@@ -63,7 +64,7 @@ def _points(elements: list[Element], ids: list[int]) -> list[float]:
 
 
 def _path_frames(d: Drawing, e: Element, path: mo.Path, moving: list[int], obj: int) -> list[list[float]]:
-    if path.mode == "finite":
+    if path.mode == "finite" and path.thetas is not None:
         return [_points(hand_elements(Pose(d.hand, d.witness, Theta), d.scale), moving) for Theta in path.thetas]
     xi = mo.twist(e.motion, e.points[0], e.direction, e.pitch)
     frames = []

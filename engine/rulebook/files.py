@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from lark import Lark, Token, Transformer, v_args
@@ -26,12 +26,12 @@ from .conditions import CONDITIONS
 from .ruleset import ARGS, FAMILIES, Condition, Rule, RuleSet, _arg_data, _term_data, _term_from, _variables
 
 
-@lru_cache(maxsize=None)
+@cache
 def _parser() -> Lark:
     return parser("rules", propagate_positions=True)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _condition_parser() -> Lark:
     return parser("conditions", propagate_positions=True)
 
@@ -66,7 +66,7 @@ class _ToRules(Transformer):
     def start(self, c):
         return c
 
-    def _expr(self, tok: Token) -> Term:
+    def _expr(self, tok: Token) -> tuple[Term, Token]:
         body = str(tok).rstrip()
         try:
             return parse_term(body, path=self.path, line=tok.line, column=tok.column), tok
@@ -179,7 +179,7 @@ class _ToRules(Transformer):
         rtok = got.get("gives") or got["within"]
         rhs, _ = self._expr(rtok)
         known = _variables(lhs, {})
-        for name, kind in _variables(rhs, {}).items():
+        for name in _variables(rhs, {}):
             if name not in known:
                 col = rtok.column + _find_name(str(rtok), name)
                 _fail(f"rule {rid}: '{name}' appears in the result but not in `match`", self.path, self.text,
@@ -261,7 +261,7 @@ def _rule_from(x: dict) -> Rule:
                 spans=tuple((k, tuple(s)) for k, s in x["spans"]))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _sources_key() -> str:
     """What a parse depends on besides the file: the grammars and the condition registry."""
     h = hashlib.sha256(RULES_FORMAT.encode())
@@ -288,7 +288,8 @@ def _cached_parse(text: str, path: str) -> list[Rule]:
 def load_rules(paths: list[Path] | None = None) -> RuleSet:
     """Every rule of the shipped tables, or of the given files; ids are unique."""
     files = paths if paths is not None else sorted(data_dir("rules").glob("*.rules"))
-    rules, seen = [], {}
+    rules: list[Rule] = []
+    seen: dict[str, str] = {}
     for f in files:
         text = decode(Path(f).read_bytes(), str(f))  # not UTF-8: an error at the byte, as for a .hand file
         for r in _cached_parse(text, str(f)):
@@ -302,7 +303,7 @@ def load_rules(paths: list[Path] | None = None) -> RuleSet:
     return RuleSet(rules)
 
 
-@lru_cache(maxsize=None)
+@cache
 def default_rules() -> RuleSet:
     return load_rules()
 

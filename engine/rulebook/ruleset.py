@@ -61,8 +61,8 @@ class Rule:
 
     def span(self, what: str = "rule") -> Span:
         """The span of the rule's id ("rule") or of a clause's expression ("match", "gives", …)."""
-        at = dict(self.spans)
-        at = at.get(what, at.get("rule"))
+        spans = dict(self.spans)
+        at = spans.get(what, spans.get("rule"))
         return NOWHERE if at is None else _span_from(at)
 
     def __str__(self) -> str:
@@ -91,7 +91,11 @@ class RuleSet:
 
     It behaves as the tuple of its rules (iteration, `len`, `+`, `in`)."""
 
-    __slots__ = ("rules", "digest", "_hash", "_indexes")
+    __slots__ = ("_hash", "_indexes", "digest", "rules")
+    rules: tuple[Rule, ...]
+    digest: str
+    _hash: int
+    _indexes: dict
 
     def __init__(self, rules=()):
         rules = tuple(rules)
@@ -105,7 +109,7 @@ class RuleSet:
         object.__setattr__(self, "_indexes", {})
 
     @classmethod
-    def of(cls, rules) -> "RuleSet":
+    def of(cls, rules) -> RuleSet:
         """`rules` as a RuleSet (itself, if it is one); `files.rule_set` reads None as the
         shipped tables."""
         return rules if isinstance(rules, RuleSet) else cls(rules)
@@ -128,10 +132,10 @@ class RuleSet:
     def __getitem__(self, i):
         return self.rules[i]
 
-    def __add__(self, other) -> "RuleSet":
+    def __add__(self, other) -> RuleSet:
         return RuleSet(self.rules + tuple(other))
 
-    def __radd__(self, other) -> "RuleSet":
+    def __radd__(self, other) -> RuleSet:
         return RuleSet(tuple(other) + self.rules)
 
     def __repr__(self) -> str:
@@ -155,7 +159,7 @@ class RuleSet:
             for n, r in enumerate(self.rules):
                 if r.family not in families or r.relation != "=" or isinstance(r.lhs, Meet) != (what == "meet"):
                     continue
-                heads = {_head(p) for p in r.lhs.parts} if what == "meet" else {_head(r.lhs)}
+                heads = {_head(p) for p in r.lhs.parts} if isinstance(r.lhs, Meet) else {_head(r.lhs)}
                 for h in heads:
                     hit.setdefault(h, []).append((n, r))
             self._indexes[key] = hit
@@ -165,7 +169,7 @@ class RuleSet:
 def _head(t: Term) -> str | None:
     """What a pattern's first factor needs of a term's: its kind (None for a term variable)."""
     f = t.factors[0] if isinstance(t, Product) else t
-    return f.kind if not isinstance(f, Var) else None
+    return f.kind if isinstance(f, Sub) else None
 
 
 # -- rules as data: what a rule set's digest hashes, and what the cache of a rule file keeps --
