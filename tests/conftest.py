@@ -7,17 +7,10 @@ measures it (`pytest --durations=0`). So that the marks cannot go stale silently
 with a line for each case its own timing contradicts: not marked, yet over SLOW_CPU seconds of
 CPU; marked, yet under QUICK_CPU. A report, never a failure: timings on a shared machine are
 noise. CPU time (the process's and its children's), because the wall time under load is two
-to three times the idle one, and the CPU time less so; a case's own, without the fixtures it
-shares with others (module- or session-scoped), which whichever case comes first sets up.
-
-The run keeps its JSON caches (parsed rule files, the contact catalog) in a folder of its own,
-removed at its end: no test depends on what another checkout or an earlier run cached, and the
-user's cache does not gain a file for every temporary rule file of every run.
+to three times the idle one, and the CPU time less so.
 """
 
 import os
-import shutil
-import tempfile
 
 import pytest
 
@@ -25,24 +18,8 @@ SLOW_CPU = 2.0  # four times the mark's half second: a loaded machine and a case
 QUICK_CPU = 0.1
 
 _cpu: dict[str, float] = {}
-_shared: dict[str, float] = {}  # of that, in setting up fixtures it shares with other cases
-_cache: dict[str, str | None] = {}
 _marked: set[str] = set()
 _passed: set[str] = set()
-
-
-def pytest_configure(config):
-    _cache["was"] = os.environ.get("DEXGROUP_CACHE_DIR")
-    _cache["dir"] = os.environ["DEXGROUP_CACHE_DIR"] = tempfile.mkdtemp(prefix="dexgroup-tests-cache-")
-
-
-def pytest_unconfigure(config):
-    shutil.rmtree(_cache.pop("dir"), ignore_errors=True)
-    was = _cache.pop("was")
-    if was is None:
-        os.environ.pop("DEXGROUP_CACHE_DIR", None)
-    else:
-        os.environ["DEXGROUP_CACHE_DIR"] = was
 
 
 def _now() -> float:
@@ -52,20 +29,11 @@ def _now() -> float:
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_protocol(item, nextitem):
-    _shared[item.nodeid] = 0.0
     start = _now()
     yield
-    _cpu[item.nodeid] = _now() - start - _shared[item.nodeid]
+    _cpu[item.nodeid] = _now() - start
     if item.get_closest_marker("slow"):
         _marked.add(item.nodeid)
-
-
-@pytest.hookimpl(hookwrapper=True)
-def pytest_fixture_setup(fixturedef, request):
-    start = _now()
-    yield
-    if fixturedef.scope != "function" and _shared:
-        _shared[next(reversed(_shared))] += _now() - start  # the case being set up is the last one keyed
 
 
 def pytest_runtest_logreport(report):

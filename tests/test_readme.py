@@ -132,8 +132,7 @@ def test_the_matcher_skips_only_where_the_quote_says_so():
 # The README's Python API block: `expression  # what it shows` for these lines (a `…` in the
 # comment stands for any text; prose may follow the value after ': ' or ', ').
 API_LINES = ["hand", "a", "a.result, a.dim, a.status", "a.agrees, a.ok", "dexgroup.__version__",
-             'dexgroup.analyze(hand, actuate=["A1", "B1", "A2", "B2"]).result', "dexgroup.mobility(hand)",
-             "s.result, s.status, s.dim"]
+             'dexgroup.analyze(hand, actuate=["A1", "B1", "A2", "B2"]).result', "dexgroup.mobility(hand)"]
 
 
 def _api_comments() -> dict[str, str]:
@@ -160,7 +159,7 @@ def test_the_readme_python_api_lines_show_what_they_return():
     comments = _api_comments()
     hand = dexgroup.load("2F-2RR")
     a = dexgroup.analyze(hand)
-    scope = {"dexgroup": dexgroup, "hand": hand, "a": a, "s": dexgroup.simplify("G(u) ∩ G(v)")}
+    scope = {"dexgroup": dexgroup, "hand": hand, "a": a}
     for code in API_LINES:
         assert code in comments, f"the README's API block no longer has `{code}`"
         value = eval(code, scope)  # noqa: S307 (the README's own example lines)
@@ -188,13 +187,12 @@ def test_the_readme_is_short_and_its_links_lead_somewhere():
     assert len(text.split("\n")) <= 400
     links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
     assert any(link.startswith("docs/") for link in links)
-    # A page the docs' build generates is in the site's navigation, not in docs/.
-    site_pages = {f"docs/{page}" for page in re.findall(r":\s*(\S+\.md)\s*$", (REPO / "mkdocs.yml").read_text(
-        encoding="utf-8"), re.MULTILINE)}
     for link in links:
         if "://" in link:
             continue
-        assert (REPO / link).exists() or link in site_pages, f"README links to {link}, which is not in the repository"
+        target = REPO / link
+        generated = {"docs/reference/cli.md", "docs/reference/api.md", "docs/reference/rules.md"}
+        assert target.exists() or link in generated, f"README links to {link}, which is not in the repository"
 
 
 def test_the_command_table_names_every_option_and_no_other():

@@ -20,8 +20,9 @@ from support import CATALOG, HANDS_DIR
 # Imported by neither command: the certificate's least squares (scipy), the drawings
 # (matplotlib), MJCF import (mujoco), the graphs of kinematic constraints (networkx); and
 # pydantic, which validates a catalog only when it is not in the cache yet (its import and
-# validators cost about 0.15 s).
-NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic")
+# validators cost about 0.15 s); Dask, which only `design`, `repair` and `sweep` with --workers or
+# --scheduler start.
+NEVER = ("scipy", "matplotlib", "mujoco", "networkx", "pydantic", "dask", "distributed")
 # `check` computes nothing numeric: not even numpy, nor BLAS's thread limits.
 NOT_FOR_CHECK = NEVER + ("numpy", "threadpoolctl")
 # dexgroup's own modules that only the certificate, the identification and `--rules` need.

@@ -1,0 +1,160 @@
+"""`design`, `repair` and `sweep`: from a task to a hand (dexgroup.design), on one process or Dask."""
+
+from __future__ import annotations
+
+import re
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import click
+
+from ..errors import DexgroupError, did_you_mean
+from .common import FORCE, Choice, _emit, _plain, _write_new
+
+FORMATS3 = Choice(["text", "json", "markdown"])
+WORKERS = click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
+                       help="Worker processes: 1 runs here; N starts a local Dask cluster of N processes.")
+SCHEDULER = click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this running Dask cluster instead.")
+
+
+class _Range(click.ParamType):
+    """`3` or `2..4`."""
+
+    name = "N|A..B"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        m = re.fullmatch(r"\s*(\d+)\s*(?:\.\.\s*(\d+)\s*)?", str(value))
+        if not m:
+            self.fail(f"{value!r} is neither a number nor a range A..B", param, ctx)
+        lo, hi = int(m[1]), int(m[2] or m[1])
+        if not 1 <= lo <= hi:
+            self.fail(f"{value!r}: the fingers go from 1 up, A ≤ B", param, ctx)
+        return lo, hi
+
+
+def _kinds(text: str) -> tuple[str, ...]:
+    from ..design.space import KINDS
+
+    kinds = tuple(k.strip().upper() for k in text.split(",") if k.strip())
+    bad = [k for k in kinds if k not in KINDS]
+    if bad or not kinds:
+        raise click.BadParameter(f"{', '.join(bad) or text!r}: the joints are {', '.join(KINDS)} "
+                                 "(revolute, prismatic, helical, cylindrical, universal, spherical)",
+                                 param_hint="--joints")
+    return tuple(dict.fromkeys(kinds))
+
+
+def _contacts(text: str | None) -> tuple[str, ...] | None:
+    if not text:
+        return None
+    from ..hand.catalog import contact_names, load_contacts
+
+    names = contact_names(load_contacts())
+    out = []
+    for name in (x.strip() for x in text.split(",") if x.strip()):
+        if name not in names:
+            raise click.BadParameter(f"unknown contact type {name!r}{did_you_mean(name, list(names))}",
+                                     param_hint="--contacts")
+        out.append(names[name].name)
+    return tuple(dict.fromkeys(out))
+
+
+@contextmanager
+def _reporter(label: str, fmt: str):
+    """A progress callback `(stage, done, total)`: one line on stderr when it is a terminal."""
+    if not (sys.stderr.isatty() and fmt == "text"):
+        yield lambda stage, done, total: None
+        return
+    start, shown = time.monotonic(), [0.0]
+
+    def show(stage, done, total):
+        now = time.monotonic()
+        if now - shown[0] < 0.1 and (total is None or done < total):
+            return
+        shown[0] = now
+        of = f"/{total:,}" if total else ""
+        click.echo(f"\r\x1b[K{label}: {stage} {done:,}{of} ({now - start:.0f} s)", nl=False, err=True)
+
+    try:
+        yield show
+    finally:
+        click.echo("\r\x1b[K", nl=False, err=True)
+
+
+def executor(workers: int, scheduler: str | None):
+    from ..design.cluster import executor as make
+
+    return make(workers, scheduler)
+
+
+def _output_dir(path: str) -> Path:
+    target = Path(path)
+    if target.exists() and not target.is_dir():
+        raise DexgroupError(f"{path} is a file; -o takes a directory to write the designs into", path=path,
+                            label="bad-output")
+    if not target.parent.is_dir():
+        raise DexgroupError(f"cannot write into {path}: there is no directory {target.parent}", path=path,
+                            label="bad-output")
+    return target
+
+
+@click.command()
+@click.option("--target", required=True, metavar="SET",
+              help="The object's displacement set to design for, e.g. 'G(z)'.")
+@click.option("--fingers", type=_Range(), default="3", show_default=True, help="How many fingers: N, or A..B.")
+@click.option("--max-joints", type=click.IntRange(min=0, max=4), default=2, show_default=True,
+              help="Joints per finger, at most.")
+@click.option("--joints", "kinds", default="R,P,H,C,U,S", show_default=True, help="The joint kinds to use.")
+@click.option("--contacts", help="The contact types to use, comma-separated (default: the whole catalog).")
+@click.option("--max-actuators", type=click.IntRange(min=0), help="Leave out designs that need more actuators.")
+@click.option("--limit", type=click.IntRange(min=0), default=10, show_default=True,
+              help="How many designs to list (each certified); 0: every design.")
+@click.option("--uncontrollable", is_flag=True, help="Also list designs that no choice of actuators controls.")
+@WORKERS
+@SCHEDULER
+@click.option("-o", "out", type=click.Path(),
+              help="Write each design into this directory as a .hand with its derivation.")
+@click.option("--format", "fmt", type=FORMATS3, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+@FORCE
+def design(target, fingers, max_joints, kinds, contacts, max_actuators, limit, uncontrollable, workers, scheduler,
+           out, fmt, ascii, force) -> None:
+    """Hand architectures whose object can make exactly the displacements SET, cheapest first: fewest joints,
+    then actuators, then the simplest contacts; each one's derivation proves SET and its certificate agrees."""
+    from ..design.search import Problem, design as search
+    from ..design.space import Vocabulary
+    from ..present import design as rep, printers
+
+    if out:
+        _output_dir(out)
+    voc = Vocabulary(kinds=_kinds(kinds), contacts=_contacts(contacts), max_joints=max_joints)
+    problem = Problem(target, fingers, voc, max_actuators, limit, uncontrollable)
+    describe = (printers.text if not ascii else _ascii_text) if out else None
+    with executor(workers, scheduler) as ex, _reporter("design", fmt) as progress:
+        result = search(problem, ex, progress, describe)
+    if out:
+        folder = Path(out)
+        folder.mkdir(exist_ok=True)
+        for n, d in enumerate(result.designs, 1):
+            path = folder / f"{n:02d}-design-{d.hash}.hand"
+            text = rep.hand_file(d)
+            _write_new(str(path), lambda tmp, text=text: Path(tmp).write_text(text, encoding="utf-8"), force)
+        click.echo(f"wrote {len(result.designs)} design{'s' * (len(result.designs) != 1)} into {out}", err=True)
+    if fmt == "markdown":
+        click.echo(_plain(rep.design_markdown(result), ascii))
+    else:
+        _emit(fmt, _plain(rep.design_text(result), ascii), rep.design_json(result))
+    if not result.complete:
+        click.echo("interrupted: the designs above are those certified so far", err=True)
+        sys.exit(130)
+
+
+def _ascii_text(a) -> str:
+    from ..present import printers
+
+    return printers.text(a, ascii=True)
+

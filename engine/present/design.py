@@ -1,0 +1,130 @@
+"""Printers for `design`: the designs found, cheapest first, and the search's figures; text,
+Markdown and JSON; and each design as a `.hand` file headed by its derivation.
+
+They only read a search's Result (`dexgroup.design.search`).
+"""
+
+from __future__ import annotations
+
+from ..design.search import Design, Result
+from .schemes import plural
+
+
+def _finger(f) -> str:
+    parts = []
+    for j in f.joints:
+        where = f" {j.point}" if j.point else ""
+        along = f" along {', '.join(map(str, j.directions))}" if j.directions else ""
+        pitch = f" pitch {j.pitch}" if j.pitch is not None else ""
+        parts.append(f"{j.kind}{where}{along}{pitch}")
+    c = f.contact
+    opts = "".join(f" {k} {v}" for k, v in (("normal", c.normal), ("along", c.along)) if v is not None)
+    parts.append(f"contact {c.name} {c.type}{opts}")
+    return " · ".join(parts)
+
+
+def _relations(hand) -> str:
+    return "; ".join(str(r) for r in hand.relations)
+
+
+def _control(d: Design) -> str:
+    if d.actuators is None:
+        return "no actuation controls the object"
+    e = d.check["escapes"]
+    how = "proved" if e["status"] == "proved" else (
+        "rigid at first order; the certificate finds nothing escapes" if e["status"] in ("identified", "unnamed")
+        else e["status"])
+    return f"actuating {' '.join(d.scheme)} controls the object ({how})"
+
+
+def _vocabulary(result: Result) -> str:
+    p = result.problem
+    v = p.vocabulary
+    lo, hi = p.fingers
+    fingers = f"{lo} finger{'s' * (lo != 1)}" if lo == hi else f"{lo} to {hi} fingers"
+    contacts = ", ".join(v.contacts) if v.contacts else "every contact type of the catalog"
+    return (f"{fingers}, at most {v.max_joints} joint{'s' * (v.max_joints != 1)} each ({', '.join(v.kinds)}); "
+            f"{contacts}")
+
+
+def _stats_line(result: Result) -> str:
+    s = result.stats
+    return (f"searched {plural(s.fingers, 'finger')} ({s.fingers_pruned:,} dropped: their set cannot contain the"
+            f" target, or no intersection rule takes it), {plural(s.candidates, 'candidate')} derived"
+            f" ({s.matched:,} with the target's set), {s.pruned:,} designs pruned; {s.seconds:.1f} s"
+            f" ({s.per_second:.0f} candidates/s), {result.where}")
+
+
+def design_text(result: Result) -> str:
+    p = result.problem
+    lines = [f"design for {p.target}: {_vocabulary(result)}"]
+    if not result.designs:
+        lines.append("  no design found" + ("" if result.complete else " before the interruption"))
+    else:
+        lines.append(f"  {plural(len(result.designs), 'design')}, cheapest first (joints, then actuators, then contact"
+                     f" simplicity); each analysed with its certificate: {p.target} proved, the certificate agrees")
+    for n, d in enumerate(result.designs, 1):
+        hand = d.spec.hand()
+        k = "no actuation controls it" if d.actuators is None else plural(d.actuators, "actuator")
+        lines.append(f"  {n}. {plural(d.joints, 'joint')}, {k}: design-{d.hash}")
+        for f in hand.fingers:
+            lines.append(f"       finger {f.name}: {_finger(f)}")
+        if hand.relations:
+            lines.append(f"       {_relations(hand)}")
+        lines.append(f"       {_control(d)}")
+    if result.more:
+        lines.append(f"  … and {plural(result.more, 'more design')} derived with this set (not certified);"
+                     " `--limit 0` lists every design")
+    lines.append(_stats_line(result))
+    return "\n".join(lines)
+
+
+def design_markdown(result: Result) -> str:
+    p = result.problem
+    lines = [f"# Designs for {p.target}", "", _vocabulary(result).capitalize() + ".", "",
+             "| # | design | joints | actuators | fingers | control |", "|---|---|---|---|---|---|"]
+    for n, d in enumerate(result.designs, 1):
+        hand = d.spec.hand()
+        fingers = "<br>".join(f"{f.name}: {_finger(f)}" for f in hand.fingers)
+        if hand.relations:
+            fingers += f"<br>{_relations(hand)}"
+        k = "—" if d.actuators is None else str(d.actuators)
+        lines.append(f"| {n} | `design-{d.hash}` | {d.joints} | {k} | {fingers} | {_control(d)} |")
+    lines += ["", _stats_line(result)]
+    return "\n".join(lines)
+
+
+def design_json(result: Result) -> dict:
+    s = result.stats
+    return {
+        "target": result.problem.target,
+        "designs": [
+            {
+                "rank": n,
+                "hash": d.hash,
+                "hand": d.check["hand"],
+                "joints": d.joints,
+                "actuators": d.actuators,
+                "scheme": list(d.scheme),
+                "set": d.check["set"],
+                "status": d.check["status"],
+                "dim": d.check["dim"],
+                "control": d.check["escapes"],
+                "contact_simplicity": d.contact_cost,
+            }
+            for n, d in enumerate(result.designs, 1)
+        ],
+        "more": result.more,
+        "complete": result.complete,
+        "stats": {"candidates": s.candidates, "pruned": s.pruned, "seconds": round(s.seconds, 3),
+                  "per_second": round(s.per_second, 1), "fingers": s.fingers, "fingers_pruned": s.fingers_pruned,
+                  "derived": s.derived, "matched": s.matched, "certified": s.certified, "rejected": s.rejected,
+                  "where": result.where},
+    }
+
+
+def hand_file(d: Design) -> str:
+    """The design's `.hand` text, headed by its analysis (as comments: the file stays a hand)."""
+    head = [f"# design-{d.hash}: found by `dexgroup design`; its analysis:"]
+    head += [f"# {line}".rstrip() for line in (d.check.get("analysis") or "").splitlines()]
+    return "\n".join(head) + "\n" + d.check["hand"]

@@ -1,0 +1,27 @@
+"""design, repair and sweep on a real Dask cluster (distributed.LocalCluster, two worker
+processes): the same answers as in this process. All slow: a cluster takes seconds to start."""
+
+from __future__ import annotations
+
+import pytest
+
+from dask_cluster import cluster  # noqa: F401  (the fixture)
+from dexgroup.design.cluster import executor
+from dexgroup.design.search import Problem, design
+from dexgroup.design.space import Vocabulary
+
+pytestmark = pytest.mark.slow
+
+
+def test_the_designs_are_the_same_on_a_local_cluster(cluster):  # noqa: F811
+    voc = Vocabulary(kinds=("R", "P"), contacts=("point-with-friction", "line-with-friction"), max_joints=2)
+    problem = Problem("G(z)", (3, 3), voc, limit=4)
+    here = design(problem)
+    with executor(scheduler=cluster.scheduler_address) as ex:
+        there = design(problem, ex)
+    assert [(d.hash, d.key, d.scheme) for d in there.designs] == [(d.hash, d.key, d.scheme) for d in here.designs]
+    assert len(here.designs) == 4 and (there.stats.candidates, there.stats.pruned) == (here.stats.candidates,
+                                                                                       here.stats.pruned)
+    assert "2 workers" in there.where
+
+
