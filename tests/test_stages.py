@@ -8,11 +8,13 @@ the numeric certificate, not copied from the paper's figures or equations.
 from __future__ import annotations
 
 import json
+from collections import Counter
 import shutil
 from xml.etree import ElementTree
 
 import pytest
 
+import dexgroup
 from dexgroup.api import analyze
 from dexgroup.cli import main
 from dexgroup.derivation.engine import derive
@@ -172,3 +174,39 @@ def test_stages_of_coupled_joints_are_outer_bounds():
     relations = {e.name: e.relation for st in staged[1:] for e in st.edges}
     assert relations == {"Sa_tip": "⊆", "Sb_tip": "=", "P1": "⊆"}  # finger a's distal joint mimics its proximal one
     assert "Sa_tip ⊆ {G(y)}" in to_dot(hand, staged) and "Sb_tip = {G(y)}" in to_dot(hand, staged)
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_the_recorded_graph_is_the_derivation(name):
+    """The stages are views of one record, the derivation's graph: each reduction's steps are
+    the derivation's steps of its label, consecutive (the final edge's last may be the
+    presentation's "result"); a parallel reduction's first step cites the last steps of the
+    edges it replaced, a serial one replaces its finger's joints and contact as written; every
+    edge is replaced once, at a later stage than it was made; the final edge carries the
+    derivation's result."""
+    import networkx as nx
+
+    hand = catalog_hand(name)
+    d = derive(hand)
+    g = d.graph
+    by_number = {s.number: s for s in d.steps}
+    for e in g.edges:
+        if e.kind in ("joint", "contact"):
+            assert e.stage == 0 and not e.steps
+            continue
+        assert list(e.steps) == list(range(e.steps[0], e.steps[-1] + 1))
+        labels = [by_number[n].label for n in e.steps]
+        assert labels[0] == e.name and set(labels[:-1]) <= {e.name} and labels[-1] in (e.name, "result")
+        replaced = [g.edges[i] for i in e.replaced]
+        assert all(r.stage < e.stage and g.ended[r.id] == e.stage for r in replaced)
+        if e.kind == "serial":
+            f = hand.finger(e.finger)
+            assert [r.part for r in replaced] == [*f.joints, f.contact]
+        else:
+            assert set(by_number[e.steps[0]].premises) == {r.steps[-1] for r in replaced}
+            assert tuple(r.name for r in replaced) == e.operands
+    (last,) = g.alive()
+    assert last.subgroup == d.result
+    # λ is the cycle rank of the graph as written: eq. (2)'s count, and networkx's cycle basis
+    assert g.loops == dexgroup.mobility(hand).loops == len(nx.cycle_basis(nx.Graph(g.to_networkx()))) + sum(
+        k - 1 for k in Counter(frozenset(e) for e in g.to_networkx().edges()).values())

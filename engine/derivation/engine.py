@@ -25,6 +25,7 @@ from ..hand.model import Hand
 from ..rulebook.conditions import Context, GeneralPosition
 from ..rulebook.files import rule_set
 from ..rulebook.ruleset import Rule
+from .graph import OBJECT, PALM, ConstraintGraph
 from .hand_terms import contact_term, finger_term, finite_contact_term
 from .matching import (
     _NotApplicable,
@@ -317,6 +318,9 @@ class Engine:
                          note="directions written by their parallel class, from the declared relations").number
         t, last = self.simplify(d, label, norm, last)
         d.fingers[f.name] = t
+        if d.graph is not None:
+            d.graph.reduce("serial", label, PALM, OBJECT, t, tuple(range(s.number, last + 1)), (f.name,),
+                           tuple(e.id for e in d.graph.of(f.name)), "⊆" if coupled else "=", f.name)
         return label, t, last
 
     def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int | None]]) -> int | None:
@@ -350,6 +354,7 @@ class Engine:
                           rule=rule.id, premises=tuple(r[2] for r in members), assumptions=assumptions,
                           note=" ∩ ".join(r[0] for r in members))
                 t, last = self.simplify(d, label, result, s.number)
+                _record(d, "parallel", label, t, s.number, last, tuple(r[0] for r in members))
                 reduced = [r for r in reduced if r not in members] + [(label, t, last)]
                 continue
             i, x, j, y, steps = found
@@ -357,6 +362,7 @@ class Engine:
             label = f"P{count}"
             lhs: Term = Meet((x[1], y[1]))
             premises: tuple = (x[2], y[2])
+            first = len(d.steps) + 1
             for k, st in enumerate(steps):
                 s = _cite(d, st.rule).add(
                     label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
@@ -364,6 +370,7 @@ class Engine:
                     note=f"{x[0]} ∩ {y[0]}" + (f"; {st.note}" if st.note else "") if k == 0 else st.note)
                 lhs, premises = st.result, (s.number,)
             t, last = self.simplify(d, label, steps[-1].result, s.number)
+            _record(d, "parallel", label, t, first, last, (x[0], y[0]))
             reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
         if len(reduced) == 1:
             d.result = reduced[0][1]
@@ -375,6 +382,7 @@ class Engine:
         s = d.add(label="P", lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
                   premises=tuple(r[2] for r in reduced),
                   note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
+        _record(d, "unreduced", "P", d.result, s.number, s.number, tuple(r[0] for r in reduced))
         return s.number
 
     def _reduce_group(self, reduced: list):
@@ -392,7 +400,7 @@ class Engine:
         if hand is None:
             raise ValueError("an Engine without a hand simplifies terms, it derives nothing")
         self.counts = {}  # this derivation's work (a memoised pair is not tried again)
-        d = Derivation(hand=hand, locked=locked, rule_counts=self.counts)
+        d = Derivation(hand=hand, locked=locked, rule_counts=self.counts, graph=ConstraintGraph.written(hand))
         catalog = contact_names(load_contacts())
 
         # Step 1: contact models
@@ -413,12 +421,23 @@ class Engine:
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
         t = d.result
         for rw in self.product_rewrites(t, self.schedule.present) if t is not None else ():
-            _cite(d, rw.rule).add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id, premises=(last,),
-                  assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}", window=rw.window,
-                  replaced=rw.replaced)
+            s = _cite(d, rw.rule).add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
+                      premises=(last,), assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}",
+                      window=rw.window, replaced=rw.replaced)
             d.result = rw.result
+            d.graph.present(rw.result, s.number)
             break
         return d
+
+
+def _record(d: Derivation, kind: str, label: str, t: Term, first: int, last: int, operands: tuple[str, ...]) -> None:
+    """A parallel reduction of the edges `operands` into the edge `label`, palm to object, in the
+    derivation's graph, with its steps (`first` to `last`); an outer bound if one of them is."""
+    if d.graph is None:
+        return
+    alive = {e.name: e for e in d.graph.alive()}
+    relation = "⊆" if any(alive[o].relation == "⊆" for o in operands) else "="
+    d.graph.reduce(kind, label, PALM, OBJECT, t, tuple(range(first, last + 1)), operands, relation=relation)
 
 
 def _cite(d, rule):

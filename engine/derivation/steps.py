@@ -4,10 +4,13 @@ what each rule was tried on."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from ..algebra.terms import Term, factors, product
 from ..hand.model import Hand
+
+if TYPE_CHECKING:
+    from .graph import ConstraintGraph
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,9 @@ class Derivation:
     relation: str = "="
     rule_counts: dict[str, RuleCount] = field(default_factory=dict)  # rule id -> counts, this derivation's work
     facts: dict = field(default_factory=dict)  # id -> the lattice's facts its steps cite (algebra.lattice.Fact)
+    # the graph of kinematic constraints and the reductions that derive the set (step 3 and 4's
+    # record: derivation.graph.ConstraintGraph); None in a scratch derivation (step 5's)
+    graph: ConstraintGraph | None = None
 
     def add(self, **kw) -> Step:
         s = Step(number=len(self.steps) + 1, **kw)

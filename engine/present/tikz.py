@@ -1,6 +1,6 @@
 """The staged graphs of kinematic constraints as TikZ, for `analyze --format latex --figures`.
 
-Each stage (engine/stages.py) is one tikzpicture: the palm at the top, the object at
+Each stage (dexgroup.derivation.stages) is one tikzpicture: the palm at the top, the object at
 the bottom, the fingers left to right in file order. The written graph's edges carry
 their subgroups; a reduced graph's edges carry their names (S1, P1), and the subgroups
 follow as a list, where long expressions may break between factors. A picture wider
