@@ -319,7 +319,7 @@ class Engine:
         t, last = self.simplify(d, label, norm, last)
         d.fingers[f.name] = t
         if d.graph is not None:
-            d.graph.reduce("serial", label, PALM, OBJECT, t, tuple(range(s.number, last + 1)), (f.name,),
+            d.graph.reduce("serial", label, PALM, OBJECT, t, _span(s.number, last), (f.name,),
                            tuple(e.id for e in d.graph.of(f.name)), "⊆" if coupled else "=", f.name)
         return label, t, last
 
@@ -400,7 +400,8 @@ class Engine:
         if hand is None:
             raise ValueError("an Engine without a hand simplifies terms, it derives nothing")
         self.counts = {}  # this derivation's work (a memoised pair is not tried again)
-        d = Derivation(hand=hand, locked=locked, rule_counts=self.counts, graph=ConstraintGraph.written(hand))
+        graph = ConstraintGraph.written(hand)
+        d = Derivation(hand=hand, locked=locked, rule_counts=self.counts, graph=graph)
         catalog = contact_names(load_contacts())
 
         # Step 1: contact models
@@ -425,19 +426,25 @@ class Engine:
                       premises=(last,), assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}",
                       window=rw.window, replaced=rw.replaced)
             d.result = rw.result
-            d.graph.present(rw.result, s.number)
+            graph.present(rw.result, s.number)
             break
         return d
 
 
-def _record(d: Derivation, kind: str, label: str, t: Term, first: int, last: int, operands: tuple[str, ...]) -> None:
+def _span(first: int, last: int | None) -> tuple[int, ...]:
+    """The numbers of a reduction's steps, `first` to `last`."""
+    return tuple(range(first, (first if last is None else last) + 1))
+
+
+def _record(d: Derivation, kind: str, label: str, t: Term, first: int, last: int | None,
+            operands: tuple[str, ...]) -> None:
     """A parallel reduction of the edges `operands` into the edge `label`, palm to object, in the
     derivation's graph, with its steps (`first` to `last`); an outer bound if one of them is."""
     if d.graph is None:
         return
     alive = {e.name: e for e in d.graph.alive()}
     relation = "⊆" if any(alive[o].relation == "⊆" for o in operands) else "="
-    d.graph.reduce(kind, label, PALM, OBJECT, t, tuple(range(first, last + 1)), operands, relation=relation)
+    d.graph.reduce(kind, label, PALM, OBJECT, t, _span(first, last), operands, relation=relation)
 
 
 def _cite(d, rule):

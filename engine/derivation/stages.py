@@ -45,6 +45,8 @@ def stages(hand: Hand, d: Derivation) -> list[Stage]:
     """The written graph, the graph after serial reduction, and after each round of
     parallel reductions, as the derivation `d` of `hand` recorded them."""
     g = d.graph
+    if g is None:
+        raise ValueError("a scratch derivation (step 5's) records no graph")
     out = []
     for k in range(g.stage + 1):
         made = g.made(k)
