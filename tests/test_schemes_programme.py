@@ -4,10 +4,8 @@ eigenvalue sits next to the tolerance."""
 
 from __future__ import annotations
 
-import _thread
+import signal
 import sys
-import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -137,38 +135,59 @@ def test_an_interrupt_while_counting_keeps_the_schemes_known_rigid():
     assert s.rigid == calls[-1] and 0 < s.rigid < full.rigid
 
 
-@pytest.mark.parametrize("n", [7, 8, 9])
-def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, tmp_path, monkeypatch, capsys):
-    """A real asynchronous interrupt (as Ctrl-C delivers it) lands somewhere inside the
-    counting programme of hands of 7 to 9 fingers: the CLI prints the partial summary,
-    says so on stderr and exits 130, without a traceback."""
+@pytest.mark.parametrize("n, line", [(n, line) for n in (7, 8, 9) for line in (1, 3000)])
+def test_ctrl_c_at_any_moment_of_the_count_exits_130_with_a_partial_summary(n, line, tmp_path, monkeypatch,
+                                                                             capsys):
+    """A real SIGINT (what Ctrl-C sends) lands inside the counting programme of hands of 7 to
+    9 fingers, at its first line or deep inside it (the 3,000th line it runs: a third of the
+    count of 7 fingers, a sixth of 9's): the CLI prints the partial summary, says so on stderr
+    and exits 130, without a traceback.
+
+    The moment is counted in the programme's own lines (a trace function), not in seconds:
+    a timer thread 20 ms into the count often fired before the count began on a loaded
+    machine, while the main thread still waited to run again after starting the timer."""
     from dexgroup import cli
     from dexgroup.actuation import schemes
 
     path = tmp_path / "hand.hand"
     path.write_text(scheme_hand(n))
-    real = schemes._programme
-    landed = []
+    real, ran, landed = schemes._programme, [0], []
+
+    def local(frame, event, arg):
+        if event == "line":
+            ran[0] += 1
+            if ran[0] == line:
+                signal.raise_signal(signal.SIGINT)  # handled at the next instruction, as Ctrl-C is
+        return local
+
+    def trace(frame, event, arg):  # the lines of the programme's module, not numpy's
+        return local if frame.f_globals is real.__globals__ else None
 
     def programme(*a, **kw):
-        threading.Timer(0.02, _thread.interrupt_main).start()
+        tracing = sys.gettrace()
+        sys.settrace(trace)
         try:
-            out = real(*a, **kw)
+            return real(*a, **kw)
         except KeyboardInterrupt:
-            landed.append(n)
+            landed.append(ran[0])
             raise
-        time.sleep(60)  # the count was faster than the timer: the interrupt lands here, still in the survey
-        return out
+        finally:
+            sys.settrace(tracing)
 
     monkeypatch.setattr(schemes, "_programme", programme)
+    # Python's own Ctrl-C handler, whatever the process inherited: a command started in the
+    # background by a script ignores SIGINT, and then Python installs none.
+    handler = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         cli.main(["schemes", str(path)])
         code = 0
     except SystemExit as exc:
         code = exc.code
+    finally:
+        signal.signal(signal.SIGINT, handler)
     out, err = capsys.readouterr()
+    assert landed == [line], f"the count ran {ran[0]} lines, no interrupt inside it"
     assert code == 130 and "INTERRUPTED" in out and "interrupted" in err and "Traceback" not in err + out
-    assert landed == [n]  # inside the count (it takes a tenth of a second and more at these sizes)
 
 
 @pytest.mark.slow
