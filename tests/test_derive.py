@@ -21,6 +21,16 @@ from support import CATALOG, catalog_hand
 
 GOLDEN = Path(__file__).parent / "golden"
 PSEUDO_RULES = {"contact", "serial", "relations", "unreduced"}
+_ANALYSES = {}
+
+
+def _analysis(name: str):
+    """The analysis of a catalog hand, with its certificate, made once for the tests here that
+    read it (none changes it): the proved results, the final dimension, the golden text."""
+    name = name.removesuffix(".hand")
+    if name not in _ANALYSES:
+        _ANALYSES[name] = analyze(catalog_hand(name))
+    return _ANALYSES[name]
 
 
 @pytest.mark.parametrize(
@@ -39,7 +49,7 @@ PSEUDO_RULES = {"contact", "serial", "relations", "unreduced"}
     ],
 )
 def test_proved_results(name, expected, dim):
-    a = analyze(catalog_hand(name), certificate=True)
+    a = _analysis(name)
     assert a.status == "proved"
     assert a.result == parse_term(expected)
     assert a.dim == dim == a.certificate.finite_dim
@@ -48,7 +58,7 @@ def test_proved_results(name, expected, dim):
 def test_general_4f_is_left_unreduced_not_guessed():
     """No rule reduces G(u1)·R(C1, line(C1,C3)) ∩ G(u2)·R(C2, line(C2,C4)); the engine keeps it,
     with the certificate's dimension, and never prints the paper's eq. (20)."""
-    a = analyze(catalog_hand("4F-4RRR"))
+    a = _analysis("4F-4RRR")
     assert a.derivation.status == "unresolved" and isinstance(a.result, Meet)
     assert a.dim == 2 and a.dims[a.derivation.steps[-1].number][1].startswith("numeric")
     assert a.result != parse_term("{T(z)}·{R(C1, line(C1,C2))}")
@@ -73,7 +83,7 @@ def test_every_step_is_justified(name):
 
 @pytest.mark.parametrize("name", CATALOG)
 def test_final_dimension_agrees_with_the_certificate(name):
-    a = analyze(catalog_hand(name))
+    a = _analysis(name)
     assert a.dim == a.certificate.finite_dim, a.text()
 
 
@@ -137,7 +147,7 @@ def test_golden_text(name):
     numbers the witness decides (`AT_THE_WITNESS`): the files keep them, for the reader, and
     the comparison masks them. DEXGROUP_UPDATE_GOLDEN=1 rewrites the files; review the diff
     before committing."""
-    text = analyze(catalog_hand(name)).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "") + "\n"
+    text = _analysis(name).text().replace(str(Path(catalog_hand(name).path).parent) + "/", "") + "\n"
     path = GOLDEN / (Path(name).stem + ".txt")
     if os.environ.get("DEXGROUP_UPDATE_GOLDEN"):
         path.write_text(text, encoding="utf-8")
@@ -145,7 +155,7 @@ def test_golden_text(name):
 
 
 def test_outputs():
-    a = analyze(catalog_hand("2F-2RR"))
+    a = _analysis("2F-2RR")
     j = a.to_json()
     assert j["displacement"] == {"expression": "{G(y)}·{R(C1, line(C1,C2))}", "dim": 4, "status": "proved"}
     assert j["mobility"]["M"] == 4 and j["mobility"]["object"] == 4
