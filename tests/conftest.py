@@ -8,9 +8,15 @@ with a line for each case its own timing contradicts: not marked, yet over SLOW_
 CPU; marked, yet under QUICK_CPU. A report, never a failure: timings on a shared machine are
 noise. CPU time (the process's and its children's), because the wall time under load is two
 to three times the idle one, and the CPU time less so.
+
+The run keeps its JSON caches (parsed rule files, the contact catalog) in a folder of its own,
+removed at its end: no test depends on what another checkout or an earlier run cached, and the
+user's cache does not gain a file for every temporary rule file of every run.
 """
 
 import os
+import shutil
+import tempfile
 
 import pytest
 
@@ -18,8 +24,23 @@ SLOW_CPU = 2.0  # four times the mark's half second: a loaded machine and a case
 QUICK_CPU = 0.1
 
 _cpu: dict[str, float] = {}
+_cache: dict[str, str | None] = {}
 _marked: set[str] = set()
 _passed: set[str] = set()
+
+
+def pytest_configure(config):
+    _cache["was"] = os.environ.get("DEXGROUP_CACHE_DIR")
+    _cache["dir"] = os.environ["DEXGROUP_CACHE_DIR"] = tempfile.mkdtemp(prefix="dexgroup-tests-cache-")
+
+
+def pytest_unconfigure(config):
+    shutil.rmtree(_cache.pop("dir"), ignore_errors=True)
+    was = _cache.pop("was")
+    if was is None:
+        os.environ.pop("DEXGROUP_CACHE_DIR", None)
+    else:
+        os.environ["DEXGROUP_CACHE_DIR"] = was
 
 
 def _now() -> float:
