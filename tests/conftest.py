@@ -24,6 +24,7 @@ SLOW_CPU = 2.0  # four times the mark's half second: a loaded machine and a case
 QUICK_CPU = 0.1
 
 _cpu: dict[str, float] = {}
+_setup: dict[str, float] = {}  # of which in its setup: a module's fixture is paid by its first case
 _cache: dict[str, str | None] = {}
 _marked: set[str] = set()
 _passed: set[str] = set()
@@ -57,6 +58,13 @@ def pytest_runtest_protocol(item, nextitem):
         _marked.add(item.nodeid)
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_setup(item):
+    start = _now()
+    yield
+    _setup[item.nodeid] = _now() - start
+
+
 def pytest_runtest_logreport(report):
     if report.when == "call" and report.passed:
         _passed.add(report.nodeid)
@@ -69,4 +77,5 @@ def pytest_terminal_summary(terminalreporter):
     for cases, what in ((unmarked, f"not marked slow, took over {SLOW_CPU} s of CPU: mark it?"),
                         (marked, f"marked slow, took under {QUICK_CPU} s of CPU: unmark it?")):
         for k in sorted(cases, key=lambda k: -ran[k]):
-            terminalreporter.write_line(f"slow mark: {k} {what} ({ran[k]:.2f} s)")
+            setup = f", {_setup[k]:.2f} s of it in its setup" if _setup.get(k, 0) > ran[k] / 2 else ""
+            terminalreporter.write_line(f"slow mark: {k} {what} ({ran[k]:.2f} s{setup})")

@@ -34,6 +34,7 @@ def test_the_stress_search_finds_none_where_none_exists():
     assert least <= 0
 
 
+@pytest.mark.slow  # 40 random pencils from every start, against scipy's own: 12 to 17 s of CPU under load
 def test_its_steps_are_scipy_s():
     minimize = pytest.importorskip("scipy.optimize").minimize
     rng = np.random.default_rng(7)
