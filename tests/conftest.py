@@ -7,7 +7,8 @@ measures it (`pytest --durations=0`). So that the marks cannot go stale silently
 with a line for each case its own timing contradicts: not marked, yet over SLOW_CPU seconds of
 CPU; marked, yet under QUICK_CPU. A report, never a failure: timings on a shared machine are
 noise. CPU time (the process's and its children's), because the wall time under load is two
-to three times the idle one, and the CPU time less so.
+to three times the idle one, and the CPU time less so; a case's own, without the fixtures it
+shares with others (module- or session-scoped), which whichever case comes first sets up.
 
 The run keeps its JSON caches (parsed rule files, the contact catalog) in a folder of its own,
 removed at its end: no test depends on what another checkout or an earlier run cached, and the
@@ -24,7 +25,7 @@ SLOW_CPU = 2.0  # four times the mark's half second: a loaded machine and a case
 QUICK_CPU = 0.1
 
 _cpu: dict[str, float] = {}
-_setup: dict[str, float] = {}  # of which in its setup: a module's fixture is paid by its first case
+_shared: dict[str, float] = {}  # of that, in setting up fixtures it shares with other cases
 _cache: dict[str, str | None] = {}
 _marked: set[str] = set()
 _passed: set[str] = set()
@@ -51,18 +52,20 @@ def _now() -> float:
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_protocol(item, nextitem):
+    _shared[item.nodeid] = 0.0
     start = _now()
     yield
-    _cpu[item.nodeid] = _now() - start
+    _cpu[item.nodeid] = _now() - start - _shared[item.nodeid]
     if item.get_closest_marker("slow"):
         _marked.add(item.nodeid)
 
 
 @pytest.hookimpl(hookwrapper=True)
-def pytest_runtest_setup(item):
+def pytest_fixture_setup(fixturedef, request):
     start = _now()
     yield
-    _setup[item.nodeid] = _now() - start
+    if fixturedef.scope != "function" and _shared:
+        _shared[next(reversed(_shared))] += _now() - start  # the case being set up is the last one keyed
 
 
 def pytest_runtest_logreport(report):
@@ -77,5 +80,4 @@ def pytest_terminal_summary(terminalreporter):
     for cases, what in ((unmarked, f"not marked slow, took over {SLOW_CPU} s of CPU: mark it?"),
                         (marked, f"marked slow, took under {QUICK_CPU} s of CPU: unmark it?")):
         for k in sorted(cases, key=lambda k: -ran[k]):
-            setup = f", {_setup[k]:.2f} s of it in its setup" if _setup.get(k, 0) > ran[k] / 2 else ""
-            terminalreporter.write_line(f"slow mark: {k} {what} ({ran[k]:.2f} s{setup})")
+            terminalreporter.write_line(f"slow mark: {k} {what} ({ran[k]:.2f} s)")

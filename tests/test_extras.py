@@ -11,6 +11,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parent.parent
 
 
@@ -46,6 +48,7 @@ def test_the_blocker_blocks():
     assert done.returncode == 1 and "ModuleNotFoundError: No module named 'json'" in done.stderr
 
 
+@pytest.mark.slow  # fresh interpreters, each importing dexgroup and numpy
 def test_the_certificate_s_local_analysis_needs_no_scipy():
     done = run_without({"scipy"}, """
 import numpy as np
@@ -64,6 +67,7 @@ def _cli(argv: list[str]) -> str:
     return f"from dexgroup.cli import main\nmain({argv!r})\n"
 
 
+@pytest.mark.slow  # fresh interpreters, each importing dexgroup and numpy
 def test_pip_install_without_extras_analyses_and_imports_urdf(tmp_path):
     urdf = REPO / "tests" / "models" / "real" / "robel_dclaw.urdf"
     done = run_without({"mujoco", "matplotlib", "scipy"}, _cli(["analyze", "2F-2RR"]), cwd=tmp_path)
@@ -74,6 +78,7 @@ def test_pip_install_without_extras_analyses_and_imports_urdf(tmp_path):
     assert (tmp_path / "d.hand").exists()
 
 
+@pytest.mark.slow  # fresh interpreters, each importing dexgroup and numpy
 def test_an_mjcf_model_without_mujoco_says_which_extra_to_install(tmp_path):
     model = REPO / "tests" / "models" / "tendon_2f.xml"
     for argv in (["import", str(model)], ["draw", str(model), "-o", "t.svg"], ["report", str(model), "-o", "t.html"]):
@@ -84,6 +89,7 @@ def test_an_mjcf_model_without_mujoco_says_which_extra_to_install(tmp_path):
         assert "Traceback" not in done.stderr
 
 
+@pytest.mark.slow  # fresh interpreters, each importing dexgroup and numpy
 def test_drawing_without_matplotlib_says_which_extra_to_install(tmp_path):
     for argv, out in ((["draw", "2F-2RR", "-o", "h.svg"], "h.svg"),
                       (["schemes", "3F-2UR1RR", "--size", "all", "--plot", "s.svg"], "s.svg")):
