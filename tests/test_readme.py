@@ -187,12 +187,13 @@ def test_the_readme_is_short_and_its_links_lead_somewhere():
     assert len(text.split("\n")) <= 400
     links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
     assert any(link.startswith("docs/") for link in links)
+    # A page the docs' build generates is in the site's navigation, not in docs/.
+    site_pages = {f"docs/{page}" for page in re.findall(r":\s*(\S+\.md)\s*$", (REPO / "mkdocs.yml").read_text(
+        encoding="utf-8"), re.MULTILINE)}
     for link in links:
         if "://" in link:
             continue
-        target = REPO / link
-        generated = {"docs/reference/cli.md", "docs/reference/api.md", "docs/reference/rules.md"}
-        assert target.exists() or link in generated, f"README links to {link}, which is not in the repository"
+        assert (REPO / link).exists() or link in site_pages, f"README links to {link}, which is not in the repository"
 
 
 def test_the_command_table_names_every_option_and_no_other():
