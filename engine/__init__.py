@@ -3,6 +3,7 @@ over Hervé's Lie group of rigid-body displacements.
 
 The public API: `load(path or catalog name) -> Hand`, `loads(text) -> Hand`,
 `analyze(hand, actuate=None) -> Analysis`, `mobility(hand)`, `verify(hand, claim)`,
+`simplify(expression, given=()) -> Simplification`,
 `catalog()`. Names are imported on first use, so that the command line
 starts fast and pays for numpy only when it computes. No module at the package's top is called
 `catalog` or `mobility` (they are `hand.catalog` and `hand.mobility`), so that
@@ -24,6 +25,8 @@ _EXPORTS = {
     "loads": "api",
     "parse_text": "api",
     "verify": "api",
+    "simplify": "api",
+    "Simplification": "api",
     "mobility": "hand.mobility",
     "Mobility": "hand.mobility",
     "analyze": "api",

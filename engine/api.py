@@ -14,8 +14,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from .algebra.terms import Cross, Dir, LineDir, Pt, args_of
+from .algebra.terms import Cross, Dir, LineDir, Product, Pt, args_of, has_meet
 from .analysis import results
+from .derivation import simplify as simplification
 from .errors import DexgroupError, Note, Span, did_you_mean
 from .hand.mobility import Mobility, mobility
 from .hand.model import DirectionName, Hand
@@ -23,15 +24,15 @@ from .language import parser
 from .language.expressions import parse_term
 from .language.parser import parse_text
 from .language.validate import declared_names, geometry
-from .present import printers, tikz
+from .present import printers, simplify as simplify_printers, tikz
 from .present.hand import summary_json, summary_text
 from .present.report import report_parts
 from .present.schemes import minimal_text, schemes_text
 from .render.page import Page, page
 from .resources import data_dir
 
-__all__ = ["Analysis", "Mobility", "analyze", "catalog", "load", "loads", "mobility", "parse_text", "report",
-           "summary_json", "summary_text", "verify"]
+__all__ = ["Analysis", "Mobility", "Simplification", "analyze", "catalog", "load", "loads", "mobility", "parse_text",
+           "report", "simplify", "summary_json", "summary_text", "verify"]
 
 
 def catalog() -> dict[str, Path]:
@@ -68,6 +69,49 @@ def load(source: str | Path) -> Hand:
 def loads(text: str, path: str = "<string>") -> Hand:
     """Parse and validate `.hand` text; `path` names it in error messages."""
     return parse_text(text, path)
+
+
+class Simplification(simplification.Simplification):
+    """An expression reduced under given relations, as `simplify` returns it: the steps (a
+    `Derivation`), the result, its status and dimension, the certificate's comparison, and
+    its printers. Jupyter shows its steps as LaTeX."""
+
+    def text(self, ascii: bool = False) -> str:
+        return simplify_printers.text(self, ascii)
+
+    def to_json(self, ascii: bool = False) -> dict:
+        return simplify_printers.to_json(self, ascii)
+
+    def latex(self) -> str:
+        return simplify_printers.latex(self)
+
+    def _repr_markdown_(self) -> str:
+        return "```\n" + self.text() + "\n```"
+
+
+def simplify(expression: str, given=(), rules=None, certificate: bool = True) -> Simplification:
+    """Reduce an expression of Hervé's algebra under relations between its directions, step by step.
+
+        >>> s = dexgroup.simplify("G(u) ∩ G(v)")
+        >>> str(s.result), s.status, s.dim
+        ('{T(cross(u,v))}', 'proved', 1)
+
+    `given`: relations written as in a `.hand` file (`"perpendicular v u"`, `"parallel line(A, B) u"`
+    for B on the axis through A along u); x, y, z are the palm's orthonormal frame, every other
+    name is generic where the relations do not relate it. With `certificate`, the result is
+    compared with the expression at random geometry meeting the relations (numpy)."""
+    from .language.given import given as read
+
+    s = simplification.simplify(read(expression, tuple(given)), rules, into=Simplification)
+    if certificate:
+        from .certificate.given import check, turns  # numpy: only here
+
+        s.certificate = check(s.given.expression, s.result, s.given.relations)
+        if s.certificate is None:
+            s.checked = "not compared: no random geometry met the relations"
+        if isinstance(s.result, Product) and not has_meet(s.result):
+            s.turns = turns(s.result, s.given.relations)
+    return s
 
 
 class Analysis(results.Analysis):

@@ -132,7 +132,8 @@ def test_the_matcher_skips_only_where_the_quote_says_so():
 # The README's Python API block: `expression  # what it shows` for these lines (a `…` in the
 # comment stands for any text; prose may follow the value after ': ' or ', ').
 API_LINES = ["hand", "a", "a.result, a.dim, a.status", "a.agrees, a.ok", "dexgroup.__version__",
-             'dexgroup.analyze(hand, actuate=["A1", "B1", "A2", "B2"]).result', "dexgroup.mobility(hand)"]
+             'dexgroup.analyze(hand, actuate=["A1", "B1", "A2", "B2"]).result', "dexgroup.mobility(hand)",
+             "s.result, s.status, s.dim"]
 
 
 def _api_comments() -> dict[str, str]:
@@ -159,7 +160,7 @@ def test_the_readme_python_api_lines_show_what_they_return():
     comments = _api_comments()
     hand = dexgroup.load("2F-2RR")
     a = dexgroup.analyze(hand)
-    scope = {"dexgroup": dexgroup, "hand": hand, "a": a}
+    scope = {"dexgroup": dexgroup, "hand": hand, "a": a, "s": dexgroup.simplify("G(u) ∩ G(v)")}
     for code in API_LINES:
         assert code in comments, f"the README's API block no longer has `{code}`"
         value = eval(code, scope)  # noqa: S307 (the README's own example lines)

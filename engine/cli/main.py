@@ -14,10 +14,10 @@ import sys
 import click
 
 from ..errors import DexgroupError
-from . import analyze, design, graphs, hands, models, report, schemes, verify
+from . import analyze, design, graphs, hands, models, report, schemes, simplify, verify
 
 # Where an API error stands (its `path`), which the command line gives as an option.
-API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>")
+API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>", "<given>")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -27,7 +27,7 @@ def cli() -> None:
 
 
 for command in (hands.check, graphs.graph, graphs.draw, report.report, analyze.analyze, analyze.check_rules, schemes.schemes,
-                verify.verify, models.import_, hands.contacts, hands.catalog, design.design):
+                verify.verify, simplify.simplify, models.import_, hands.contacts, hands.catalog, design.design):
     cli.add_command(command)
 
 

@@ -280,7 +280,14 @@ def geometry(hand: Hand) -> Geometry:
             # A contact line lies in the common tangent plane.
             why = frozenset({Note(f"contact {c.name}: its line lies in the tangent plane", c.span)})
             g.add_perpendicular(c.along, c.normal, why, close=False)
-    for r in hand.relations:
+    add_relations(g, hand.relations)
+    g.close()  # once: closing after every fact made a long file's check quadratic
+    return g.freeze()
+
+
+def add_relations(g: Geometry, relations) -> None:
+    """The relations' facts into the knowledge base, unclosed (the caller closes once)."""
+    for r in relations:
         why = frozenset({_relation_note(r)})
         first, *rest = r.terms
         if r.kind == "parallel":
@@ -291,8 +298,6 @@ def geometry(hand: Hand) -> Geometry:
             for i, a in enumerate(terms):
                 for b in terms[i + 1 :]:
                     g.add_perpendicular(a, b, why, close=False)
-    g.close()  # once: closing after every fact made a long file's check quadratic
-    return g.freeze()
 
 
 def _check_geometry(check: _Checker, hand: Hand) -> None:
