@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import cast
 
 from .algebra.terms import Cross, Dir, LineDir, Product, Pt, args_of, has_meet
 from .analysis import results
@@ -102,7 +103,7 @@ def simplify(expression: str, given=(), rules=None, certificate: bool = True) ->
     compared with the expression at random geometry meeting the relations (numpy)."""
     from .language.given import given as read
 
-    s = simplification.simplify(read(expression, tuple(given)), rules, into=Simplification)
+    s = cast(Simplification, simplification.simplify(read(expression, tuple(given)), rules, into=Simplification))
     if certificate:
         from .certificate.given import check, turns  # numpy: only here
 

@@ -73,7 +73,7 @@ def turns(product: Term, relations, seed: int = 0, samples: int = 3) -> bool | N
         return None
     base = lie.span(C.T)
     for _ in range(samples):
-        g, J = lie.forward(C, rng.uniform(-0.7, 0.7, C.shape[0]))
+        g, J = lie.forward(C, rng.uniform(-0.7, 0.7, size=(C.shape[0],)))
         if not lie.same_space(lie.span(lie.adjoint(lie.inverse(g)) @ J), base):
             return True
     return False

@@ -14,6 +14,7 @@ lattice's meets). The result is what the rules and the lattice prove and no more
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..algebra import instances as lattice
 from ..algebra.terms import Meet, Phrase, Product, Sub, Term, has_meet
@@ -35,13 +36,15 @@ class Simplification:
     subgroup: bool | None = None  # the result is a subgroup (True), a product proved not to be one (False)
     generates: Term | None = None  # for a product of two subgroups: the subgroup they generate
     dims: dict = field(default_factory=dict)  # step number -> dimension, where the symbols give it
-    certificate: object = None  # the numbers' comparison of the expression and the result (set by the API)
+    certificate: Any = None  # the numbers' comparison of the expression and the result (set by the API)
     checked: str | None = None  # why the numbers did not compare them, where they did not
     turns: bool | None = None  # for a product left: its left-translated tangent space turns (numbers)
 
     @property
     def result(self) -> Term:
-        return self.derivation.result
+        r = self.derivation.result
+        assert r is not None  # simplify sets it
+        return r
 
     @property
     def status(self) -> str:
@@ -69,13 +72,13 @@ def simplify(given: Given, rules=None, into=Simplification) -> Simplification:
     """Reduce the given expression by the rules and the lattice, recording each step (into an
     instance of `into`, a Simplification or a class derived from it)."""
     engine = Engine(None, rule_set(rules), ctx=Context(geometry=given.geometry, normals={}))
-    d = Derivation(hand=None)
+    d = Derivation(hand=None)  # type: ignore[arg-type]  # a bare expression: no hand
     t = given.expression
     parts = t.parts if isinstance(t, Meet) else (t,)
-    reduced = []
+    reduced: list[tuple[str, Term, int | None]] = []
     for k, p in enumerate(parts, 1):
         label = f"E{k}" if len(parts) > 1 else "E"
-        last = d.add(label=label, lhs=p, rhs=p, relation="=", rule="given", note="as given").number
+        last: int | None = d.add(label=label, lhs=p, rhs=p, relation="=", rule="given", note="as given").number
         norm = engine.normalize(p)
         if norm != p:
             last = d.add(label=label, lhs=p, rhs=norm, relation="=", rule="relations", premises=(last,),
@@ -97,7 +100,7 @@ def simplify(given: Given, rules=None, into=Simplification) -> Simplification:
         if ans is not None and ans.term is None:  # the lattice proves it is no subgroup
             out.subgroup, out.generates = False, ans.generated
             last = d.steps[-1].number
-            gen = ans.generated
+            gen = ans.generated if isinstance(ans.generated, Sub) else None
             why = Phrase(f"is not a subgroup: its dimension, {ans.dim}, is less than that of the subgroup it generates",
                          *((", ", gen, f" ({gen.dim})") if gen is not None else ()))
             _cite(d, ans.fact).add(label="result", lhs=r, rhs=r, relation="=", rule=ans.fact.id, premises=(last,),

@@ -11,6 +11,7 @@ relation (the `<given>` argument, counted from 1).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from lark.exceptions import UnexpectedInput
 
@@ -47,7 +48,7 @@ def relation(text: str, path: str = "<given>") -> Relation:
     """One relation, as a line of a `.hand` file writes it."""
     wrapped = _OPEN + text + "\n}"
     try:
-        raw = hand_parser().parse(wrapped)
+        raw: Any = hand_parser().parse(wrapped)  # the parser's transformer makes it a hand
     except UnexpectedInput as exc:
         word = text.split()[0] if text.split() else ""
         if getattr(exc, "line", 2) == 2 and getattr(exc, "column", 1) == 1 + len(text) - len(text.lstrip()):
