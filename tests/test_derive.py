@@ -157,7 +157,8 @@ def test_golden_text(name):
 def test_outputs():
     a = _analysis("2F-2RR")
     j = a.to_json()
-    assert j["displacement"] == {"expression": "{G(y)}·{R(C1, line(C1,C2))}", "dim": 4, "status": "proved"}
+    assert j["displacement"] == {"expression": "{G(y)}·{R(C1, line(C1,C2))}", "dim": 4, "status": "proved",
+                                 "scope": "local"}
     assert j["mobility"]["M"] == 4 and j["mobility"]["object"] == 4
     assert [s["rule"] for s in j["steps"]][-1] == "int-GS-GS"
     assert "| (11) | P1 |" in a._repr_markdown_()

@@ -58,13 +58,13 @@ def test_a_rule_s_statement_is_its_clauses_as_written():
     assert "`subgroup(_H)`" in entry
 
 
-def test_the_proof_is_the_comment_before_the_rule_and_later_rules_point_to_it():
+def test_the_proof_is_the_rule_s_own_and_a_note_stays_where_the_file_has_it():
     page = hook.rules_markdown()
     trs = _entry(page, "gen-GS-TRS")
-    assert "> so T(v)·R(A, u)·S(N) lies in G(u)·S(N), which is 5-dimensional." in trs
-    assert "spanning" not in trs  # the note before gen-D-RRRS is not this rule's
-    assert "as for [`gen-D-RRRS`](#gen-D-RRRS)" in _entry(page, "gen-D-CRS")
-    assert "the file's opening note" in _entry(page, "gen-G-3R")  # generation.rules' header proves it
+    assert "> For `v ⊥ u`, `T(v)` and `R(A, u)` lie in `G(u)`" in trs
+    assert "- **Scope:** local" in trs
+    assert "- **Scope:** global" in _entry(page, "gen-T3-3T")
+    assert "> Found by the identification search on a random hand" in _entry(page, "gen-D-CRS")  # the note before
 
 
 def test_a_new_rule_file_is_listed_with_its_comments(tmp_path):
@@ -72,14 +72,16 @@ def test_a_new_rule_file_is_listed_with_its_comments(tmp_path):
     f.write_text('# My rules: an opening note.\n\n'
                  'rule my-T "a translation lies in T3" {\n    family absorption\n    match  T3 · T(u)\n'
                  '    gives  T3\n    cite   "closure of T3"\n}\n'
-                 '# Proof of the next one: T3 is closed.\n'
+                 '# A note between the rules.\n'
                  'rule my-T2 "T3 is closed" {\n    family absorption\n    match  T3 · T3\n    gives  T3\n'
-                 '    cite   "closure"\n}\n', encoding="utf-8")
+                 '    scope  global\n    cite   herve1978\n    proof  "T3 is a group."\n}\n', encoding="utf-8")
     page = hook.rules_markdown([f])
     assert "2 rules in 1 files" in page and "> My rules: an opening note." in page
     assert "- **Statement:** `T3 · T(u) = T3`" in _entry(page, "my-T")
-    assert "the file's opening note" in _entry(page, "my-T")
-    assert "> Proof of the next one: T3 is closed." in _entry(page, "my-T2")
+    assert "none written: checked numerically only" in _entry(page, "my-T")
+    assert "- **Scope:** local" in _entry(page, "my-T")  # the default
+    assert "> T3 is a group." in _entry(page, "my-T2") and "Hervé (1978)" in _entry(page, "my-T2")
+    assert page.index("> A note between the rules.") < page.index("### `my-T2`")
 
 
 def test_the_conditions_table_lists_the_registry():

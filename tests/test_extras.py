@@ -72,7 +72,7 @@ def test_pip_install_without_extras_analyses_and_imports_urdf(tmp_path):
     urdf = REPO / "tests" / "models" / "real" / "robel_dclaw.urdf"
     done = run_without({"mujoco", "matplotlib", "scipy"}, _cli(["analyze", "2F-2RR"]), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    assert "displacement set of the object: {G(y)}·{R(C1, line(C1,C2))} (dim 4; proved)" in done.stdout
+    assert "displacement set of the object: {G(y)}·{R(C1, line(C1,C2))} (dim 4; proved; near the grasp)" in done.stdout
     done = run_without({"mujoco", "matplotlib", "scipy"}, _cli(["import", str(urdf), "-o", "d.hand"]), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "d.hand").exists()

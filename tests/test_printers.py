@@ -54,7 +54,13 @@ def test_rules_used_footer():
     assert [line.split()[0] for line in footer] == ["ins-R-S", "gen-G-3R", "int-GS-GS"]
     gen = rules_used(a)[1]
     assert footer[1] == f"  gen-G-3R   {gen.name} — {gen.cite}"
-    assert a.to_json()["rules_used"][1] == {"id": "gen-G-3R", "title": gen.name, "cite": gen.cite}
+    assert a.to_json()["rules_used"][1] == {
+        "id": "gen-G-3R", "title": gen.name, "cite": gen.cite, "scope": "local",
+        "statement": "{R(A, u)}·{R(B, u)}·{R(C, u)} = {G(u)} (near the identity) if noncollinear(u, A, B, C)",
+        "refs": [{"key": "herve1978", "locator": ""}, {"key": "rojas2016", "locator": "eq. (5)"},
+                 {"key": "lee2013", "locator": ""}]}
+    # a local rule makes the result local: equal near the grasp, which every format says
+    assert a.to_json()["displacement"]["scope"] == "local" and "proved; near the grasp)" in a.text()
     # only rules of the rule set: the serial, relations and contact steps are not listed
     assert {s.rule for s in a.derivation.steps} - {r.id for r in rules_used(a)} == {"contact", "serial", "relations"}
 
@@ -119,7 +125,7 @@ def test_phrases_are_text_with_terms_inside():
 def test_statuses_by_table(monkeypatch):
     a = analyze(catalog_hand("2F-2RR"), certificate=False)
     monkeypatch.setattr(a.derivation, "status", "surmised")  # a status no one has defined
-    assert "(dim 4; surmised)" in a.text()  # a status without an entry prints as its name
+    assert "(dim 4; surmised; near the grasp)" in a.text()  # a status without an entry prints as its name
     monkeypatch.setitem(STATUS, "surmised", "surmised by a search")
     for out in (a.text(), a.markdown(), a.latex()):
         assert "surmised by a search" in out

@@ -37,6 +37,35 @@ def test_a_good_rule_reads():
     assert [str(c) for c in r.conditions] == ["nonparallel(line(M, N), u)", "distinct(N, M)"]  # line(…) in canonical order
 
 
+def test_scope_citations_and_a_proof_read():
+    [r] = parse_rules(rule(cite='cite   herve1978, rojas2016 "eq. (5)", "a remark"',
+                           extra='scope  global\n    proof  "First paragraph,\n            two lines # not a comment.\n\n'
+                                 '            A second one, with \\"quotes\\"."'), "x.rules")
+    assert r.scope == "global"
+    assert r.refs == (("herve1978", ""), ("rojas2016", "eq. (5)"), ("", "a remark"))
+    assert r.cite == "Hervé (1978); Rojas & Dollar (2016), eq. (5); a remark"
+    assert r.proof == 'First paragraph,\ntwo lines # not a comment.\n\nA second one, with "quotes".'
+    assert r.statement == "{R(N, u)}·{S(N)} = {S(N)}"  # global: no "near the identity"
+    [r] = parse_rules(rule(), "x.rules")
+    assert (r.scope, r.proof) == ("local", "")  # the weaker claim, and checked numerically only
+    assert r.statement == "{R(N, u)}·{S(N)} = {S(N)} (near the identity)"
+
+
+def test_every_shipped_rule_states_its_scope_proof_and_cites_keys_of_the_bibliography():
+    from dexgroup.rulebook.bibliography import entries, label
+
+    shipped = load_rules()
+    for r in shipped:
+        clauses = dict(r.spans)
+        assert "scope" in clauses, f"{r.id} does not state its scope"
+        assert r.proof, f"{r.id} has no proof"
+        assert r.refs and all(k in entries() for k, _ in r.refs), f"{r.id} cites free text or an unknown key"
+    assert label("herve1978") == "Hervé (1978)" and label("bruyninckx1995") == "Bruyninckx et al. (1995)"
+    assert label("rojas2016") == "Rojas & Dollar (2016)" and label("muller2018") == "Müller (2018)"
+    assert {r.id for r in shipped if r.scope == "global"} >= {"gen-T3-3T", "int-GS-GS", "cf-H", "ins-R-S"}
+    assert {"gen-G-3R", "int-TS-TS", "int-GR-GS", "gen-D-TSS"} <= {r.id for r in shipped if r.scope == "local"}
+
+
 CASES = [
     # -- clauses -------------------------------------------------------------------------------
     pytest.param(rule(family="family «generaton"), "bad-rule",
@@ -49,6 +78,11 @@ CASES = [
                  id="missing-result"),
     pytest.param(rule(extra="within «S(N)"), "bad-rule", ["both `gives` and `within`"], id="gives-and-within"),
     pytest.param(rule(extra="gives  «S(N)"), "bad-rule", ["two `gives` clauses"], id="two-gives"),
+    pytest.param(rule(cite="cite   herve1978, «herve1987"), "bad-rule",
+                 ["unknown citation key 'herve1987'", "references.bib", "did you mean 'herve1978'"], id="unknown-key"),
+    pytest.param(rule(extra="scope  «globally"), "bad-rule", ["unknown scope 'globally'", "did you mean 'global'"],
+                 id="unknown-scope"),
+    pytest.param(rule(extra='proof  «no quotes'), "bad-rule", ["unexpected 'no'"], id="unquoted-proof"),
     # -- variables ------------------------------------------------------------------------------
     pytest.param(rule(gives="gives  T(cross(u, «s))"), "bad-rule",
                  ["'s' appears in the result but not in `match`"], id="result-variable-unbound"),

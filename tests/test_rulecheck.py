@@ -92,6 +92,37 @@ def test_check_rules_refuses_a_false_rule_where_it_stands(tmp_path, text, rule_i
     assert (path.read_bytes(), path.stat().st_mtime_ns) == before
 
 
+# True near the identity, claimed as an identity of sets: three rotations about parallel axes reach
+# a bounded part of G(u) only, and T(u)·S(A) ∩ T(u)·S(B) has a second component away from it.
+GLOBAL_3R = TRUE.replace("    cite", "    scope  global\n    cite")
+GLOBAL_TS = """rule my-TS "two points that may only move along u" {
+    family intersection
+    match  T(u) · S(A) ∩ T(u) · S(B)
+    gives  T(u) · R(A, line(A, B))
+    when   distinct(A, B), ordered(A, B), nonperpendicular(u, line(A, B))
+    scope  global
+    cite   herve1978
+}
+"""
+
+
+@pytest.mark.parametrize("text, rule_id, side", [
+    pytest.param(GLOBAL_3R, "aaa-G-3R", "an element of the right side far from the identity", id="bounded-reach"),
+    pytest.param(GLOBAL_TS, "my-TS", "an element of the left side far from the identity", id="second-component"),
+])
+def test_a_local_rule_claimed_global_fails_far_from_the_identity(tmp_path, text, rule_id, side):
+    path = write(tmp_path, "mine.rules", text)
+    r = run("check-rules", path)
+    assert r.returncode == 1 and "FAILS: it claims `scope global`" in r.stdout and side in r.stdout
+    assert "state `scope local`" in r.stdout
+    assert f"error[rule-fails]: rule {rule_id} does not hold as an identity of sets" in r.stderr
+    scope_line = text.split("\n").index("    scope  global") + 1
+    assert f"{path}:{scope_line}:12: note: the rule claims the two sides are equal as sets" in r.stderr
+    # Stated local, each holds.
+    write(tmp_path, "local.rules", text.replace("scope  global", "scope  local"))
+    assert run("check-rules", tmp_path / "local.rules").returncode == 0
+
+
 def test_check_rules_says_what_it_cannot_check(tmp_path):
     path = write(tmp_path, "mine.rules", TRUE + "\n" + CANNOT)
     r = run("check-rules", "--format", "json", path)

@@ -2,9 +2,9 @@
 
 The rules are read by dexgroup's own rule-file parser (`parse_rules`), so the page shows what
 the engine loads: each rule's id, title, family, statement (its `match` and `gives` or `within`
-clauses as written, found by the positions the parser records), side conditions, citation, and
-the proof its file gives in comments. The grammar skips comments, so they are read from the
-text: a comment block stands before the rules it speaks of, and the page keeps that order.
+clauses as written, found by the positions the parser records), side conditions, scope,
+citations and its proof (the rule's `proof` clause). The grammar skips comments, so the notes
+between rules are read from the text; the page keeps them where the file has them.
 """
 
 from __future__ import annotations
@@ -79,8 +79,8 @@ def _quote(text: str) -> str:
     return "\n".join(f"> {line}" if line else ">" for line in text.split("\n"))
 
 
-def rule_entry(rule, text_lines: list[str], proof: str) -> str:
-    """The Markdown of one rule; `proof` is its Markdown after **Proof:**."""
+def rule_entry(rule, text_lines: list[str]) -> str:
+    """The Markdown of one rule."""
     clauses = dict(rule.spans)
     rhs_key = "gives" if "gives" in clauses else "within"
     statement = f"{_clause(rule, text_lines, 'match')} {rule.relation} {_clause(rule, text_lines, rhs_key)}"
@@ -90,14 +90,18 @@ def rule_entry(rule, text_lines: list[str], proof: str) -> str:
         f"- **Statement:** {_code(statement)}",
         f"- **Conditions:** {conditions}",
         f"- **Family:** {rule.family}",
+        f"- **Scope:** {SCOPE[rule.scope]}",
         f"- **Citation:** {rule.cite}",
         f"- **Source:** `rules/{Path(rule.path).name}`, line {rule.line}",
-        f"- **Proof:** {proof}"])
+        f"- **Proof:** " + ("\n\n" + _indent(_quote(rule.proof)) if rule.proof else
+                             "none written: checked numerically only (`dexgroup check-rules`)")])
+
+
+SCOPE = {"global": "global (an identity of sets)", "local": "local (equal near the identity, the grasp)"}
 
 
 def section_markdown(section: Section) -> str:
-    """A file's rules. A comment block speaks of the rules that follow it: the first of them
-    quotes it as its proof, the others point there; before any block, the file's opening note."""
+    """A file's rules, with the notes between them where the file has them."""
     from dexgroup.rulebook.ruleset import Rule
 
     lines = section.path.read_text(encoding="utf-8").split("\n")
@@ -106,19 +110,8 @@ def section_markdown(section: Section) -> str:
            f"{count} rule{'s' if count != 1 else ''}.", ""]
     if section.intro:
         out += [_quote(section.intro), ""]
-    opening = ("the file's opening note, above" if section.intro
-               else "none written; the numeric property check confirms it")
-    pending: Note | None = None
-    proof = opening
     for item in section.items:
-        if isinstance(item, Note):
-            pending = item
-            continue
-        if pending is not None:
-            out += [rule_entry(item, lines, "\n\n" + _indent(_quote(pending.text))), ""]
-            proof, pending = f"as for [`{item.id}`](#{item.id}), above", None
-        else:
-            out += [rule_entry(item, lines, proof), ""]
+        out += [_quote(item.text) if isinstance(item, Note) else rule_entry(item, lines), ""]
     return "\n".join(out)
 
 
@@ -148,7 +141,7 @@ def rules_markdown(files: list[Path] | None = None) -> str:
     out = ["# Shipped rules", "",
            f"Every rule that dexgroup loads by default: {total} rules in {len(sections)} files, read from "
            "`rules/*.rules` by dexgroup's own rule parser when these pages are built. Each rule is a "
-           "theorem with side conditions; its proof is the comment its file gives, and the test suite "
+           "theorem with side conditions, a scope and its proof, and the test suite "
            "runs the numeric property check (`dexgroup check-rules`) on every one of them. How to read and "
            "write rules: [The rule language](../rules.md).", "",
            "| file | rules |", "|---|---|"]

@@ -36,6 +36,7 @@ from .subgroups import KINDS, ORDER
 from .terms import Cross, Dir, LineDir, Pitch, Pt, Sub, map_args
 
 CITE = "Hervé (1978); Hervé (1999)"
+REFS = (("herve1978", ""), ("herve1999", ""))  # the same, as keys of the shipped bibliography (rules/references.bib)
 AXES = ("R", "H", "C")  # kinds that rotate about one line
 LAW = {"inclusion": "A ⊆ B", "meet": "the intersection of the Lie algebras",
        "product": "the subgroup generated, and the product's dimension"}
@@ -298,6 +299,7 @@ class Fact:
     proof: tuple[str, ...]
     scope: str
     cite: str = CITE
+    refs: tuple = REFS
 
     @property
     def name(self) -> str:

@@ -109,8 +109,16 @@ class Analysis:
         exit code 0 means."""
         return self.status != "contradicted" and self.agrees is not False and all(x.ok for x in self.actuation)
 
+    @property
+    def scope(self) -> str:
+        """'global' where every rule and fact the derivation used is an identity of sets, 'local'
+        (equal near the grasp) otherwise, and for a set the certificate identified."""
+        if self.identification is not None:
+            return "local"
+        return self.derivation.scope(self.rules)
+
     def displacement(self, ascii: bool = False) -> dict:
-        out = {"expression": self.result.render(ascii), "dim": self.dim, "status": self.status}
+        out = {"expression": self.result.render(ascii), "dim": self.dim, "status": self.status, "scope": self.scope}
         if self.derivation.relation != "=":  # coupled joints: an outer bound
             out["relation"] = self.derivation.relation
         if self.identification is not None and self.identification.name is not None:

@@ -116,6 +116,11 @@ class ClosedChain:
         self.params = params
         self.n = sum(self.sizes) if params is None else params.shape[1]
 
+    @property
+    def twists(self) -> np.ndarray:
+        """The chains' twists, one row per parameter (without couplings)."""
+        return np.vstack(self.chains) if self.chains else np.zeros((0, 6))
+
     def split(self, Theta: np.ndarray) -> list[np.ndarray]:
         if self.params is not None:
             Theta = self.params @ Theta
@@ -196,6 +201,21 @@ class Linkage:
         self.term, self.w, self.n = t, w, 0
         self.meets: list[Meet] = []
         self.root = self._compile(t)
+
+    @property
+    def twists(self) -> np.ndarray:
+        """Every subgroup factor's generators, one row per parameter, in Θ's order."""
+        rows = []
+
+        def walk(node):
+            if node[0] == "sub":
+                rows.append(node[1])
+            else:
+                for c in node[1]:
+                    walk(c)
+
+        walk(self.root)
+        return np.vstack(rows) if rows else np.zeros((0, 6))
 
     def _compile(self, t: Term):
         if isinstance(t, Sub):

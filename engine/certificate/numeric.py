@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..algebra.terms import Term, has_meet
+from ..algebra.terms import Meet, Term, has_meet
 from . import lie
 from .chains import SAMPLE_SCALE, ClosedChain, Linkage, Numbers, chain, closed_chain, nested, parts
 from .higher_order import analyze_chains
@@ -121,16 +121,18 @@ def follows_path(t: Term, w: Numbers) -> bool:
     return any(has_meet(p) or chain(p, w).shape[0] for p in parts(t))
 
 
-def contains(t: Term, g, w: Numbers, rng, starts: int = 4) -> bool:
+def contains(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> bool:
     """Is g (or the end of a path of elements, see `sample_path`) in the term's set
     near the identity? Least squares over each part's parameters: g is in it when the
     solve finds parameters whose displacement is g within MEMBER_TOL, a checkable witness
-    of membership whatever the solver (a solve that does not is evidence, not proof)."""
+    of membership whatever the solver (a solve that does not is evidence, not proof).
+    Where the path's solve does not reach g, `starts` more solves start at random parameters
+    within ±1, or with `far` anywhere a far element's could be (`far_parameters`)."""
     path = g if isinstance(g, list) else [g]
     target = path[-1]
     for p in parts(t):
         if has_meet(p):
-            if not _in_linkage(Linkage(p, w), path, rng, starts):
+            if not _in_linkage(Linkage(p, w), path, rng, starts, far):
                 return False
             continue
         C = chain(p, w)
@@ -145,7 +147,8 @@ def contains(t: Term, g, w: Numbers, rng, starts: int = 4) -> bool:
         for _ in range(starts):
             if best < MEMBER_TOL:
                 break
-            best = min(best, _reach(C, target, rng.uniform(-1, 1, C.shape[0]))[1])
+            x0 = far_parameters(C, rng) if far else rng.uniform(-1, 1, C.shape[0])
+            best = min(best, _reach(C, target, x0)[1])
         if best >= MEMBER_TOL:
             return False
     return True
@@ -163,7 +166,7 @@ def _reach(C: np.ndarray, h: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, fl
     return least_squares(f, x0)
 
 
-def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool:
+def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int, far: bool = False) -> bool:
     """Membership in a Linkage's set: least squares over all its parameters, for the
     displacement to reach the target while every closure holds (H's parameters and
     the intersection's closed chain at once). Followed along the path, as `contains`."""
@@ -184,5 +187,29 @@ def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int) -> bool
     for _ in range(starts):
         if best < MEMBER_TOL:
             break
-        best = min(best, solve(target, rng.uniform(-1, 1, link.n))[1])
+        x0 = far_parameters(link.twists, rng) if far else rng.uniform(-1, 1, link.n)
+        best = min(best, solve(target, x0)[1])
     return best < MEMBER_TOL
+
+
+FAR_LENGTH = 20.0  # a far translation: many times the size of the (unit-scale) geometry
+
+
+def far_parameters(twists: np.ndarray, rng) -> np.ndarray:
+    """Parameters of a chain (one per twist, rows) far from the identity: a rotation's or a
+    screw's angle anywhere in (−π, π), a translation's length up to ±FAR_LENGTH."""
+    turns = np.linalg.norm(twists[:, :3], axis=1) > 1e-12
+    return np.where(turns, rng.uniform(-np.pi, np.pi, len(twists)), rng.uniform(-FAR_LENGTH, FAR_LENGTH, len(twists)))
+
+
+def far_element(t: Term, w: Numbers, rng) -> np.ndarray | None:
+    """An element of t far from the identity (`far_parameters`), for an intersection projected
+    from there onto its closure (None if that does not converge). A global claim, an identity
+    of sets, must hold there too; a far element may lie on a component of the set that does not
+    pass through the identity, which is what a local claim ignores."""
+    if nested(t) or isinstance(t, Meet):
+        link = Linkage(t, w) if nested(t) else closed_chain(t, w)
+        Theta = link.project(far_parameters(link.twists, rng))
+        return None if Theta is None else link.displacement(Theta)
+    C = chain(t, w)
+    return lie.product(C, far_parameters(C, rng))

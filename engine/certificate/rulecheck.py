@@ -30,11 +30,13 @@ from ..rulebook.ruleset import Rule, RuleSet
 from . import lie
 from .compare import Comparison, compare_at
 from .conditions import Instance, Uninstantiable, instance, valuation
-from .numeric import NumericLimit, tangent_at_identity
+from .numeric import NumericLimit, contains, far_element, tangent_at_identity
 from .witness import Valuation
 
 VALUATIONS = 2  # random geometries per rule
 SAMPLES = 1  # sampled elements per side and geometry (least squares over every factor: the cost)
+FAR_SAMPLES = 4  # for a global claim: elements far from the identity per side and geometry …
+FAR_STARTS = 16  # … each looked for in the other side from this many random far starts
 
 
 
@@ -102,6 +104,7 @@ class RuleCheck:
     seconds: float
     condition: str | None = None  # for cannot-check: the condition the instantiator does not know
     trials: list[Trial] = field(default_factory=list)
+    failed_at: str = ""  # for fails: "" (its conditions' general position), "scope", or a special position
 
     @property
     def holds(self) -> bool:
@@ -134,6 +137,30 @@ def _evidence(rule: Rule, trial: Trial, k: int) -> str:
     return "; ".join(out)
 
 
+def far_evidence(rule: Rule, trial: Trial, k: int) -> str | None:
+    """A global rule claims an identity of sets: elements of each side far from the identity
+    (numeric.far_element) must lie in the other. The evidence where one is not found, else None.
+    A solve that does not find a far element is evidence, not proof; a rule it catches may still
+    hold near the identity, and `scope local` claims only that."""
+    inst, val = trial.instance, trial.valuation
+    if inst.lhs is None or inst.rhs is None:
+        return None
+    rng = np.random.default_rng(seed_of(rule) + 7919 * (k + 1))
+    sides = [(inst.lhs, inst.rhs, "left", "right")]
+    if rule.relation == "=":
+        sides.append((inst.rhs, inst.lhs, "right", "left"))
+    for a, b, na, nb in sides:
+        if b == Sub("D"):
+            continue  # every displacement is in D
+        for _ in range(FAR_SAMPLES):
+            g = far_element(a, val, rng)
+            if g is not None and not contains(b, [g], val, rng, starts=FAR_STARTS, far=True):
+                return (f"it claims `scope global`, but at random geometry {k + 1} of {VALUATIONS} an element of the "
+                        f"{na} side far from the identity (|log g| = {np.linalg.norm(lie.log(g)):.2f}) is not found in "
+                        f"the {nb} side; where it holds near the identity, state `scope local`")
+    return None
+
+
 def check_rule(rule: Rule) -> RuleCheck:
     """Property-check one rule: seeded by its id, VALUATIONS geometries."""
     start = time.perf_counter()
@@ -146,9 +173,15 @@ def check_rule(rule: Rule) -> RuleCheck:
     for k, t in enumerate(done):
         if not sound(rule, t.comparison):
             return RuleCheck(rule, "fails", _evidence(rule, t, k), time.perf_counter() - start, trials=done)
+    if rule.scope == "global":
+        for k, t in enumerate(done):
+            far = far_evidence(rule, t, k)
+            if far is not None:
+                return RuleCheck(rule, "fails", far, time.perf_counter() - start, trials=done, failed_at="scope")
     c = done[0].comparison
     how = f"dimension {c.lhs_dim}" + (f" ⊆ {c.rhs_dim}" if rule.relation == "⊆" and c.rhs_dim != c.lhs_dim else "")
-    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries", time.perf_counter() - start,
+    far = ", and far from the identity (global)" if rule.scope == "global" else ""
+    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries{far}", time.perf_counter() - start,
                      trials=done)
 
 
@@ -159,7 +192,12 @@ def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
     if text is None and rule.path and Path(rule.path).is_file():
         text = Path(rule.path).read_text(encoding="utf-8")
     notes = []
-    if check.verdict == "fails":
+    if check.verdict == "fails" and check.failed_at == "scope":
+        message = f"rule {rule.id} does not hold as an identity of sets, so it is not used: {check.evidence}"
+        notes.append(Note("the rule claims the two sides are equal as sets, far from the identity too",
+                          rule.span("scope")))
+        label = "rule-fails"
+    elif check.verdict == "fails":
         result = "gives" if rule.relation == "=" else "within"
         message = f"rule {rule.id} does not hold, so it is not used: {check.evidence}"
         notes.append(Note(f"the rule claims {rule.lhs} {rule.relation} {rule.rhs}"

@@ -81,6 +81,16 @@ class Derivation:
         self.steps.append(s)
         return s
 
+    def scope(self, rules) -> str:
+        """'global' where every rule and lattice fact its steps use is an identity of sets, else
+        'local': the derived set equals the object's near the grasp (rules/*.rules, `scope`)."""
+        by_id: dict = {}
+        for r in rules or ():
+            by_id.setdefault(r.id, r)
+        by_id.update(self.facts)
+        used = [by_id[s.rule] for s in self.steps if s.rule in by_id]
+        return "global" if all(getattr(r, "scope", "local") == "global" for r in used) else "local"
+
     def explain_rules(self, rules, always=()) -> list[dict]:
         """Per rule of `rules`, in table order, what this derivation did with it: those it
         tried, and those of `always` (a user's rules) even if never tried."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..algebra.terms import ASCII
 from ..derivation.contacts import FIRST_ORDER, ContactDerivation
 from ..derivation.steps import Step
-from .printers import TEXT, UNICODE, rules_footer, rules_used
+from .printers import TEXT, UNICODE, rule_json, rules_footer, rules_used
 
 
 def _why(s: Step) -> str:
@@ -53,5 +53,5 @@ def to_json(d: ContactDerivation, ascii: bool = False) -> dict:
         "derived": d.derived.render(ascii), "equivalent": d.equivalent.render(ascii), "catalog": e.equivalent,
         "equality": "exact" if d.relation == "=" else "first-order", "names": d.names, "dof": d.dim,
         "source": e.source,
-        "rules_used": [{"id": r.id, "title": r.name, "cite": r.cite} for r in rules_used(d, d.steps)],
+        "rules_used": [rule_json(r) for r in rules_used(d, d.steps)],
     }

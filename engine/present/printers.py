@@ -45,6 +45,9 @@ STATUS: dict = {
 }
 
 
+SCOPE = {"local": "; near the grasp", "global": "; globally"}  # what "=" means: germs at the grasp, or sets
+
+
 def status_phrase(x) -> str:
     v = STATUS.get(x.status, x.status)
     return v(x) if callable(v) else v
@@ -101,13 +104,8 @@ def _why(a, s) -> Phrase:
 def _headline(a) -> Phrase:
     what = ("uncontrollable displacement set with " + ", ".join(a.actuated) + " actuated"
             if a.actuated else "displacement set of the object")
-    verdict = status_phrase(a)
+    verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != "contradicted" else "")
     if a.derivation.relation == "⊆":  # coupled joints: the derivation is of the uncoupled chains
-        if a.certificate is not None:  # the certificate's own dimension first, the bound second
-            return Phrase(f"{what}: dim {a.certificate.finite_dim} by the certificate, "
-                          + ("inside" if a.agrees else "OUTSIDE") + " the outer bound ", a.result,
-                          f" (dim {a.dim}, {verdict}: the derivation is of the uncoupled chains, and coupled joints"
-                          " move less)")
         return Phrase(f"{what} ⊆ ", a.result, f" (an outer bound, dim {a.dim}, {verdict}: the derivation is of the"
                       " uncoupled chains, and coupled joints move less)")
     return Phrase(f"{what}: ", a.result, f" (dim {a.dim}; {verdict})")
@@ -124,22 +122,15 @@ def _mobility(a) -> tuple[Phrase, ...]:
         eps = c.finite_dim - m.M
         if eps and not a.actuated:
             out.append(Phrase(f"ε = object mobility − M = {eps:+d}"))
-        out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}){agreement(a)}"
+        agree = ("agrees" if a.agrees else "DISAGREES") if a.derivation.relation == "=" else \
+            ("is within the bound" if a.agrees else "EXCEEDS the bound")
+        out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}): {agree} with dim {a.dim}"
                           + (f"; UNSTABLE: {', '.join(c.unstable)}" if c.unstable else "")))
         if a.membership is not None:  # a proved set: is it the hand's, beyond its dimension?
             verdict, detail = a.membership
             out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == "holds" else
                               f"membership: the derived set FAILS ({detail})"))
     return tuple(out)
-
-
-def agreement(a) -> str:
-    """How the certificate compares with the derivation: ': agrees with dim 4', or, for an outer
-    bound (coupled joints), its own dimension first: ' finds dim 3, inside the outer bound of dim 4'."""
-    if a.derivation.relation == "=":
-        return f": {'agrees' if a.agrees else 'DISAGREES'} with dim {a.dim}"
-    return (f" finds dim {a.certificate.finite_dim}, " + ("inside" if a.agrees else "OUTSIDE")
-            + f" the outer bound of dim {a.dim}")
 
 
 def _actuation(a) -> tuple[Phrase, ...]:
@@ -154,11 +145,6 @@ def _actuation(a) -> tuple[Phrase, ...]:
                     if x.status == "identified" else
                     [": controls the object by the certificate only (no rule reduces ", x.result,
                      "; its dimension near the grasp is 0)"])
-        elif x.relation == "⊆" and x.analysis is not None and x.analysis.certificate is not None:
-            c = x.analysis.certificate  # the certificate's own dimension first, the bound second
-            tail = [f": leaves dim {c.finite_dim} uncontrolled by the certificate, "
-                    + ("inside" if x.agrees else "OUTSIDE") + " the outer bound ", x.result,
-                    f" (dim {x.dim}, {status_phrase(x)})"]
         elif x.relation == "⊆":  # coupled joints: an outer bound
             tail = [": leaves at most ", x.result, f" uncontrolled (an outer bound, dim {x.dim},"
                     f" {status_phrase(x)})"]
@@ -441,9 +427,6 @@ def to_json(a, ascii: bool = False) -> dict:
             "branch_point": c.branch_point,
             "steps_certified": certified,
             "steps_total": len(a.step_certificates) if a.step_certificates else 0,
-            # the certificate against the derivation, as the text says it (an outer bound: its dimension first)
-            "agrees": a.agrees,
-            "agreement": agreement(a).removeprefix(": ").strip(),
             "unstable": c.unstable,
             "singular": c.singular,
             "local": c.local.to_json() if c.local is not None else None,
@@ -463,5 +446,21 @@ def to_json(a, ascii: bool = False) -> dict:
                             **({"contradicted_at": x.contradicted_at} if x.status == "contradicted" else {})}}
         for x in a.actuation
     ]
-    data["rules_used"] = [{"id": r.id, "title": r.name, "cite": r.cite} for r in rules_used(a)]
+    data["rules_used"] = [rule_json(r) for r in rules_used(a)]
     return data
+
+
+def statement(r) -> str:
+    """What a rule or a lattice fact states, with its conditions, "near the identity" where local."""
+    if hasattr(r, "statement") and hasattr(r, "lhs"):
+        return r.statement
+    near = " (near the identity)" if r.scope == "local" else ""
+    return r.statement + near + (f" if {', '.join(r.conditions)}" if r.conditions else "")
+
+
+def rule_json(r) -> dict:
+    """A rule or lattice fact used by a derivation: id, title, statement, scope, citations."""
+    from ..rulebook.bibliography import refs_of
+
+    return {"id": r.id, "title": r.name, "statement": statement(r), "scope": r.scope, "cite": r.cite,
+            "refs": [{"key": k, "locator": n} if k else {"text": n} for k, n in refs_of(r)]}

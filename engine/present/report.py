@@ -12,7 +12,8 @@ from .printers import content
 def _result_line(x, what: str) -> str:
     """'<status> what: set (dim d)': one status word, then the set in MathML."""
     rel = x.derivation.relation if hasattr(x, "derivation") else getattr(x, "relation", "=")
-    return (f'<p class="result"><span class="status {esc(x.status)}">{esc(x.status)}</span> {esc(what)} '
+    near = " near the grasp" if getattr(x, "scope", "local") == "local" and x.status != "contradicted" else ""
+    return (f'<p class="result"><span class="status {esc(x.status)}">{esc(x.status)}</span> {esc(what + near)} '
             f'{math(MATHML.mo(rel if rel != "=" else ":") + MATHML.doprint(x.result))} (dim {x.dim})</p>')
 
 

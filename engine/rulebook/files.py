@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import textwrap
 from functools import cache
 from pathlib import Path
 
@@ -22,8 +23,9 @@ from ..language.expressions import parse_term
 from ..language.grammars import parser
 from ..language.parser import decode
 from ..resources import data_dir, read_cache, write_cache
+from .bibliography import BIB, cite_text, entries
 from .conditions import CONDITIONS
-from .ruleset import ARGS, FAMILIES, Condition, Rule, RuleSet, _arg_data, _term_data, _term_from, _variables
+from .ruleset import ARGS, FAMILIES, SCOPES, Condition, Rule, RuleSet, _arg_data, _term_data, _term_from, _variables
 
 
 @cache
@@ -89,8 +91,20 @@ class _ToRules(Transformer):
     def when(self, c):
         return ("when", c[0])
 
+    def citation(self, c):
+        """(key, locator) of one citation; ("", text) for a quoted string alone (free text)."""
+        if c[0].type == "STRING":
+            return ("", _unquote(c[0]), c[0])
+        return (str(c[0]), _unquote(c[1]) if len(c) > 1 else "", c[0])
+
     def cite(self, c):
-        return ("cite", c[0])
+        return ("cite", _Clause(c[0][2], tuple(c)))
+
+    def scope(self, c):
+        return ("scope", c[0])
+
+    def proof(self, c):
+        return ("proof", c[0])
 
     def _conditions(self, rid, tok: Token, known: dict[str, str]) -> tuple[Condition, ...]:
         """The `when` clause, parsed into typed conditions, each checked against its
@@ -185,6 +199,12 @@ class _ToRules(Transformer):
                 _fail(f"rule {rid}: '{name}' appears in the result but not in `match`", self.path, self.text,
                       rtok.line, col, len(name))
         conditions = self._conditions(rid, got["when"], known) if "when" in got else ()
+        scope = str(got.get("scope", "local"))
+        if scope not in SCOPES:
+            tok = got["scope"]
+            _fail(f"unknown scope '{scope}': a rule is `global` (an identity of sets) or `local` (equal near the "
+                  f"identity){did_you_mean(scope, SCOPES)}", self.path, self.text, tok.line, tok.column, len(scope))
+        refs = self._refs(got["cite"].items)
         return Rule(
             id=str(rid),
             name=str(title)[1:-1],
@@ -193,18 +213,52 @@ class _ToRules(Transformer):
             rhs=rhs,
             relation="=" if "gives" in got else "⊆",
             conditions=conditions,
-            cite=str(got["cite"])[1:-1],
+            cite=cite_text(refs),
+            refs=refs,
+            scope=scope,
+            proof=_proof_text(got["proof"]) if "proof" in got else "",
             path=self.path,
             line=meta.line,
-            spans=(("rule", _span(rid)), *((k, _span(t)) for k, t in got.items())),
+            spans=(("rule", _span(rid)), *((k, _span(t.token if isinstance(t, _Clause) else t))
+                                            for k, t in got.items() if k != "proof")),
         )
+
+    def _refs(self, items) -> tuple:
+        """The citations, each key one of the shipped bibliography's (an error at the key if not)."""
+        known = entries()
+        for key, _, tok in items:
+            if key and key not in known:
+                _fail(f"unknown citation key '{key}': a rule cites keys of the shipped bibliography ({BIB}), or free "
+                      f"text in quotes{did_you_mean(key, known)}", self.path, self.text, tok.line, tok.column,
+                      len(key), label="bad-rule")
+        return tuple((key, note) for key, note, _ in items)
+
+
+class _Clause:
+    """A clause of several tokens (`cite`): where its first stands, and what it holds."""
+
+    def __init__(self, token: Token, items: tuple):
+        self.token, self.items = token, items
+        self.line, self.column = token.line, token.column
+
+
+def _unquote(tok) -> str:
+    """A quoted string's text: the quotes removed, \\" and \\\\ read."""
+    return re.sub(r"\\(.)", r"\1", str(tok)[1:-1])
+
+
+def _proof_text(tok) -> str:
+    """A proof as written, its continuation lines' common indentation removed; paragraphs are
+    separated by blank lines."""
+    first, _, rest = _unquote(tok).partition("\n")
+    return (first.strip() + ("\n" + textwrap.dedent(rest) if rest else "")).strip()
 
 
 _TERMINALS = {"RULE": "'rule'", "LBRACE": "'{'", "RBRACE": "'}'", "STRING": "a quoted string",
               "RULE_ID": "a rule id", "EXPR": "an expression", "NAME": "a name"}
 
 
-_CLAUSES = ("family", "match", "gives", "within", "when", "cite")
+_CLAUSES = ("family", "match", "gives", "within", "when", "scope", "cite", "proof")
 
 
 def _syntax_error(exc: UnexpectedInput, path: str, text: str):
@@ -243,19 +297,21 @@ def parse_rules(text: str, path: str = "<rules>") -> list[Rule]:
 
 # -- the parsed tables, kept as JSON ------------------------------------------------------
 
-RULES_FORMAT = "dexgroup-rules-3"  # a change of how rules are kept is a new key
+RULES_FORMAT = "dexgroup-rules-4"  # a change of how rules are kept is a new key
 
 
 def _rule_data(r: Rule) -> dict:
     return {"id": r.id, "name": r.name, "family": r.family, "lhs": _term_data(r.lhs), "rhs": _term_data(r.rhs),
-            "relation": r.relation, "cite": r.cite, "path": r.path, "line": r.line,
+            "relation": r.relation, "cite": r.cite, "refs": [list(x) for x in r.refs], "scope": r.scope,
+            "proof": r.proof, "path": r.path, "line": r.line,
             "conditions": [[c.name, [_arg_data(a) for a in c.args], list(c.at)] for c in r.conditions],
             "spans": [[k, list(s)] for k, s in r.spans]}
 
 
 def _rule_from(x: dict) -> Rule:
     return Rule(id=x["id"], name=x["name"], family=x["family"], lhs=_term_from(x["lhs"]), rhs=_term_from(x["rhs"]),
-                relation=x["relation"], cite=x["cite"], path=x["path"], line=x["line"],
+                relation=x["relation"], cite=x["cite"], refs=tuple(tuple(r) for r in x["refs"]), scope=x["scope"],
+                proof=x["proof"], path=x["path"], line=x["line"],
                 conditions=tuple(Condition(n, tuple(ARGS[a[0]](*a[1:]) for a in args), tuple(s))
                                  for n, args, s in x["conditions"]),
                 spans=tuple((k, tuple(s)) for k, s in x["spans"]))
@@ -267,6 +323,7 @@ def _sources_key() -> str:
     h = hashlib.sha256(RULES_FORMAT.encode())
     for g in ("rules.lark", "terms.lark", "conditions.lark"):
         h.update((data_dir("grammar") / g).read_bytes())
+    h.update((data_dir("rules") / BIB).read_bytes())  # the citations' text
     h.update(repr(sorted((n, c.kinds, c.repeat) for n, c in CONDITIONS.items())).encode())
     return h.hexdigest()
 

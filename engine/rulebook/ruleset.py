@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from ..algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Sub, Term, Var, map_args, note_names
 from ..errors import NOWHERE, Span
 
+SCOPES = ("global", "local")  # an identity of sets; equal near the identity (the grasp)
 FAMILIES = ("relation", "absorption", "insertion", "generation", "intersection", "common-factor", "presentation")
 
 
@@ -53,7 +54,10 @@ class Rule:
     rhs: Term
     relation: str  # "=" or "⊆"
     conditions: tuple[Condition, ...]
-    cite: str
+    cite: str  # the citations as text ("Hervé (1978); Rojas & Dollar (2016), eq. (5)")
+    refs: tuple = ()  # the citations: (key of the shipped bibliography, locator), or ("", free text)
+    scope: str = "local"  # "global": the sides are equal as sets; "local": near the identity
+    proof: str = ""  # its proof, as the rule file gives it; "" where it is checked numerically only
     path: str = ""
     line: int = 0
     # Where the rule's id and clauses stand: (("rule", (line, column, end line, end column)), …).
@@ -64,6 +68,13 @@ class Rule:
         spans = dict(self.spans)
         at = spans.get(what, spans.get("rule"))
         return NOWHERE if at is None else _span_from(at)
+
+    @property
+    def statement(self) -> str:
+        """What the rule states: its two sides, their relation, its conditions and its scope."""
+        when = f" if {', '.join(map(str, self.conditions))}" if self.conditions else ""
+        near = " (near the identity)" if self.scope == "local" and self.relation == "=" else ""
+        return f"{self.lhs} {self.relation} {self.rhs}{near}{when}"
 
     def __str__(self) -> str:
         when = f"  if {', '.join(map(str, self.conditions))}" if self.conditions else ""
@@ -102,7 +113,8 @@ class RuleSet:
         h = hashlib.sha256()
         for r in rules:  # what a rule says, not where it stands
             h.update(repr((r.id, r.name, r.family, _term_data(r.lhs), r.relation, _term_data(r.rhs),
-                           [(c.name, [_arg_data(a) for a in c.args]) for c in r.conditions], r.cite)).encode())
+                           [(c.name, [_arg_data(a) for a in c.args]) for c in r.conditions], r.cite, r.refs,
+                           r.scope, r.proof)).encode())
         object.__setattr__(self, "rules", rules)
         object.__setattr__(self, "digest", h.hexdigest())
         object.__setattr__(self, "_hash", hash(self.digest))
