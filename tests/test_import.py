@@ -359,7 +359,7 @@ def test_mjcf_joint_kinds_and_a_free_root():
     kinds = [[j["kind"] for j in f["joints"]] for f in imp.report["fingers"]]
     assert kinds == [["prismatic", "spherical"], ["revolute"]]
     assert "range [-0.01745, 0.01745]" in imp.text  # MJCF's default angle unit is the degree
-    assert "site or geom 'geom0' of b_tip: (0.002, 0, 0.01)" in imp.text
+    assert "geom 'geom0' of b_tip: (0.002, 0, 0.01)" in imp.text
     # finger a: T(z)·S(A)·S(C_a), 1 + 3 + 3 dof; finger b: R(B, y)·S(C_b), 1 + 3: M = 11 − 6 = 5.
     # S(A)·S(C_a) is 5-dimensional (they share the rotation about the line A C_a, an idle
     # motion), and T(z) completes it to D; so the object moves as finger b allows: dim 4.

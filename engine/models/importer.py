@@ -29,6 +29,7 @@ from .files import JointSpec, Tree, fail, read
 from .relations import (
     PALM_AXES,
     _between,
+    _candidates,
     _concurrent,
     _meet,
     _random_config,
@@ -164,13 +165,14 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                         label="bad-joint")
                 joints.append(j)
         if not joints:
-            raise DexgroupError(f"tip '{tip}' has no moving joint between it and the palm '{palm}'", path=tree.path,
+            raise DexgroupError(f"tip '{tip}' has no moving joint between it and the palm '{palm}'"
+                                f"{_candidates(tree, palm)}", path=tree.path,
                                 label="bad-tip")
         tb = tree.bodies[tip]
         if point is not None:
             cp, how = point, f"given in {tip}'s frame"
         elif tb.sites:
-            cp, how = tb.sites[0][1], f"site or geom '{tb.sites[0][0]}' of {tip}"
+            cp, how = tb.sites[0][1], f"{tb.sites[0][2]} '{tb.sites[0][0]}' of {tip}"
         else:
             cp, how = np.zeros(3), f"the origin of {tip}"
         fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], cp, how))

@@ -104,8 +104,8 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
     path = tree.path
     for name, _ in opts.tips:
         if name not in tree.bodies:
-            raise DexgroupError(f"tip {name}: no body or link is called '{name}'{did_you_mean(name, tree.bodies)}",
-                                path="<tip>", label="missing-body")
+            raise DexgroupError(f"tip {name}: no body or link is called '{name}'{did_you_mean(name, tree.bodies)}"
+                                f"{_candidates(tree)}", path="<tip>", label="missing-body")
     if opts.palm is not None and opts.palm not in tree.bodies:
         raise DexgroupError(f"palm {opts.palm}: no body or link is called '{opts.palm}'"
                             f"{did_you_mean(opts.palm, tree.bodies)}", path="<palm>", label="missing-body")
@@ -135,7 +135,8 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
     palm = opts.palm or (_lca(tree, [t for t, _ in tips]) if len(tips) > 1 else _first_moving_parent(tree, tips[0][0]))
     for t, _ in tips:
         if t == palm or palm not in _path_up(tree, t):
-            raise DexgroupError(f"tip '{t}' is not below the palm '{palm}'", path=path, label="bad-tip")
+            raise DexgroupError(f"tip '{t}' is not below the palm '{palm}'{_candidates(tree, palm)}", path=path,
+                                label="bad-tip")
     # Two tips whose chains share a moving joint below the palm are not two serial fingers.
     owner: dict[str, str] = {}
     for t, _ in tips:
@@ -151,6 +152,19 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
     report["left_out"] = [{"joint": j.name, "kind": j.kind, "body": b}
                           for b in reversed(_path_up(tree, palm)) for j in tree.bodies[b].joints]
     return palm, tips
+
+
+def _candidates(tree: Tree, top: str | None = None) -> str:
+    """The leaf bodies with a moving joint between them and `top` (the root): the fingertips to
+    choose from, as a clause of a message."""
+    children = tree.children()
+    top = top or tree.root
+    leaves = [n for n in _topological(tree) if not children[n]
+              and any(_moving(tree.bodies[b]) for b in _between(tree, top, n))]
+    if not leaves:
+        return ""
+    shown = ", ".join(leaves[:12]) + (f" and {len(leaves) - 12} more" if len(leaves) > 12 else "")
+    return f"; the candidate fingertips (leaf bodies below {top} with a moving joint between) are {shown}"
 
 
 def _first_moving_parent(tree: Tree, tip: str) -> str:
