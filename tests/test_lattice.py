@@ -111,3 +111,52 @@ def test_the_hasse_diagram():
     assert ("R", "G") in edges and ("G", "X") in edges and ("S", "D") in edges and ("X", "D") in edges
     assert ("R", "X") not in edges  # R ⊆ G ⊆ X: not a covering
     assert ("T", "P") in edges and ("P", "T3") in edges and ("T3", "X") in edges
+
+
+class _Counting:
+    """A knowledge base that counts the searches over its directions (what `_meets` does)."""
+
+    def __init__(self, ctx):
+        self.ctx, self.searches = ctx, 0
+
+    def parallel(self, a, b):
+        return self.ctx.parallel(a, b)
+
+    def perpendicular(self, a, b):
+        return self.ctx.perpendicular(a, b)
+
+    def directions(self):
+        self.searches += 1
+        return self.ctx.directions()
+
+
+def test_whether_two_axes_meet_is_asked_only_where_an_answer_depends_on_it():
+    """Do two axes meet? A search over every known direction (one normal to both and to the line
+    joining their points), for every pair of axes the engine looks at. The table says where the
+    answer depends on it: two rotations, which generate S at the point where they meet. Elsewhere
+    the general position's answer, fact and assumptions are those at meeting axes, so the pair is
+    read as general without the search."""
+    from dataclasses import replace
+
+    matters = set()
+    for k1, k2 in L.pairs():
+        for p in L.positions(k1, k2):
+            if p.points != "meet":
+                continue
+            if L.meeting_matters(k1, k2, p.dirs):
+                matters.add((k1, k2, p.dirs))
+                continue
+            g = replace(p, points="general")
+            for op in ("meet", "product"):
+                assert L.answer(op, k1, k2, g) == L.answer(op, k1, k2, p), (op, k1, k2, p)
+                (fg, needs), (fm, _) = I._basis(op, k1, k2, g), I._basis(op, k1, k2, p)
+                assert fg == fm and ("points", "meet") not in needs, (op, k1, k2, p)
+    assert matters == {("R", "R", "general"), ("R", "R", "perpendicular")}
+    meeting = context(*[("perpendicular", "w", d) for d in ("u", "v", ("A", "B"))])
+    kb = _Counting(meeting)
+    assert I.classify(parse_term("C(A,u)"), parse_term("C(B,v)"), kb).position.points == "general"
+    assert ask("meet", "C(A,u)", "C(B,v)", kb).fact.id == ask("meet", "C(A,u)", "C(B,v)", context()).fact.id
+    assert kb.searches == 0
+    got = ask("product", "R(A,u)", "R(B,v)", kb)
+    assert kb.searches == 1 and got.fact.id == "prod-R-R-meet" and got.term is None and got.generated is None
+    assert ask("product", "R(A,u)", "R(B,v)", context()).fact.id == "prod-R-R"

@@ -84,8 +84,9 @@ def classify(a: Sub, b: Sub, rel) -> Reading:
             points = "on-A"
         elif b.kind in AXES and rel.parallel(ab, db):
             points = "on-B"
-        elif a.kind in AXES and b.kind in AXES and _meets(da, db, ab, rel):
-            points = "meet"
+        elif a.kind in AXES and b.kind in AXES and L.meeting_matters(a.kind, b.kind, dirs) and \
+                _meets(da, db, ab, rel):
+            points = "meet"  # asked only where an answer depends on it: a search over every known direction
         else:
             points = "general"
     if ha is not None and hb is not None:

@@ -386,6 +386,15 @@ def needed(op: str, k1: str, k2: str, pos: Position) -> list[tuple[str, str]]:
     return out
 
 
+@cache
+def meeting_matters(k1: str, k2: str, dirs: str | None) -> bool:
+    """Does any answer for the pair, directions `dirs`, depend on whether its axes meet (at a
+    point no name gives)? Only then is the knowledge base asked (`instances.classify`): of the
+    table's pairs, two rotations, whose product generates S at the point where they meet."""
+    return any(answer(op, k1, k2, replace(p, points="general")) != answer(op, k1, k2, p)
+               for p in positions(k1, k2) if p.dirs == dirs and p.points == "meet" for op in ("meet", "product"))
+
+
 def _abelian(j: Sub) -> bool:
     return j.kind in ("I", "T", "P", "T3", "R", "H", "C")
 
