@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import pytest
 
+import dexgroup
 from dask_cluster import cluster  # noqa: F401  (the fixture)
 from dexgroup.design.cluster import executor
+from dexgroup.design.repair import repair
 from dexgroup.design.search import Problem, design
 from dexgroup.design.space import Vocabulary
 
@@ -25,3 +27,12 @@ def test_the_designs_are_the_same_on_a_local_cluster(cluster):  # noqa: F811
     assert "2 workers" in there.where
 
 
+
+
+def test_the_repairs_are_the_same_on_a_local_cluster(cluster):  # noqa: F811
+    hand = dexgroup.load("2F-2RR")
+    here = repair(hand, limit=3)
+    with executor(scheduler=cluster.scheduler_address) as ex:
+        there = repair(hand, limit=3, executor=ex)
+    assert [(r.edits, r.text) for r in there.repairs] == [(r.edits, r.text) for r in here.repairs]
+    assert len(here.repairs) == 3 and (there.tried, there.screened) == (here.tried, here.screened)

@@ -213,7 +213,7 @@ def general_position(hand, args, condition, rule):
     that cannot be decided: the hand has no witness, or an incidence is zero at it."""
     s2 = _s2_points(rule)
     try:
-        forced = np.array(_forced(condition, _others(rule, condition), s2))
+        forced = np.array(_forced(condition, _others(rule, condition), s2), dtype=bool)  # () for no incidence
         x = _measures(make_witness(hand, 0), args, condition.args, s2)
     except (DexgroupError, Uninstantiable, KeyError):
         return False, None
@@ -225,7 +225,7 @@ def general_position(hand, args, condition, rule):
 
 def _general_measure(val, *args, condition, rule) -> bool:
     s2 = _s2_points(rule)
-    free = ~np.array(_forced(condition, _others(rule, condition), s2))
+    free = ~np.array(_forced(condition, _others(rule, condition), s2), dtype=bool)
     x = _measures(val, args, condition.args, s2)
     n_points = sum(isinstance(a, Pt) for a in args)
     coarse = _layout(len(args) - n_points, 2 * sum(a.name in s2 for a in condition.args if isinstance(a, Pt)),

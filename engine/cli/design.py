@@ -144,12 +144,42 @@ def design(target, fingers, max_joints, kinds, contacts, max_actuators, limit, u
             text = rep.hand_file(d)
             _write_new(str(path), lambda tmp, text=text: Path(tmp).write_text(text, encoding="utf-8"), force)
         click.echo(f"wrote {len(result.designs)} design{'s' * (len(result.designs) != 1)} into {out}", err=True)
+    _show(fmt, ascii, result, rep.design_markdown, rep.design_text, rep.design_json, "designs above are those certified")
+
+
+@click.command()
+@click.argument("file", type=click.Path())
+@click.option("--target", metavar="SET", help="Repair the object's set to SET instead of what the actuators leave.")
+@click.option("--max-edits", type=click.IntRange(min=1, max=3), default=2, show_default=True,
+              help="Try up to this many edits together.")
+@click.option("--limit", type=click.IntRange(min=0), default=10, show_default=True,
+              help="How many repairs to list (each verified); 0: every one.")
+@WORKERS
+@SCHEDULER
+@click.option("--format", "fmt", type=FORMATS3, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+def repair(file, target, max_edits, limit, workers, scheduler, fmt, ascii) -> None:
+    """The smallest edits of FILE after which its actuate lines leave nothing uncontrolled (or its set is SET):
+    a contact's type, a joint added, removed or retyped, a relation added or dropped, an actuator added or moved;
+    fewest edits first, each verified by its analysis and certificate."""
+    from .. import api
+    from ..design.repair import repair as search
+    from ..present import design as rep
+
+    hand = api.load(file)
+    with executor(workers, scheduler) as ex, _reporter("repair", fmt) as progress:
+        result = search(hand, target, max_edits, limit, ex, progress)
+    _show(fmt, ascii, result, rep.repair_markdown, rep.repair_text, rep.repair_json, "repairs above are those verified")
+
+
+def _show(fmt: str, ascii: bool, result, markdown, text, as_json, which: str) -> None:
+    """Print a result in its format; exit 130 where it was interrupted (what it holds is kept)."""
     if fmt == "markdown":
-        click.echo(_plain(rep.design_markdown(result), ascii))
+        click.echo(_plain(markdown(result), ascii))
     else:
-        _emit(fmt, _plain(rep.design_text(result), ascii), rep.design_json(result))
+        _emit(fmt, _plain(text(result), ascii), as_json(result))
     if not result.complete:
-        click.echo("interrupted: the designs above are those certified so far", err=True)
+        click.echo(f"interrupted: the {which} so far", err=True)
         sys.exit(130)
 
 

@@ -27,7 +27,8 @@ def cli() -> None:
 
 
 for command in (hands.check, graphs.graph, graphs.draw, report.report, analyze.analyze, analyze.check_rules, schemes.schemes,
-                verify.verify, simplify.simplify, models.import_, hands.contacts, hands.catalog, design.design):
+                verify.verify, simplify.simplify, models.import_, hands.contacts, hands.catalog, design.design,
+                design.repair):
     cli.add_command(command)
 
 

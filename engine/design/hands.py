@@ -17,7 +17,7 @@ import hashlib
 from itertools import permutations, product
 from math import factorial, prod
 
-from ..hand.model import DirectionName, Finger, Hand, Line
+from ..hand.model import AxisRef, DirectionName, Finger, Hand, Line
 
 PALM = frozenset("xyz")
 MAX_ORDERS = 720  # finger orders tried among fingers that look alike; beyond, the given order
@@ -137,6 +137,14 @@ def _by_class(hand: Hand, fingers: tuple[Finger, ...]) -> Hand:
                                   "along": f.contact.along and r(f.contact.along)})
         return f.model_copy({"joints": joints, "contact": c})
 
+    def ref(a: AxisRef) -> AxisRef:  # `A1:u1` names its direction by its class too
+        head, *rest = a.text.split(":")
+        named = [x if x == "slide" else getattr(rep.get(("name", x)), "name", x) for x in rest]
+        return AxisRef(text=":".join([head, *named]))
+
+    actuations = tuple(a.model_copy({"axes": tuple(map(ref, a.axes))}) for a in hand.actuations)
+    couplings = tuple(c.model_copy({"axis": ref(c.axis), "terms": tuple((k, ref(x)) for k, x in c.terms)})
+                      for c in hand.couplings)
     relations = []
     for cls in g.classes():
         lines = [d for d in cls if isinstance(d, Line)]
@@ -149,7 +157,7 @@ def _by_class(hand: Hand, fingers: tuple[Finger, ...]) -> Hand:
         if not (isinstance(x, DirectionName) and isinstance(y, DirectionName) and {x.name, y.name} <= PALM):
             relations.append(Relation(kind="perpendicular", terms=(x, y)))
     return Hand(name="", fingers=tuple(finger(f) for f in fingers), relations=tuple(relations),
-                actuations=hand.actuations, couplings=hand.couplings)
+                actuations=actuations, couplings=couplings)
 
 
 def canonical(hand: Hand) -> str:

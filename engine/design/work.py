@@ -179,7 +179,7 @@ def certify(text: str, target: str, scheme: tuple[str, ...], describe=None) -> d
     design = DesignSpec.parse(text)
     source = hand_text(design.hand(actuate=scheme))
     hand = parse_text(source, path=f"<design {design.hash}>")
-    a = analyze(hand)
+    a = analyze(hand, suggest=False)  # no rule proposals: not asked for here
     goal = Engine(hand, _rules()).normalize(target_term(target))
     act = a.actuation[0] if a.actuation else None
     return {

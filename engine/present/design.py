@@ -128,3 +128,69 @@ def hand_file(d: Design) -> str:
     head = [f"# design-{d.hash}: found by `dexgroup design`; its analysis:"]
     head += [f"# {line}".rstrip() for line in (d.check.get("analysis") or "").splitlines()]
     return "\n".join(head) + "\n" + d.check["hand"]
+
+
+# -- repair ---------------------------------------------------------------------------------
+
+def _goal(result) -> str:
+    return f"the object's set {result.target}" if result.target else "nothing left uncontrolled by its actuate lines"
+
+
+def _before(result) -> str:
+    b = result.before
+    if result.target:
+        return f"its set is {b['set']} (dim {b['dim']}, {b['status']})"
+    left = [f"`actuate {' '.join(x['axes'])}` leaves {x['set']} uncontrolled (dim {x['dim']}, {x['status']})"
+            for x in b["actuations"] if x["dim"]]
+    return "; ".join(left) or "its actuate lines leave nothing uncontrolled"
+
+
+def _after(r) -> list[str]:
+    c = r.check
+    out = [f"the object's set: {c['set']} (dim {c['dim']}, {c['status']})"]
+    for x in c["actuations"]:
+        how = "proved" if x["status"] == "proved" else "the certificate finds nothing escapes, at first order and beyond"
+        out.append(f"actuate {' '.join(x['axes'])}: " + ("nothing escapes" if x["dim"] == 0 else
+                                                          f"leaves {x['set']} uncontrolled (dim {x['dim']})")
+                   + (f" ({how})" if x["dim"] == 0 else ""))
+    return out
+
+
+def repair_text(result) -> str:
+    lines = [f'repair of "{result.hand.name}" for {_goal(result)}: {_before(result)}']
+    if result.before["repaired"]:
+        lines.append("  nothing to repair")
+    elif not result.repairs:
+        lines.append("  no repair found" + (" before the interruption" if not result.complete else
+                                           f" within {result.tried:,} edited hands"))
+    else:
+        lines.append(f"  {plural(len(result.repairs), 'repair')} of {plural(result.edits, 'edit')}, each verified by"
+                     " its analysis and certificate:")
+        for n, r in enumerate(result.repairs, 1):
+            lines.append(f"  {n}. " + "; ".join(r.edits))
+            lines += [f"       {x}" for x in _after(r)]
+    lines.append(f"searched {plural(result.tried, 'edited hand')} ({result.valid:,} valid, {result.screened:,} passing"
+                 f" the first screen); {result.seconds:.1f} s, {result.where}")
+    return "\n".join(lines)
+
+
+def repair_json(result) -> dict:
+    return {
+        "hand": result.hand.name,
+        "target": result.target,
+        "before": {k: v for k, v in result.before.items() if k != "analysis"},
+        "edits": result.edits,
+        "repairs": [{"edit": "; ".join(r.edits), "edits": list(r.edits), "hand": r.text,
+                     **{k: v for k, v in r.check.items() if k not in ("analysis", "repaired")}}
+                    for r in result.repairs],
+        "complete": result.complete,
+        "stats": {"tried": result.tried, "valid": result.valid, "screened": result.screened,
+                  "seconds": round(result.seconds, 3), "where": result.where},
+    }
+
+
+def repair_markdown(result) -> str:
+    lines = [f"# Repairs of {result.hand.name}", "", f"Goal: {_goal(result)}. Before: {_before(result)}.", ""]
+    for n, r in enumerate(result.repairs, 1):
+        lines += [f"{n}. {'; '.join(r.edits)}: " + "; ".join(_after(r))]
+    return "\n".join(lines)
