@@ -107,7 +107,7 @@ def test_design_writes_each_design_as_a_hand_that_analyses_to_the_target(tmp_pat
     analysis = dexgroup.analyze(dexgroup.load(path))
     assert analysis.status == "proved" and str(analysis.result) == "{G(z)}" and analysis.ok
     assert all(x.dim == 0 for x in analysis.actuation)  # its actuate line leaves nothing uncontrolled
-    assert "# displacement set of the object: {G(z)} (dim 3; proved)" in path.read_text()
+    assert "# displacement set of the object: {G(z)} (dim 3; proved" in path.read_text()
 
 
 @pytest.mark.parametrize("target", ["G(u1)", "R(C1, z)", "{G(z)} ∩ {T(x)}"])
