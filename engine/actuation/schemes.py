@@ -32,7 +32,7 @@ from math import comb, prod
 
 import numpy as np
 
-from ..algebra.terms import IDENTITY, Meet, Term, has_meet, meet
+from ..algebra.terms import IDENTITY, Meet, Term, has_meet
 from ..certificate import lie
 from ..certificate.certify import certify
 from ..certificate.chains import chain
@@ -41,7 +41,7 @@ from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.witness import make_witness
 from ..derivation.engine import Engine
-from ..derivation.steps import Derivation, Step
+from ..derivation.steps import Scratch
 from ..hand.couplings import active_couplings, actuable, check_within_fingers
 from ..hand.model import Hand
 from ..naming.identify import identify
@@ -138,37 +138,29 @@ class Survey:
                     yield x, c.outcome
 
 
-class _Scratch(Derivation):
-    """A derivation whose steps are not kept: schemes need only results."""
-
-    def add(self, **kw):
-        return Step(number=0, **kw)
-
-
 # -- stage 2: the derivation of the schemes that keep a tangent direction -----------
 
 
 class _Rules:
     """The rules' work on one hand's finger constraints, memoised: per finger and locked
-    subset its constraint, per set of parts and next finger their reduction, per set of
-    parts its outcome. None of it depends on the size of the schemes, so the surveys of
-    every size (`sizes`) share one: the cost follows the distinct problems, not the classes."""
+    subset its constraint; per tuple of finger constraints their reduction, by the engine's
+    own parallel reduction (`Engine.reduce`, which memoises every set of constraints it
+    passes through); per reduction its outcome. None of it depends on the size of the
+    schemes, so the surveys of every size (`sizes`) share one: the cost follows the
+    distinct problems, not the classes."""
 
     def __init__(self, hand: Hand, rules=None):
         self.hand = hand
         self.engine = Engine(hand, rules, general=general_position)
         self.finger = lru_cache(maxsize=None)(self._finger)
-        self.add = lru_cache(maxsize=None)(self._add)
-        self.outcome = lru_cache(maxsize=None)(self._outcome)
         self.bound = lru_cache(maxsize=None)(self._bound)
         self.groups = lru_cache(maxsize=None)(self._groups)
         self.reduce = lru_cache(maxsize=None)(self._reduce)
-        self.simplify = lru_cache(maxsize=None)(
-            lambda t: self.engine.simplify(_Scratch(hand=hand), "P", t, None)[0])
+        self.outcome = lru_cache(maxsize=None)(self._outcome)
 
     def _finger(self, i: int, mask: int) -> Term:
         locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
-        return self.engine.serial_reduce(_Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
+        return self.engine.serial_reduce(Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
 
     def _groups(self, i: int, c: int, k: int, rigid: bool) -> list[tuple[Term | None, tuple[frozenset[str], ...]]]:
         """Finger i's locked subsets of option c and size k, grouped by the constraint they
@@ -183,34 +175,22 @@ class _Rules:
         return [(t, tuple(x)) for t, x in by_term.items()]
 
     def _reduce(self, constraints: tuple[Term, ...]) -> Outcome:
-        """What escapes fingers with these constraints: their parallel reduction's outcome."""
-        parts: tuple[Term, ...] = ()
-        for t in constraints:
-            parts = self.add(parts, t) if parts else (t,)
-        return self.outcome(parts)
+        """What escapes fingers with these constraints: the engine's parallel reduction of
+        them, as `analyze --actuate` derives it (then the result's presentation)."""
+        return self.outcome(self.engine.reduce(constraints))
+
+    def _outcome(self, t: Term) -> Outcome:
+        """The reduction t's outcome: its presentation, dimension and status (one per term,
+        shared by the classes whose constraints reduce to it)."""
+        t = self.engine.present(t)[1]
+        if not has_meet(t):
+            return Outcome(t, _proved_dim(t, self.engine), "proved")
+        return Outcome(t, tangent_dim(self.hand, t), "unresolved")
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
         """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
         axes = {a.name for a in self.hand.fingers[i].axes()}
         return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
-
-    def _add(self, parts: tuple[Term, ...], t: Term) -> tuple[Term, ...]:
-        """Intersect t into a set of parts no rule reduces further: the parallel
-        reduction, one finger at a time, memoised on (parts so far, next finger)."""
-        engine = self.engine
-        for i, p in enumerate(parts):
-            hit = engine.intersect_pair(p, t)
-            if hit is not None:
-                reduced = self.simplify(hit[1])
-                rest = parts[:i] + parts[i + 1 :]
-                return self.add(rest, reduced) if rest else (reduced,)
-        return tuple(sorted(parts + (t,), key=str))
-
-    def _outcome(self, parts: tuple[Term, ...]) -> Outcome:
-        if len(parts) == 1:
-            return Outcome(parts[0], _proved_dim(parts[0], self.engine), "proved")
-        t = meet(*parts)
-        return Outcome(t, tangent_dim(self.hand, t), "unresolved")
 
 
 @single_threaded()

@@ -13,6 +13,9 @@ from ..errors import DexgroupError, Note, unreadable
 from ..rulebook.files import load_rules, rule_set
 from .common import DISAGREES, FORMATS, Choice, _axes, _output_target, _stages
 
+RULES = click.option("--rules", "rule_files", multiple=True, type=click.Path(),
+                     help="A rule file to use besides the shipped tables (repeatable); its rules are checked first.")
+
 
 @click.command()
 @click.argument("file", type=click.Path())
@@ -21,8 +24,7 @@ from .common import DISAGREES, FORMATS, Choice, _axes, _output_target, _stages
 @click.option("--actuate", help="Comma-separated axes to lock, e.g. A1,B1,A2:z; prints what escapes them.")
 @click.option("--certify-steps", is_flag=True, help="Check every step numerically at the witness (slower).")
 @click.option("--no-certificate", is_flag=True, help="Skip the numeric certificate of the result.")
-@click.option("--rules", "rule_files", multiple=True, type=click.Path(),
-              help="A rule file to use besides the shipped tables (repeatable); its rules are checked first.")
+@RULES
 @click.option("--figures", is_flag=True, help="With --format latex: the staged graphs of kinematic constraints as TikZ.")
 @click.option("--explain-rules", is_flag=True,
               help="After the derivation, how often each rule was tried, matched and failed a condition.")
@@ -38,12 +40,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
     hand = api.load(file)
     if suggest_file:
         _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
-    rules = None
-    if rule_files:
-        from ..certificate.rulecheck import trusted_rules  # numpy: not for `check`
-
-        _rule_files_exist(rule_files)
-        rules = trusted_rules(rule_files)  # a user's rule is property-checked before it is used
+    rules = user_rules(rule_files)
     axes = _axes(actuate)
     with _stages("analyze") as progress:
         a = api.analyze(hand, actuate=axes, certificate=not no_certificate, certify_steps=certify_steps, rules=rules,
@@ -125,6 +122,17 @@ def _rule_file_to_append(path: str) -> None:
         except DexgroupError as err:
             err.notes.append(Note(f"--suggest-rules appends only to a rule file; nothing was written to {path}"))
             raise
+
+
+def user_rules(rule_files: tuple[str, ...]):
+    """The shipped tables and the user's rule files (`--rules`), each of whose rules is
+    property-checked before it is used; None where the user gave none."""
+    if not rule_files:
+        return None
+    from ..certificate.rulecheck import trusted_rules  # numpy: not for `check`
+
+    _rule_files_exist(rule_files)
+    return trusted_rules(rule_files)
 
 
 def _rule_files_exist(files) -> None:

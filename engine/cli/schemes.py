@@ -9,6 +9,7 @@ import click
 from .. import api
 from ..errors import DexgroupError, require
 from ..present import schemes as rep
+from .analyze import RULES, user_rules
 from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new
 
 
@@ -38,9 +39,10 @@ class _Size(click.ParamType):
 @click.option("--plot", type=click.Path(), help="With --size all: draw the table, e.g. sizes.svg.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+@RULES
 @FORCE
 def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: int | None, plot: str | None,
-            fmt: str, ascii: bool, force: bool) -> None:
+            fmt: str, ascii: bool, rule_files: tuple[str, ...], force: bool) -> None:
     """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
     from ..actuation.schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey  # numpy
 
@@ -63,23 +65,24 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     if plot:  # before the survey
         require("matplotlib", "--plot", plot)
     limit = rep.LIMIT if limit is None else limit
+    rules = user_rules(rule_files)  # after the arguments' checks, before the survey
 
     def object_dim() -> int:
         """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""
         from ..analysis.pipeline import derived_dim
         from ..certificate.certify import certify
 
-        return derived_dim(hand) if not hand.couplings else certify(hand).finite_dim
+        return derived_dim(hand, rules) if not hand.couplings else certify(hand).finite_dim
 
     if minimal or size == "all":
         with _progress("schemes", fmt) as progress:
             if minimal:
-                s = fewest(hand, progress=progress)
+                s = fewest(hand, rules, progress=progress)
                 done = s is None or s.complete
                 obj = object_dim()
                 _emit(fmt, _plain(rep.minimal_text(hand, s, m, obj, limit), ascii), rep.minimal_json(hand, s, m, obj))
             else:
-                table = sizes(hand, progress=progress)
+                table = sizes(hand, rules, progress=progress)
                 done = table[-1].complete
                 if plot:
                     _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp, m.M), force)
@@ -96,7 +99,7 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     if not 0 <= k <= n_axes:
         raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
     with _progress("schemes", "json" if list_ else fmt) as progress:
-        result = survey(hand, k, progress=progress)
+        result = survey(hand, k, rules, progress=progress)
     if certify and result.complete:
         with _progress("finite surveys", fmt) as progress:
             try:

@@ -38,7 +38,7 @@ from .matching import (
     normalize,
 )
 from .schedule import SCHEDULE, Schedule
-from .steps import Derivation, RuleCount, Steps
+from .steps import Derivation, RuleCount, Steps, Unkept
 
 
 @dataclass(frozen=True)
@@ -214,9 +214,10 @@ class Engine:
         followed by the reduction of that inner intersection, if a rule reduces it (if none
         does, it stays inside the product). None when nothing applies. Memoised."""
         key = ("∩ steps", a, b)
-        if key in self.memo:
-            return self.memo[key]
-        out: tuple[PairStep, ...] | None = None
+        out: tuple[PairStep, ...] | None = self.memo.get(key, ())  # () is never a result: one look-up
+        if out != ():
+            return out
+        out = None
         for families in self.schedule.intersect:
             hit = self._intersect_pair(a, b, families)
             if hit is None:
@@ -324,54 +325,32 @@ class Engine:
         return label, t, last
 
     def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int | None]]) -> int | None:
-        """Intersect finger constraints two at a time, pairs in a canonical order so that
-        the result does not depend on the order of the fingers. A pair that reduces to a
-        term without intersections is taken first; only where there is none, a pair whose
-        common factor comes out around an inner intersection no rule reduces. Sets
-        d.result and d.status; returns the last step's number."""
+        """Intersect finger constraints, each reduction as `next_reduction` chooses it in the
+        canonical order of the constraints (so that the result does not depend on the order of
+        the fingers), each result simplified. Sets d.result and d.status; returns the last
+        step's number."""
         count = 0
         reduced = list(reduced)
         while len(reduced) > 1:
             reduced.sort(key=lambda x: (str(x[1]), x[0]))
-            found = None
-            for full in (True, False):
-                for (i, x), (j, y) in combinations(enumerate(reduced), 2):
-                    steps = self.pair_steps(x[1], y[1])
-                    if steps is not None and has_meet(steps[-1].result) != full:
-                        found = (i, x, j, y, steps)
-                        break
-                if found:
-                    break
+            found = self.next_reduction(tuple(r[1] for r in reduced))
             if found is None:
-                # No pair reduces: a rule of three parts or more may reduce k of the constraints.
-                group = self._reduce_group(reduced)
-                if group is None:
-                    break
-                members, (rule, result, assumptions) = group
-                count += 1
-                label = f"P{count}"
-                s = _cite(d, rule).add(label=label, lhs=Meet(tuple(r[1] for r in members)), rhs=result, relation="=",
-                          rule=rule.id, premises=tuple(r[2] for r in members), assumptions=assumptions,
-                          note=" ∩ ".join(r[0] for r in members))
-                t, last = self.simplify(d, label, result, s.number)
-                _record(d, "parallel", label, t, s.number, last, tuple(r[0] for r in members))
-                reduced = [r for r in reduced if r not in members] + [(label, t, last)]
-                continue
-            i, x, j, y, steps = found
+                break
+            members, steps = found
             count += 1
             label = f"P{count}"
-            lhs: Term = Meet((x[1], y[1]))
-            premises: tuple = (x[2], y[2])
+            taken = [reduced[k] for k in members]
+            lhs: Term = Meet(tuple(r[1] for r in taken))
+            premises: tuple = tuple(r[2] for r in taken)
             first = len(d.steps) + 1
             for k, st in enumerate(steps):
-                s = _cite(d, st.rule).add(
-                    label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id, premises=premises,
-                    assumptions=st.assumptions,
-                    note=f"{x[0]} ∩ {y[0]}" + (f"; {st.note}" if st.note else "") if k == 0 else st.note)
+                note = " ∩ ".join(r[0] for r in taken) + (f"; {st.note}" if st.note else "") if k == 0 else st.note
+                s = _cite(d, st.rule).add(label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id,
+                                          premises=premises, assumptions=st.assumptions, note=note)
                 lhs, premises = st.result, (s.number,)
             t, last = self.simplify(d, label, steps[-1].result, s.number)
-            _record(d, "parallel", label, t, first, last, (x[0], y[0]))
-            reduced = [r for k, r in enumerate(reduced) if k not in (i, j)] + [(label, t, last)]
+            _record(d, "parallel", label, t, first, last, tuple(r[0] for r in taken))
+            reduced = [r for k, r in enumerate(reduced) if k not in members] + [(label, t, last)]
         if len(reduced) == 1:
             d.result = reduced[0][1]
             if has_meet(d.result):
@@ -385,15 +364,71 @@ class Engine:
         _record(d, "unreduced", "P", d.result, s.number, s.number, tuple(r[0] for r in reduced))
         return s.number
 
-    def _reduce_group(self, reduced: list):
-        """The first k constraints (k ≥ 3, fewest first, in the canonical order) that a rule of
-        k parts reduces: (the members, (rule, result, assumptions)), or None."""
-        for k in range(3, len(reduced) + 1):
-            for members in combinations(reduced, k):
-                hit = self.intersect_group(tuple(r[1] for r in members))
+    def next_reduction(self, ts: tuple[Term, ...]) -> tuple[tuple[int, ...], tuple[PairStep, ...]] | None:
+        """The next reduction of constraints ts (in the canonical order): which of them, and its
+        steps. A pair that reduces to a term without intersections is taken first; only where
+        there is none, a pair whose common factor comes out around an inner intersection no rule
+        reduces; only where no pair reduces, the first k of them (k ≥ 3, fewest first) that a
+        rule of k parts reduces. None where nothing reduces."""
+        partial = None  # the first pair whose result keeps an inner intersection
+        for i, j in combinations(range(len(ts)), 2):
+            steps = self.pair_steps(ts[i], ts[j])
+            if steps is not None:
+                if not has_meet(steps[-1].result):
+                    return (i, j), steps
+                partial = partial or ((i, j), steps)
+        if partial is not None:
+            return partial
+        for k in range(3, len(ts) + 1):
+            if k not in self._arities():
+                continue
+            for members in combinations(range(len(ts)), k):
+                hit = self.intersect_group(tuple(ts[m] for m in members))
                 if hit is not None:
-                    return list(members), hit
+                    return members, (PairStep(*hit),)
         return None
+
+    def _arities(self) -> frozenset[int]:
+        """The numbers of parts (≥ 3) of the rule set's intersection rules, in the schedule's families."""
+        key = ("arities",)
+        if key not in self.memo:
+            families = tuple(f for fs in self.schedule.intersect for f in fs)
+            index = self.rules.index("meet", families)
+            self.memo[key] = frozenset(len(r.lhs.parts) for rs in index.values() for _, r in rs if len(r.lhs.parts) > 2)
+        return self.memo[key]
+
+    def reduce(self, ts: tuple[Term, ...]) -> Term:
+        """What `parallel_reduce` derives from constraints ts, without recording its steps: the
+        same reductions, in the same order, each result simplified; the intersection of what
+        no rule reduces. Memoised on each set of constraints it passes through, so that step 5,
+        which asks it of many combinations of the fingers' constraints, shares the work."""
+        state = tuple(sorted(ts, key=str))
+        key = ("∥", state)
+        hit = self.memo.get(key)
+        if hit is None:
+            found = self.next_reduction(state) if len(state) > 1 else None
+            if found is None:
+                hit = meet(*state)
+            else:
+                members, steps = found
+                rest = tuple(t for k, t in enumerate(state) if k not in members)
+                hit = self.reduce(rest + (self.simplified(steps[-1].result),))
+            self.memo[key] = hit
+        return hit
+
+    def simplified(self, t: Term) -> Term:
+        """What `simplify` rewrites t to, without recording the steps. Memoised."""
+        key = ("simplified", t)
+        if key not in self.memo:
+            self.memo[key] = self.simplify(Unkept(), "", t, None)[0]
+        return self.memo[key]
+
+    def present(self, t: Term) -> tuple[Rewrite | None, Term]:
+        """The final result in the paper's minimal form, where a rule of the schedule's `present`
+        families gives one (the first that applies): (the rewrite or None, the term)."""
+        for rw in self.product_rewrites(t, self.schedule.present):
+            return rw, rw.result
+        return None, t
 
     def derive(self, locked: frozenset[str] = frozenset()) -> Derivation:
         hand = self.hand
@@ -420,14 +455,13 @@ class Engine:
         last = self.parallel_reduce(d, reduced)
 
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
-        t = d.result
-        for rw in self.product_rewrites(t, self.schedule.present) if t is not None else ():
-            s = _cite(d, rw.rule).add(label="result", lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
+        rw, t = self.present(d.result) if d.result is not None else (None, None)
+        if rw is not None and t is not None:
+            s = _cite(d, rw.rule).add(label="result", lhs=d.result, rhs=t, relation="=", rule=rw.rule.id,
                       premises=(last,), assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}",
                       window=rw.window, replaced=rw.replaced)
-            d.result = rw.result
-            graph.present(rw.result, s.number)
-            break
+            d.result = t
+            graph.present(t, s.number)
         return d
 
 

@@ -109,3 +109,14 @@ class Steps(Protocol):
     """What records steps: a `Derivation`, or a contact type's (derivation.contacts)."""
 
     def add(self, **kw) -> Step: ...
+
+
+class Unkept:
+    """Steps that are not kept: for the work whose result alone is asked (step 5)."""
+
+    def add(self, **kw) -> Step:
+        return Step(number=0, **kw)
+
+
+class Scratch(Unkept, Derivation):
+    """A derivation whose steps are not kept."""
