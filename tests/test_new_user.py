@@ -289,7 +289,7 @@ def test_a_syntax_error_inside_a_statement_shows_how_it_is_written(old, new, for
 def test_a_syntax_error_at_a_statement_s_first_word_gets_no_form():
     text = (HANDS_DIR / "2F-2RR.hand").read_text(encoding="utf-8")
     err = _error(text.replace("finger 1 {", "finger 1", 1))  # the error is at the next line's `revolute`
-    assert err.message == "unexpected 'revolute'; expected '{'"
+    assert err.message == "unexpected 'revolute'; expected 'from' or '{'"
     assert [n.message for n in err.notes if "is written" in n.message] == []
 
 

@@ -307,6 +307,7 @@ def certify_failing(s: Survey, progress=None) -> None:
 
 def actuable_axes(hand: Hand) -> list[str]:
     """The axes an actuator can drive: with couplings, a follower moves with its leaders."""
+    check_within_fingers(hand)  # the survey's axes are the fingers'
     return [a for f in hand.fingers for a in actuable(hand, f)]
 
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..algebra.terms import Term, meet
 from ..derivation.hand_terms import contact_term, finger_term
+from ..hand.bodies import require_serial
 from ..hand.model import Hand
 from ..threads import single_threaded
 from . import lie
@@ -152,6 +153,7 @@ def object_term(hand: Hand, locked: frozenset[str] = frozenset()) -> Term:
 
 def closed_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> ClosedChain:
     """The hand-object closed chain; coupled joints move together (coupling.py), exactly."""
+    require_serial(hand, "the certificate")  # until its chains follow the graph (issue 22, item 1)
     fixed = fixed_axes(hand, locked)
     chains = [chain(finger_term(f, fixed, finite=True), w) for f in hand.fingers]
     rows = [finger_rows(f, fixed, C.shape[0]) for f, C in zip(hand.fingers, chains)]

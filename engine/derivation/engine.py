@@ -19,6 +19,7 @@ from itertools import combinations, permutations
 
 from ..algebra import instances as lattice
 from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, product
+from ..hand.bodies import require_serial
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
 from ..hand.model import Hand
@@ -434,6 +435,7 @@ class Engine:
         hand = self.hand
         if hand is None:
             raise ValueError("an Engine without a hand simplifies terms, it derives nothing")
+        require_serial(hand, "the derivation")  # until the graph's own reduction (issue 22, item 1)
         self.counts = {}  # this derivation's work (a memoised pair is not tried again)
         graph = ConstraintGraph.written(hand)
         d = Derivation(hand=hand, locked=locked, rule_counts=self.counts, graph=graph)

@@ -80,10 +80,11 @@ class ConstraintGraph:
         kind = {PALM: "palm", OBJECT: "object"}
         g = cls(hand.name, [Node(b, i, kind.get(b, "link")) for i, b in enumerate(names, 1)])
         for x in links(hand):
+            finger = x.finger.name if x.finger is not None else None  # None: a joint of the hand
             if isinstance(x.part, Contact):
-                e = Edge(x.part.name, x.source, x.target, contact_term(x.part), "contact", x.finger.name, part=x.part)
+                e = Edge(x.part.name, x.source, x.target, contact_term(x.part), "contact", finger, part=x.part)
             else:
-                e = Edge(x.part.label, x.source, x.target, joint_term(x.part), "joint", x.finger.name, part=x.part)
+                e = Edge(x.part.label, x.source, x.target, joint_term(x.part), "joint", finger, part=x.part)
             g.edges.append(replace(e, id=len(g.edges)))
         return g
 

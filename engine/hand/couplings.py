@@ -7,6 +7,7 @@ does through it, is numeric: `dexgroup.certificate.coupling`.
 from __future__ import annotations
 
 from ..errors import DexgroupError
+from .bodies import require_serial
 from .model import Hand
 
 
@@ -33,7 +34,9 @@ def actuable(hand: Hand, f) -> list[str]:
 
 
 def check_within_fingers(hand: Hand) -> None:
-    """Step 5 at scale works finger by finger, so every coupling must stay in one finger."""
+    """Step 5 at scale works finger by finger, so every coupling must stay in one finger, and
+    every finger is a serial chain from the palm."""
+    require_serial(hand, "the schemes survey")
     owner = {a.name: f.name for f in hand.fingers for a in f.axes()}
     for c in hand.couplings:
         fingers = {owner[c.axis.text], *(owner[ref.text] for _, ref in c.terms)}

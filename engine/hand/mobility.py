@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .bodies import bodies, links
 from .catalog import contact_names, load_contacts
 from .model import Frozen, Hand
 
@@ -37,11 +38,11 @@ def contact_dof(hand: Hand, finger) -> int:
 
 
 def mobility(hand: Hand) -> Mobility:
-    # Bodies: the palm, one link after each joint, and the object; the contact
-    # is the last joint of each finger's limb.
-    L = 2 + sum(len(f.joints) for f in hand.fingers)
-    J = sum(len(f.joints) + 1 for f in hand.fingers)
-    F = sum(sum(j.dof for j in f.joints) + contact_dof(hand, f) for f in hand.fingers)
+    # Bodies: the palm, the links, and the object; the contact is the last joint of each
+    # finger's limb. λ is the graph's cycle rank (it is connected: validate.py).
+    L = len(bodies(hand))
+    J = len(links(hand))
+    F = sum(j.dof for j in hand.all_joints()) + sum(contact_dof(hand, f) for f in hand.fingers)
     loops = J - L + 1
     c = len(hand.couplings)
     return Mobility(L=L, J=J, F=F, loops=loops, M=max(F - T_SPATIAL * loops - c, 0), couplings=c)

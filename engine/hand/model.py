@@ -96,6 +96,12 @@ class Joint(Frozen):
     pitch: float | str | None = None
     span: Span = NOWHERE
     point_span: Span = NOWHERE  # the point's name; the joint's span when it has none
+    # The bodies it joins, where the file names them: `from B to B'` (a joint of the hand, not of
+    # a finger) or `to B'` (a finger's joint that leads to a named body); None: the finger's chain.
+    source: str | None = None
+    target: str | None = None
+    source_span: Span = NOWHERE
+    target_span: Span = NOWHERE
 
     @property
     def label(self) -> str:
@@ -132,14 +138,25 @@ class Contact(Frozen):
 
 
 @dataclass(frozen=True, kw_only=True)
+class Body(Frozen):
+    """`body B`: a link with a name, which joints of several fingers, or of a loop, join."""
+
+    name: str
+    span: Span = NOWHERE
+
+
+@dataclass(frozen=True, kw_only=True)
 class Finger(Frozen):
-    """A finger: its joints, palm to fingertip, and the contact that ends it."""
+    """A finger: its joints, from its base (the palm, or `finger F from B`) to the fingertip, and
+    the contact that ends it."""
 
     name: str
     joints: tuple[Joint, ...]
     contact: Contact
     span: Span = NOWHERE
     name_span: Span = NOWHERE
+    base: str = "palm"
+    base_span: Span = NOWHERE
 
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for j in self.joints for a in j.axes())
@@ -196,7 +213,8 @@ class Coupling(Frozen):
 
 @dataclass(frozen=True, kw_only=True)
 class Hand(Frozen):
-    """A hand as its `.hand` file states it: fingers, relations, actuation schemes, couplings."""
+    """A hand as its `.hand` file states it: fingers, relations, actuation schemes, couplings,
+    and, beyond serial fingers from the palm, named bodies and the joints between them."""
 
     name: str
     fingers: tuple[Finger, ...]
@@ -205,6 +223,8 @@ class Hand(Frozen):
     couplings: tuple[Coupling, ...] = ()  # follower and leaders by their axis names (resolved)
     path: str = "<string>"
     span: Span = NOWHERE
+    bodies: tuple[Body, ...] = ()  # `body` lines: the named links
+    joints: tuple[Joint, ...] = ()  # joints `from B to B'`, of the hand rather than of one finger
 
     def __hash__(self) -> int:
         # A hand keys many caches (witness, context, schemes); hashing its whole
@@ -213,7 +233,7 @@ class Hand(Frozen):
         h = self.__dict__.get("_hash")
         if h is None:
             h = self.__dict__["_hash"] = hash((self.name, self.fingers, self.relations, self.actuations,
-                                               self.couplings, self.path, self.span))
+                                               self.couplings, self.path, self.span, self.bodies, self.joints))
         return h
 
     def __getstate__(self) -> dict:
@@ -221,7 +241,16 @@ class Hand(Frozen):
         return {k: v for k, v in self.__dict__.items() if k != "_hash"}
 
     def axes(self) -> tuple[Axis, ...]:
-        return tuple(a for f in self.fingers for a in f.axes())
+        return tuple(a for j in self.all_joints() for a in j.axes())
+
+    def all_joints(self) -> tuple[Joint, ...]:
+        """Every joint: the fingers', finger by finger, then the hand's own (`from B to B'`)."""
+        return tuple(j for f in self.fingers for j in f.joints) + self.joints
+
+    @property
+    def serial(self) -> bool:
+        """Is every finger a serial chain from the palm, as the paper's hands are (no named body)?"""
+        return not self.bodies and not self.joints
 
     def __repr__(self) -> str:  # short: the fields of a hand run to thousands of characters
         n, k = len(self.fingers), len(self.axes())
@@ -246,6 +275,16 @@ class RawFinger:
     name: str
     items: list
     name_span: Span
+    span: Span
+    base: str = "palm"
+    base_span: Span = NOWHERE
+
+
+@dataclass
+class RawBodies:
+    """A `body` line as written: the names and where each stands."""
+
+    names: list[tuple[str, Span]]
     span: Span
 
 

@@ -6,6 +6,7 @@ by `validate.py`, so every error of either kind comes out the same way.
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import re
 import unicodedata
@@ -27,6 +28,7 @@ from ..hand.model import (
     Hand,
     Joint,
     Line,
+    RawBodies,
     RawFinger,
     RawHand,
     Relation,
@@ -57,8 +59,8 @@ def hand_parser() -> Lark:
     return parser("hand", postlex=_WholeWords(), transformer=_ToModel())
 
 
-def _span(first: Token, last=None) -> Span:
-    """From the start of token `first` to the end of `last` (default `first`): a token, or a model."""
+def _span(first: Token | Span, last=None) -> Span:
+    """From the start of token (or span) `first` to the end of `last` (default `first`): a token, or a model."""
     b = first if last is None else last if type(last) is Token else last.span
     return Span(line=first.line, column=first.column, end_line=b.end_line, end_column=b.end_column)
 
@@ -74,10 +76,25 @@ class _ToModel:
     def hand(self, c):  # "hand" STRING "{" statement* "}"
         return RawHand(name=str(c[1])[1:-1], statements=c[3:-1], span=_span(c[0], c[-1]))
 
-    def finger(self, c):  # "finger" FINGER_NAME "{" finger_item* "}"
+    def finger(self, c):  # "finger" FINGER_NAME ("from" NAME)? "{" finger_item* "}"
         # The finger's shape (one contact, at the end) is checked by validate.py;
         # here the items are kept in order with their positions.
-        return RawFinger(str(c[1]), c[3:-1], _span(c[1]), _span(c[0], c[-1]))
+        based = isinstance(c[2], Token) and c[2].type == "FROM"
+        items = c[5:-1] if based else c[3:-1]
+        return RawFinger(str(c[1]), items, _span(c[1]), _span(c[0], c[-1]),
+                         base=str(c[3]) if based else "palm", base_span=_span(c[3]) if based else _span(c[1]))
+
+    def bodies(self, c):  # "body" NAME+
+        return RawBodies([(str(t), _span(t)) for t in c[1:]], _span(c[0], c[-1]))
+
+    def joint_to(self, c):  # joint "to" NAME: a finger's joint that leads to a named body
+        j = c[0]
+        return dataclasses.replace(j, target=str(c[2]), target_span=_span(c[2]), span=_span(c[0].span, c[2]))
+
+    def joint_between(self, c):  # joint "from" NAME "to" NAME: a joint of the hand
+        j = c[0]
+        return dataclasses.replace(j, source=str(c[2]), target=str(c[4]), source_span=_span(c[2]),
+                                   target_span=_span(c[4]), span=_span(c[0].span, c[4]))
 
     # joints: the keyword, the point, "along", the directions
     @staticmethod
@@ -253,7 +270,8 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
                 notes.append(Note("this '{' is not closed before it", opened))
     opening = re.match(r"\s*([a-z]+)", lines[line - 1]) if 0 < line <= len(lines) else None
     if opening and opening[1] in FORMS and column > opening.start(1) + 1:  # inside a statement: its form
-        notes.append(Note(f"{opening[1]} is written `{FORMS[opening[1]]}`"))
+        ends = _ENDS if opening[1] in _JOINTS else ""
+        notes.append(Note(f"{opening[1]} is written `{FORMS[opening[1]]}`{ends}"))
     return DexgroupError(
         message,
         path=path,
@@ -267,9 +285,12 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str) -> DexgroupError:
 
 
 # Each statement's form, for a syntax error inside one (the grammar is grammar/hand.lark).
+# A joint's ends, where the file names its bodies.
+_ENDS = "; in a finger it may lead `to BODY`, and a joint of the hand is written `… from BODY to BODY`"
 FORMS = {
-    "hand": 'hand "NAME" { fingers, relations, actuate and couple lines }',
-    "finger": "finger NAME { joints, then one contact }",
+    "hand": 'hand "NAME" { fingers, bodies, joints between bodies, relations, actuate and couple lines }',
+    "finger": "finger NAME [from BODY] { joints, each [to BODY], then one contact }",
+    "body": "body B1 B2 …",
     "revolute": "revolute P along u",
     "prismatic": "prismatic [P] along u",
     "helical": "helical P along u pitch h",
@@ -282,7 +303,8 @@ FORMS = {
     "actuate": "actuate A1 B1 …, or actuate NAME: A1 B1 … (axes separated by spaces)",
     "couple": "couple D1 = 1.0 * B1, or couple D1 = 0.5 * B1 - 0.2 * C1",
 }
-_HAND_LEVEL = {"finger", "parallel", "perpendicular", "actuate", "couple"}  # what only a hand's block holds
+_JOINTS = {"revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"}
+_HAND_LEVEL = {"finger", "parallel", "perpendicular", "actuate", "couple", "body"}  # what only a hand's block holds
 
 
 def _unclosed_brace(text: str) -> Span | None:

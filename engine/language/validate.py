@@ -16,7 +16,20 @@ from functools import cache
 from ..algebra.geometry import PALM, Contradiction, Geometry
 from ..errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
-from ..hand.model import Actuation, AxisRef, Contact, Coupling, DirectionName, Finger, Hand, Joint, RawFinger, Relation
+from ..hand.model import (
+    Actuation,
+    AxisRef,
+    Body,
+    Contact,
+    Coupling,
+    DirectionName,
+    Finger,
+    Hand,
+    Joint,
+    RawBodies,
+    RawFinger,
+    Relation,
+)
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
 # screw's translation part |p| times its rotation part; a coupling ratio r makes one axis turn |r|
@@ -90,6 +103,11 @@ def validate(raw, text: str, path: str) -> Hand:
     relations = tuple(s for s in raw.statements if isinstance(s, Relation))
     actuations = tuple(s for s in raw.statements if isinstance(s, Actuation))
     couplings = tuple(s for s in raw.statements if isinstance(s, Coupling))
+    between = tuple(s for s in raw.statements if isinstance(s, Joint))  # `… from B to B'`
+    for j in between:
+        with check.unit():
+            _pitch(check, j)
+    bodies = _bodies(check, [s for s in raw.statements if isinstance(s, RawBodies)])
 
     seen: dict[str, Finger] = {}
     for f in fingers:
@@ -108,7 +126,11 @@ def validate(raw, text: str, path: str) -> Hand:
         actuations=actuations,
         path=path,
         span=raw.span,
+        bodies=bodies,
+        joints=between,
     )
+    if bodies or between or any(f.base != PALM_BODY or any(j.target for j in f.joints) for f in fingers):
+        _check_graph(check, hand)
     _check_names(check, hand)
     names_ok = not check.errors
     _check_actuations(check, hand)
@@ -147,15 +169,95 @@ def _finger(check: _Checker, raw) -> Finger:
             [Note("the contact is here", contacts[0].span)],
         )
     for j in joints:
-        if isinstance(j.pitch, float) and not math.isfinite(j.pitch):  # 1e999 reads as inf
-            raise check.fail("bad-number", f"the pitch of {j.point} is not a finite number", j.span)
-        if isinstance(j.pitch, float) and abs(j.pitch) > MAX_NUMBER:
-            raise check.fail("bad-number", f"the pitch of {j.point} is {j.pitch:g}; pitches above {MAX_NUMBER:g} in "
-                             "absolute value are refused (the numeric checks cannot follow them)", j.span)
+        _pitch(check, j)
     contact = contacts[0]
     with check.unit():  # a finger with a contact type to fix still declares its names
         contact = _contact(check, contact)
-    return Finger(name=raw.name, joints=tuple(joints), contact=contact, span=raw.span, name_span=raw.name_span)
+    return Finger(name=raw.name, joints=tuple(joints), contact=contact, span=raw.span, name_span=raw.name_span,
+                  base=raw.base, base_span=raw.base_span)
+
+
+def _pitch(check: _Checker, j: Joint) -> None:
+    if isinstance(j.pitch, float) and not math.isfinite(j.pitch):  # 1e999 reads as inf
+        raise check.fail("bad-number", f"the pitch of {j.point} is not a finite number", j.span)
+    if isinstance(j.pitch, float) and abs(j.pitch) > MAX_NUMBER:
+        raise check.fail("bad-number", f"the pitch of {j.point} is {j.pitch:g}; pitches above {MAX_NUMBER:g} in "
+                         "absolute value are refused (the numeric checks cannot follow them)", j.span)
+
+
+PALM_BODY, OBJECT_BODY = "palm", "object"
+
+
+def _bodies(check: _Checker, lines: list[RawBodies]) -> tuple[Body, ...]:
+    """The `body` lines' names, each declared once; `palm` and `object` are there always."""
+    seen: dict[str, Body] = {}
+    for line in lines:
+        for name, span in line.names:
+            with check.unit():
+                if name in (PALM_BODY, OBJECT_BODY):
+                    raise check.fail("reserved-body", f"'{name}' is always a body of the hand; declare only its links",
+                                     span)
+                check.once(seen, name, Body(name=name, span=span), "duplicate-body", f"body {name} is declared twice",
+                           span, f"body {name} is first declared here", lambda b: b.span)
+    return tuple(seen.values())
+
+
+def _check_graph(check: _Checker, hand: Hand) -> None:
+    """Every body a joint names is declared (or the palm); the object is reached by contacts only;
+    every declared body is joined by two joints at least and, through them, to the palm."""
+    known = {b.name: b for b in hand.bodies}
+    names = [PALM_BODY, *known]
+
+    def body(name: str, span: Span, what: str) -> None:
+        if name == OBJECT_BODY:
+            raise check.fail("object-body", f"{what} the object: only a finger's contact touches the object", span)
+        if name != PALM_BODY and name not in known:
+            raise check.fail("unknown-body", f"{what} '{name}', which is no body of the hand{did_you_mean(name, names)}"
+                             " (declare it with `body " + name + "`; the palm is `palm`)", span)
+
+    ends: list[tuple[str, str]] = []  # the edges the named bodies have, by their ends
+    for f in hand.fingers:
+        previous = f.base
+        with check.unit():
+            body(f.base, f.base_span, f"finger {f.name} starts from")
+        for k, j in enumerate(f.joints, 1):
+            target = j.target or f"{f.name}.{k}"
+            if j.target is not None:
+                with check.unit():
+                    body(j.target, j.target_span, f"joint {j.label} leads to")
+            ends.append((previous, target))
+            previous = target
+        ends.append((previous, OBJECT_BODY))
+    for j in hand.joints:
+        with check.unit():
+            body(j.source, j.source_span, f"joint {j.label} comes from")  # type: ignore[arg-type]
+            body(j.target, j.target_span, f"joint {j.label} leads to")  # type: ignore[arg-type]
+            if j.source == j.target:
+                raise check.fail("self-joint", f"joint {j.label} joins body {j.source} to itself", j.target_span)
+            ends.append((j.source, j.target))  # type: ignore[arg-type]
+    check.stop()
+    degree: dict[str, int] = {}
+    neighbours: dict[str, set[str]] = {}
+    for a, b in ends:
+        for x, y in ((a, b), (b, a)):
+            degree[x] = degree.get(x, 0) + 1
+            neighbours.setdefault(x, set()).add(y)
+    reached, todo = {PALM_BODY}, [PALM_BODY]
+    while todo:
+        for y in neighbours.get(todo.pop(), ()):
+            if y not in reached:
+                reached.add(y)
+                todo.append(y)
+    for declared in hand.bodies:
+        with check.unit():
+            n = degree.get(declared.name, 0)
+            if n < 2:
+                raise check.fail("dead-end-body", f"body {declared.name} is joined by "
+                                 f"{'no joint' if not n else 'one joint only'}: a link carries the object only between"
+                                 " two joints at least", declared.span)
+            if declared.name not in reached:
+                raise check.fail("floating-body", f"body {declared.name} is not joined to the palm by any chain of"
+                                 " joints", declared.span)
 
 
 def _contact(check: _Checker, c: Contact) -> Contact:
@@ -183,18 +285,26 @@ def declared_names(hand: Hand) -> tuple[dict[str, Span], dict[str, Span]]:
     """Points and directions the hand declares by use, with where each is first used."""
     points: dict[str, Span] = {}
     directions: dict[str, Span] = {p: Span(line=0, column=0, end_line=0, end_column=0) for p in PALM}
-    for f in hand.fingers:
-        for j in f.joints:
+    for f, joints in _in_order(hand):  # finger by finger (its joints, its contact), the hand's joints last
+        for j in joints:
             if j.point is not None:
                 points.setdefault(j.point, j.point_span)
             for d in j.directions:
                 directions.setdefault(d.name, d.span)
+        if f is None:
+            continue
         c = f.contact
         points.setdefault(c.name, c.name_span)
         for n in (c.normal, c.along):
             if n is not None:
                 directions.setdefault(n.name, n.span)
     return points, directions
+
+
+def _in_order(hand: Hand) -> list[tuple[Finger | None, tuple[Joint, ...]]]:
+    """The fingers with their joints, then the hand's own joints (without a finger): the order
+    in which names are first declared, which the witness draws them in."""
+    return [*((f, f.joints) for f in hand.fingers), (None, hand.joints)]
 
 
 def _check_names(check: _Checker, hand: Hand) -> None:
@@ -268,10 +378,12 @@ def _relation_note(r: Relation) -> Note:
 def geometry(hand: Hand) -> Geometry:
     """The closed knowledge base of the hand's declared relations (and implied ones)."""
     g = Geometry.palm()
-    for f in hand.fingers:
-        for j in f.joints:
+    for f, joints in _in_order(hand):
+        for j in joints:
             for d in j.directions:
                 g.add_term(d)
+        if f is None:
+            continue
         c = f.contact
         for n in (c.normal, c.along):
             if n is not None:
@@ -319,24 +431,23 @@ def _check_geometry(check: _Checker, hand: Hand) -> None:
 
 def _check_universal_joints(check: _Checker, hand: Hand, g: Geometry) -> None:
     """A universal joint's two axes cross at its point, so they must not be parallel."""
-    for f in hand.fingers:
-        for j in f.joints:
-            if j.kind != "universal":
-                continue
-            u, v = j.directions
-            if u.key == v.key:
-                raise check.fail(
-                    "degenerate-joint", f"the two axes of universal joint {j.point} are the same direction {u}", v.span
-                )
-            if g.parallel(u, v):
-                why = sorted(g.explain_parallel(u.key, v.key), key=lambda n: (n.span.line < 1, n.span.line, n.span.column))
-                raise check.fail(
-                    "degenerate-joint",
-                    f"the two axes {u} and {v} of universal joint {j.point} are parallel: a universal joint needs two"
-                    " crossing axes",
-                    j.span,
-                    [Note(f"{u} ∥ {v} because of {n.message}" if n.span.line > 0 else n.message, n.span) for n in why],
-                )
+    for j in hand.all_joints():
+        if j.kind != "universal":
+            continue
+        u, v = j.directions
+        if u.key == v.key:
+            raise check.fail(
+                "degenerate-joint", f"the two axes of universal joint {j.point} are the same direction {u}", v.span
+            )
+        if g.parallel(u, v):
+            why = sorted(g.explain_parallel(u.key, v.key), key=lambda n: (n.span.line < 1, n.span.line, n.span.column))
+            raise check.fail(
+                "degenerate-joint",
+                f"the two axes {u} and {v} of universal joint {j.point} are parallel: a universal joint needs two"
+                " crossing axes",
+                j.span,
+                [Note(f"{u} ∥ {v} because of {n.message}" if n.span.line > 0 else n.message, n.span) for n in why],
+            )
 
 
 def axis_spellings(hand: Hand) -> list[str]:
@@ -392,7 +503,7 @@ def _axis(check: _Checker, hand: Hand, ref: AxisRef):
 
 def no_axis(hand: Hand, text: str) -> str:
     """Why `text` names no axis of the hand: a passive joint, a contact, or a misspelling."""
-    if any(j.kind == "spherical" and j.point == text for f in hand.fingers for j in f.joints):
+    if any(j.kind == "spherical" and j.point == text for j in hand.all_joints()):
         return f"spherical joint {text} is passive: its rotations have no axes to actuate"
     finger = next((f for f in hand.fingers if f.contact.name == text), None)
     if finger is not None:

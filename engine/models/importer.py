@@ -43,7 +43,8 @@ SAMPLES = 8  # random configurations the relations must hold at
 SEED = 0
 TOL_DEG, TOL_M = 0.5, 5e-4  # default tolerance: angles, and distances between points and lines
 KEYWORDS = {"hand", "finger", "revolute", "prismatic", "helical", "cylindrical", "universal", "spherical", "along",
-            "pitch", "contact", "normal", "parallel", "perpendicular", "line", "actuate", "couple", "x", "y", "z"}
+            "pitch", "contact", "normal", "parallel", "perpendicular", "line", "actuate", "couple", "x", "y", "z",
+            "body", "from", "to"}
 
 
 @dataclass
