@@ -160,3 +160,37 @@ def test_whether_two_axes_meet_is_asked_only_where_an_answer_depends_on_it():
     got = ask("product", "R(A,u)", "R(B,v)", kb)
     assert kb.searches == 1 and got.fact.id == "prod-R-R-meet" and got.term is None and got.generated is None
     assert ask("product", "R(A,u)", "R(B,v)", context()).fact.id == "prod-R-R"
+
+
+def test_every_position_the_relations_can_state_is_in_the_table():
+    """From the language's side: two instances of every pair of kinds, their points the same or
+    not, their pitches the same name or not, under each relation a hand can state between their
+    directions and points (none, parallel, perpendicular, one point on the other's axis, the axes
+    meeting at a point no name gives). The position `classify` reads is one of the table's
+    (`positions`, which the numbers check), and each such position of the table is read, but for
+    meeting axes where no answer depends on it."""
+    from dexgroup.algebra.subgroups import KINDS
+    from dexgroup.algebra.terms import Dir, Pitch, Pt, Sub
+
+    def make(kind, point, direction, pitch):
+        arg = {"p": Pt(point), "d": Dir(direction), "h": Pitch(pitch)}
+        return Sub(kind, tuple(arg[k] for k in KINDS[kind].args))
+
+    relations = [(), (("parallel", "u", "v"),), (("perpendicular", "u", "v"),),
+                 (("parallel", ("A", "B"), "u"),), (("parallel", ("A", "B"), "v"),),
+                 (("parallel", "u", "v"), ("parallel", ("A", "B"), "u")),
+                 (("perpendicular", "u", "v"), ("parallel", ("A", "B"), "u")),
+                 (("perpendicular", "u", "v"), ("parallel", ("A", "B"), "v")),
+                 tuple(("perpendicular", "w", d) for d in ("u", "v", ("A", "B"))),
+                 tuple(("perpendicular", "w", d) for d in ("u", "v", ("A", "B"))) + (("perpendicular", "u", "v"),)]
+    contexts = [context(*rel) for rel in relations]
+    for k1, k2 in L.pairs():
+        read = set()
+        for ctx in contexts:
+            for b_point in ("A", "B"):
+                for b_pitch in ("p", "q"):
+                    r = I.classify(make(k1, "A", "u", "p"), make(k2, b_point, "v", b_pitch), ctx)
+                    if (r.a.kind, r.b.kind) == (k1, k2):
+                        read.add(r.position)
+        table = {p for p in L.positions(k1, k2) if p.points != "meet" or L.meeting_matters(k1, k2, p.dirs)}
+        assert read == table, (k1, k2, read ^ table)  # meeting axes read as general where nothing depends on it

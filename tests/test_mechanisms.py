@@ -57,6 +57,8 @@ def test_the_legs_reduce_by_rules_and_the_lattice_alone():
         assert (d.status, str(d.result)) == ("proved", expected), name
         assert all(isinstance(t, Sub) for t in d.fingers.values()), name  # each leg one subgroup
         assert {s.rule for s in d.steps} <= ids | set(d.facts) | {"contact", "serial", "relations"}
+    d = derive(dexgroup.load(MECHANISMS / "3-RPS.hand"))  # and no rule names the 3-RPS's set
+    assert d.status == "unresolved" and not any(isinstance(t, Sub) for t in d.fingers.values())
 
 
 @pytest.mark.slow
@@ -66,3 +68,45 @@ def test_the_3rps_stays_a_set_no_product_names():
     a = dexgroup.analyze(dexgroup.load(MECHANISMS / "3-RPS.hand"))
     assert a.status == "unnamed" and a.dim == 3, a.text()
     assert a.derivation.status == "unresolved"
+
+
+def _cpp_hand(first: str, second: str):
+    return dexgroup.loads(f"""hand "cpp-schoenflies" {{
+    finger 1 {{ {first}  contact E1 rigid }}
+    finger 2 {{ {second}  contact E2 rigid }}
+}}""")
+
+
+def test_a_cylinder_and_two_sliders_against_a_schoenflies_finger():
+    """The issue's hand that ended in a traceback from the learner: C(A1, z)·T(x)·T(y) is
+    C(A1, z)·P(z) = X(z), the Schoenflies finger T(z)·G(z) = X(z), and X(z) ∩ X(z) = X(z) by
+    idempotence; with the sliders along a, b and the Schoenflies finger along v, X(u) ∩ X(v) = T3."""
+    from dexgroup.derivation.engine import derive
+
+    schoenflies = "prismatic along z  revolute A2 along z  revolute B2 along z  revolute E2 along z"
+    d = derive(_cpp_hand("cylindrical A1 along z  prismatic along x  prismatic along y", schoenflies))
+    assert (d.status, str(d.result)) == ("proved", "{X(z)}")
+    assert [s.rule for s in d.steps if s.rule not in ("contact", "serial")] == [
+        "prod-T-T", "prod-P-C", "gen-G-3R", "prod-T-G", "law-idempotence"]
+    d = derive(_cpp_hand("cylindrical A1 along u  prismatic along a  prismatic along b",
+                         "prismatic along w  revolute A2 along v  revolute B2 along v  revolute E2 along v"))
+    assert (d.status, str(d.result)) == ("proved", "{T3}") and d.steps[-1].rule == "meet-X-X"
+
+
+@pytest.mark.slow  # the certificate, the identification and the learner's property check
+def test_where_the_sliders_straddle_the_cylinder_the_learner_proposes_without_a_traceback(tmp_path, capsys):
+    """T(x)·C(A1, z)·T(y) is left a product (no rule of two factors reduces it); against X(v) the
+    intersection is identified as T3, and the learner's proposal is property-checked and written."""
+    from dexgroup.cli import main
+
+    hand = tmp_path / "cpp.hand"
+    hand.write_text("""hand "cpp-straddle" {
+    finger 1 { prismatic along x  cylindrical A1 along z  prismatic along y  contact E1 rigid }
+    finger 2 { revolute A2 along v  revolute B2 along v  revolute E2 along v  prismatic along w  contact E2 rigid }
+}
+""", encoding="utf-8")
+    rules = tmp_path / "learned.rules"
+    main(["analyze", str(hand), "--suggest-rules", str(rules)])
+    out = capsys.readouterr().out
+    assert "identified as {T3} by the certificate" in out and "Traceback" not in out
+    assert "gives  T3" in rules.read_text(encoding="utf-8")
