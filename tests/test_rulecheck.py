@@ -7,6 +7,7 @@ import sys
 
 import pytest
 
+import dexgroup
 from dexgroup.errors import DexgroupError
 from dexgroup.certificate.rulecheck import check_rule, refusal, trusted_rules
 
@@ -232,3 +233,103 @@ def test_a_part_with_every_twist_at_the_identity_leaves_the_germ():
     (other,) = parse_rules(WRONG_CONDITION, "<x>")
     inst = instance(other, rng)
     assert germ(inst.lhs, valuation(inst, rng)) == inst.lhs
+
+
+# Special positions (rulebook.positions): a rule true only off one fails check-rules there, and
+# analyze --rules refuses it. C(N, u)·P(v) is X(u) unless u ⊥ v, where T(u) ⊂ P(v): R(N, u)·P(v),
+# dim 3. Three revolutes and a spherical joint span D unless, for one, N is on the axis (A, u).
+CP = """rule my-CP "a cylinder and a plane of translations" {
+    family generation
+    match  C(N, u) · P(v)
+    gives  X(u)
+    cite   herve1978
+}
+"""
+RRRS = """rule my-RRRS "three revolutes and a spherical joint" {
+    family generation
+    match  R(A, u) · R(B, v) · R(E, w) · S(N)
+    gives  D
+    when   distinct(A, B, E, N)
+    cite   herve1978
+}
+"""
+# A finger whose two prismatic joints span the plane ⊥ y, which holds x: C(A1, x)·P(y) at x ⊥ y.
+CP_HAND = """hand "cp" {
+    finger 1 {
+        cylindrical A1 along x
+        prismatic J2 along w
+        prismatic J3 along v
+        contact C1 point-with-friction
+    }
+    finger 2 {
+        revolute A2 along y
+        revolute B2 along z
+        contact C2 point-with-friction
+    }
+    perpendicular w y
+    perpendicular v y
+}
+"""
+
+
+@pytest.mark.parametrize("text, rule_id, where, fix", [
+    pytest.param(CP, "my-CP", "u ⊥ v", "nonperpendicular(u, v)", id="perpendicular"),
+    pytest.param(RRRS, "my-RRRS", "N on the axis (A, u)", "off-axis(N, A, u)", id="on-axis", marks=pytest.mark.slow),
+])
+def test_a_rule_true_only_off_a_special_position_fails_there(tmp_path, text, rule_id, where, fix):
+    """(The guarded RRRS excludes N on each of its three axes.)"""
+    path = write(tmp_path, "mine.rules", text)
+    r = run("check-rules", path)
+    assert r.returncode == 1 and f"FAILS: at {where} (a random geometry meeting its conditions there)" in r.stdout
+    assert "the left side has dimension" in r.stdout  # the numbers
+    assert f"error[rule-fails]: rule {rule_id} does not hold at a special position" in r.stderr
+    assert f"the rule's conditions do not exclude {where}" in r.stderr and f"`{fix}` would" in r.stderr
+    # With the position excluded, the rule holds, and says it was tried at the others.
+    guarded = text.replace("    cite", f"    when   {fix}\n    cite") if "when" not in text else \
+        text.replace("when   ", f"when   {fix}, off-axis(N, B, v), off-axis(N, E, w), ")
+    write(tmp_path, "fixed.rules", guarded)
+    r = run("check-rules", tmp_path / "fixed.rules")
+    assert r.returncode == 0, r.stdout
+    assert "special position" in r.stdout
+
+
+@pytest.mark.slow
+def test_analyze_never_proves_with_a_rule_false_at_a_special_position(tmp_path):
+    from dexgroup.rulebook.files import default_rules, load_rules
+    from dexgroup.rulebook.ruleset import RuleSet
+
+    hand = write(tmp_path, "cp.hand", CP_HAND)
+    path = write(tmp_path, "mine.rules", CP)
+    # Unchecked, the engine would use it at x ⊥ y: the false step the issue found.
+    table = RuleSet(tuple(load_rules([path])) + default_rules().rules)
+    a = dexgroup.analyze(dexgroup.load(str(hand)), rules=table, certificate=False)
+    assert "my-CP" in {s.rule for s in a.derivation.steps}
+    r = run("analyze", hand, "--rules", path)
+    assert r.returncode == 2 and r.stdout == "" and "does not hold at a special position" in r.stderr
+    # Excluding u ⊥ v, it holds, is not used at x ⊥ y, and the analysis is proved without it.
+    write(tmp_path, "fixed.rules", CP.replace("    cite", "    when   nonperpendicular(u, v)\n    cite"))
+    r = run("analyze", hand, "--rules", tmp_path / "fixed.rules", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert "my-CP" not in {x["id"] for x in data["rules_used"]}
+
+
+def test_a_binding_at_two_special_positions_at_once_needs_the_check_there():
+    from dexgroup.certificate.rulecheck import shown_at
+    from dexgroup.rulebook.files import parse_rules
+    from dexgroup.rulebook.positions import Position
+
+    [r] = parse_rules(RRRS.replace("when   distinct(A, B, E, N)", "when   distinct(A, B, E, N), off-axis(N, A, u), "
+                                   "off-axis(N, B, v), off-axis(N, E, w)"), "x.rules")
+    # Each single parallel pair still spans D; all three parallel do not (dim 5).
+    assert shown_at(r, Position("parallel", ("u", "v")))
+    assert not shown_at(r, Position("parallel", ("u", "v")), Position("parallel", ("v", "w")))
+
+
+@pytest.mark.slow  # every step certified at the witness
+def test_steps_by_a_user_s_rule_are_certified_by_default(tmp_path):
+    hand = dexgroup.load(HANDS_DIR / "2F-2RR.hand")
+    a = dexgroup.analyze(hand, rules=trusted_rules([write(tmp_path, "mine.rules", TRUE)]))
+    assert "aaa-G-3R" in {s.rule for s in a.derivation.steps}
+    assert a.step_certificates and set(a.step_certificates.values()) == {"holds"} and a.ok
+    assert not dexgroup.analyze(hand).step_certificates  # the shipped rules' steps: only on demand

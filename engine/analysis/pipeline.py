@@ -12,6 +12,7 @@ from __future__ import annotations
 from ..certificate.conditions import general_position
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
+from ..certificate.rulecheck import shown_at
 from ..derivation.engine import Engine
 from ..errors import DexgroupError
 from ..hand.mobility import mobility
@@ -68,7 +69,7 @@ def analyze(
         locked = frozenset(names)
 
     progress("deriving")
-    engine = Engine(hand, rules, general=general_position)
+    engine = Engine(hand, rules, general=general_position, positions=shown_at)
     d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
     dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
@@ -94,9 +95,18 @@ def analyze(
         elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:
             progress("membership")
             a.membership = check_membership(a.result, hand, locked)
+    # A step by a rule of the user's or a learned one is certified by default: its rule was checked
+    # at generic geometry and at each single special position, not at every binding.
+    certify_steps = certify_steps or (certificate and _uses_own_rules(d, rules))
     if certify_steps or a.agrees is False or (a.membership is not None and a.membership[0] != "holds"):
         _guard(a, certify_steps, progress)
     return a
+
+
+def _uses_own_rules(d, rules) -> bool:
+    """Does a step of the derivation use a rule that is not one of the shipped tables'?"""
+    mine = {r.id for r in rules} - {r.id for r in default_rules()}
+    return any(s.rule in mine for s in d.steps)
 
 
 def _guard(a: Analysis, certify_steps: bool, progress) -> None:
@@ -107,7 +117,10 @@ def _guard(a: Analysis, certify_steps: bool, progress) -> None:
     d = a.derivation
     if certify_steps:
         a.step_certificates = certify_derivation(d, progress=progress)
-        a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"), None)
+        refuted = a.agrees is False or (a.membership is not None and a.membership[0] != "holds")
+        a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"),
+                                 next((n for n, v in a.step_certificates.items() if v != "holds"), None)
+                                 if refuted else None)
     elif a.agrees is False:
         # The guard: the first step whose two sides the certificate tells apart. A step
         # fails on dimensions or tangent spaces alone (SVD ranks), so no sampling is needed.

@@ -18,18 +18,20 @@ from __future__ import annotations
 import time
 import zlib
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from ..algebra.terms import Sub
+from ..algebra.terms import Dir, Sub
 from ..errors import DexgroupError, Note
 from ..resources import data_dir
 from ..rulebook.files import load_rules
-from ..rulebook.ruleset import Rule, RuleSet
+from ..rulebook.positions import Position, candidates, special
+from ..rulebook.ruleset import Condition, Rule, RuleSet
 from . import lie
 from .compare import Comparison, compare_at
-from .conditions import Instance, Uninstantiable, instance, valuation
+from .conditions import EXACT, Instance, Uninstantiable, holds, instance, valuation
 from .numeric import NumericLimit, contains, far_element, tangent_at_identity
 from .witness import Valuation
 
@@ -61,8 +63,8 @@ def _samples(inst: Instance) -> int:
     return 0 if Sub("D") in (inst.lhs, inst.rhs) else SAMPLES
 
 
-def trials(rule: Rule, conditions=None, transform=None) -> list[Trial]:
-    """The rule's two sides compared at VALUATIONS random geometries.
+def trials(rule: Rule, conditions=None, transform=None, valuations: int = VALUATIONS) -> list[Trial]:
+    """The rule's two sides compared at `valuations` random geometries.
 
     A rule with term variables draws its terms again for each geometry, so that
     its check covers more than one shape of term. `conditions` replace the
@@ -71,7 +73,7 @@ def trials(rule: Rule, conditions=None, transform=None) -> list[Trial]:
     seed = seed_of(rule)
     rng = np.random.default_rng(seed)
     out = []
-    for k in range(VALUATIONS):
+    for k in range(valuations):
         inst = instance(rule, rng, conditions)
         val = valuation(inst, rng, transform)
         out.append(Trial(inst, val, compare_at(inst.lhs, inst.rhs, [val], [seed + k], samples=_samples(inst))))
@@ -105,6 +107,7 @@ class RuleCheck:
     condition: str | None = None  # for cannot-check: the condition the instantiator does not know
     trials: list[Trial] = field(default_factory=list)
     failed_at: str = ""  # for fails: "" (its conditions' general position), "scope", or a special position
+    position: Position | None = None  # the special position it fails at
 
     @property
     def holds(self) -> bool:
@@ -115,13 +118,14 @@ class RuleCheck:
                 "evidence": self.evidence, "seconds": round(self.seconds, 3)}
 
 
-def _evidence(rule: Rule, trial: Trial, k: int) -> str:
+def _evidence(rule: Rule, trial: Trial, k: int, where: str = "") -> str:
     """What the numbers say at a geometry where the rule does not hold."""
     inst, val, cmp = trial.instance, trial.valuation, trial.comparison
     assert inst.lhs is not None and inst.rhs is not None  # an instance of a rule has its sides
     tl, tr = tangent_at_identity(inst.lhs, val), tangent_at_identity(inst.rhs, val)
     common = lie.intersect(tl, tr).shape[1] if tl.shape[1] and tr.shape[1] else 0
-    out = [f"at random geometry {k + 1} of {VALUATIONS} meeting its conditions"]
+    out = [f"at {where} meeting its conditions there)" if where else
+           f"at random geometry {k + 1} of {VALUATIONS} meeting its conditions"]
     if inst.terms:
         out[0] += " (" + ", ".join(f"{n} = {t}" for n, t in sorted(inst.terms.items())) + ")"
     out.append(f"the left side has dimension {cmp.lhs_dim}, the right side {cmp.rhs_dim}")
@@ -135,6 +139,59 @@ def _evidence(rule: Rule, trial: Trial, k: int) -> str:
     if rule.relation == "=" and not cmp.rhs_in_lhs:
         out.append("a sampled element of the right side is not in the left side")
     return "; ".join(out)
+
+
+POSITION_VALUATIONS = 1  # random geometries per special position
+
+
+def _forced(p: Position, val: Valuation) -> bool:
+    """Does the incidence hold at a geometry drawn for the rule's own conditions (they force it)?"""
+    n = p.names
+    if p.kind == "same":
+        return bool(np.linalg.norm(val.points[n[0]] - val.points[n[1]]) < EXACT)
+    if p.kind == "on-axis":
+        return bool(np.linalg.norm(np.cross(_unit_or_zero(val.points[n[0]] - val.points[n[1]]),
+                                            val.direction(Dir(n[2])))) < EXACT)
+    return holds(Condition(p.kind, (Dir(n[0]), Dir(n[1]))), val)
+
+
+def _unit_or_zero(v: np.ndarray) -> np.ndarray:
+    size = float(np.linalg.norm(v))
+    return v / size if size > EXACT else np.zeros(3)
+
+
+def positions(rule: Rule, done: list[Trial]):
+    """(position, trial) for each single special position of the rule (rulebook.positions) that
+    its `when` does not exclude (no geometry meets the conditions there) nor force (the generic
+    draws have it already): the rule compared at random geometry with that incidence. The trial
+    is None where the numbers cannot decide. `general(…)`, a learned rule's condition, excludes
+    every incidence its other conditions do not force."""
+    if any(c.name == "general" for c in rule.conditions):
+        return
+    for p in candidates(rule):
+        if any(_forced(p, t.valuation) for t in done):
+            continue
+        try:
+            [t] = trials(special(rule, (p,)), valuations=POSITION_VALUATIONS)
+        except Uninstantiable:
+            continue  # the `when` excludes it
+        except (NumericLimit, np.linalg.LinAlgError):
+            yield p, None
+            continue
+        yield p, t
+
+
+@lru_cache(maxsize=256)
+def shown_at(rule: Rule, *at: Position) -> bool:
+    """Does the rule hold where a binding puts its variables at several special positions at
+    once (the engine's `Context.positions`)? Checked as the single ones are, at random geometry
+    meeting its conditions and those incidences; not where no such geometry is found or the
+    numbers cannot decide."""
+    try:
+        [t] = trials(special(rule, at), valuations=POSITION_VALUATIONS)
+    except (Uninstantiable, NumericLimit, np.linalg.LinAlgError):
+        return False
+    return sound(rule, t.comparison)
 
 
 def far_evidence(rule: Rule, trial: Trial, k: int) -> str | None:
@@ -173,6 +230,15 @@ def check_rule(rule: Rule) -> RuleCheck:
     for k, t in enumerate(done):
         if not sound(rule, t.comparison):
             return RuleCheck(rule, "fails", _evidence(rule, t, k), time.perf_counter() - start, trials=done)
+    special_positions = 0
+    for p, t in positions(rule, done):
+        special_positions += 1
+        if t is None:
+            return RuleCheck(rule, "cannot-check", f"at {p}, the numbers cannot decide", time.perf_counter() - start,
+                             trials=done, failed_at=str(p))
+        if not sound(rule, t.comparison):
+            return RuleCheck(rule, "fails", _evidence(rule, t, 0, f"{p} (a random geometry"),
+                             time.perf_counter() - start, trials=done, failed_at=str(p), position=p)
     if rule.scope == "global":
         for k, t in enumerate(done):
             far = far_evidence(rule, t, k)
@@ -181,7 +247,11 @@ def check_rule(rule: Rule) -> RuleCheck:
     c = done[0].comparison
     how = f"dimension {c.lhs_dim}" + (f" ⊆ {c.rhs_dim}" if rule.relation == "⊆" and c.rhs_dim != c.lhs_dim else "")
     far = ", and far from the identity (global)" if rule.scope == "global" else ""
-    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries{far}", time.perf_counter() - start,
+    special_text = (f", and at each of the {special_positions} special positions its conditions allow"
+                    if special_positions > 1 else ", and at the special position its conditions allow"
+                    if special_positions else "")
+    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries{special_text}{far}",
+                     time.perf_counter() - start,
                      trials=done)
 
 
@@ -196,6 +266,11 @@ def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
         message = f"rule {rule.id} does not hold as an identity of sets, so it is not used: {check.evidence}"
         notes.append(Note("the rule claims the two sides are equal as sets, far from the identity too",
                           rule.span("scope")))
+        label = "rule-fails"
+    elif check.verdict == "fails" and check.position is not None:
+        message = f"rule {rule.id} does not hold at a special position, so it is not used: {check.evidence}"
+        notes.append(Note(f"the rule's conditions do not exclude {check.position}, where a match may bind it; "
+                          f"`{check.position.excluded_by}` would", rule.span("when" if rule.conditions else "match")))
         label = "rule-fails"
     elif check.verdict == "fails":
         result = "gives" if rule.relation == "=" else "within"

@@ -23,7 +23,7 @@ from ..hand.bodies import require_serial
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
 from ..hand.model import Hand
-from ..rulebook.conditions import Context, GeneralPosition
+from ..rulebook.conditions import Context, GeneralPosition, Positions
 from ..rulebook.files import rule_set
 from ..rulebook.ruleset import Rule
 from .graph import OBJECT, PALM, ConstraintGraph
@@ -69,14 +69,14 @@ class Engine:
     without it, such a rule does not apply."""
 
     def __init__(self, hand: Hand | None, rules=None, schedule: Schedule = SCHEDULE, ctx: Context | None = None,
-                 general: GeneralPosition | None = None):
+                 general: GeneralPosition | None = None, positions: Positions | None = None):
         self.hand = hand
         self.rules = rule_set(rules)
         self.schedule = schedule
         if ctx is None:
             if hand is None:
                 raise ValueError("an Engine needs a hand, or the context of its names")
-            ctx = hand_context(hand, general)
+            ctx = hand_context(hand, general, positions)
         self.ctx = ctx
         self.memo: dict = {}
         self.counts: dict[str, RuleCount] = {}

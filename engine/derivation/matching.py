@@ -3,10 +3,15 @@ conditions, and the normal form of directions: what the engine does with one rul
 
 from __future__ import annotations
 
+from functools import cache
+from pathlib import Path
+
 from ..algebra.terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, Var, factors, map_args, product
 from ..hand.model import DirectionName, Hand, Line
 from ..language.validate import geometry
-from ..rulebook.conditions import CONDITIONS, Context, GeneralPosition
+from ..resources import data_dir
+from ..rulebook.conditions import CONDITIONS, Context, GeneralPosition, Positions
+from ..rulebook.positions import position_at
 from ..rulebook.ruleset import Rule
 from .steps import RuleCount
 
@@ -123,7 +128,30 @@ def conditions_hold(rule: Rule, b: dict, ctx: Context, count: RuleCount | None =
             return None
         if assumption:
             out.append(assumption)
+    if not shown(rule, b, ctx):
+        if count is not None:
+            count.failed += 1
+            count.failed_on["special position"] = count.failed_on.get("special position", 0) + 1
+        return None
     return tuple(out)
+
+
+def shown(rule: Rule, b: dict, ctx: Context) -> bool:
+    """Has the rule been shown to hold at the special positions the binding puts its variables in
+    (rulebook.positions)? A shipped rule is a theorem whose proof covers every position its `when`
+    allows (and the test-suite checks each single one); a user's rule is checked at each single
+    one when it is loaded, and at several at once only where the caller checks it there
+    (`Context.positions`)."""
+    if shipped(rule.path):
+        return True
+    at = position_at(rule, b, ctx)
+    return len(at) <= 1 or (ctx.positions is not None and ctx.positions(rule, *at))
+
+
+@cache
+def shipped(path: str) -> bool:
+    """Is this rule file one of the shipped tables (rules/*.rules)?"""
+    return bool(path) and Path(path).parent == data_dir("rules")
 
 
 # -- normal form of directions ---------------------------------------------
@@ -157,8 +185,9 @@ def cost(t: Term) -> tuple:
     return (sum(1 for f in fs if isinstance(f, Sub) and not f.is_subgroup), len(fs), sum(f.dim for f in fs if isinstance(f, Sub)))
 
 
-def hand_context(hand: Hand, general: GeneralPosition | None = None) -> Context:
+def hand_context(hand: Hand, general: GeneralPosition | None = None, positions: Positions | None = None) -> Context:
     """What the rules' conditions may ask of the hand: its knowledge base, its contacts' normals,
-    and `general`, the decision of general position (`conditions.general`) if the caller has one."""
+    `general`, the decision of general position (`conditions.general`) if the caller has one, and
+    `positions`, its check of a rule at several special positions at once."""
     normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
-    return Context(geometry=geometry(hand), normals=normals, hand=hand, general=general)
+    return Context(geometry=geometry(hand), normals=normals, hand=hand, general=general, positions=positions)

@@ -40,18 +40,23 @@ Decision = tuple[bool, "Phrase | None"]  # (holds, the genericity assumption it 
 # Where the hand's names are in general position, but for what a rule's other conditions force:
 # (hand, the condition's arguments, the condition, the rule) -> Decision.
 GeneralPosition = Callable[..., Decision]
+# Has the rule been shown to hold where a binding puts several special positions at once?
+# (rule, rulebook.positions.Position, …) -> bool.
+Positions = Callable[..., bool]
 
 
 @dataclass(frozen=True)
 class Context:
     """What decisions may ask: the hand's knowledge base (closed when built, never
     changed by a question), the contacts' declared normals, and, for `general`, the hand
-    and the decision of general position the caller provides."""
+    and the decision of general position the caller provides; `positions`, the caller's
+    check of a rule at several special positions at once (rulebook.positions)."""
 
     geometry: Geometry
     normals: dict  # contact point -> declared normal direction name, if any
     hand: object = field(default=None, compare=False)
     general: GeneralPosition | None = field(default=None, compare=False)
+    positions: Positions | None = field(default=None, compare=False)
 
     @staticmethod
     def _model(d):
