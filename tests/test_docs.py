@@ -105,7 +105,7 @@ def test_the_site_builds_strictly_and_lists_every_rule_and_command(tmp_path):
     ids = set(re.findall(r'<h3 id="([^"]+)">', rules_html))
     assert {r.id for r in load_rules()} <= ids
     cli_html = (site / "reference" / "cli" / "index.html").read_text(encoding="utf-8")
-    for name in cli.commands:
+    for name in cli.list_commands(None):
         assert f'id="dexgroup-{name}"' in cli_html
     api_html = (site / "reference" / "api" / "index.html").read_text(encoding="utf-8")
     assert "dexgroup.api.load" in api_html

@@ -207,8 +207,9 @@ def test_the_command_table_names_every_option_and_no_other():
         m = re.match(r"\| `dexgroup ([a-z-]+)( [^`]*)?` \|", line)
         if m:
             rows[m[1]] = set(re.findall(r"(?<![\w-])(--?[a-z][a-z-]*)", m[2] or ""))
-    assert set(rows) == set(cli.commands)
-    for name, command in cli.commands.items():
+    commands = {name: cli.get_command(None, name) for name in cli.list_commands(None)}
+    assert set(rows) == set(commands)
+    for name, command in commands.items():
         options = {o for p in command.params for o in p.opts if o.startswith("-")}
         named = rows[name]
         assert named <= options, f"README names {sorted(named - options)} for `dexgroup {name}`, which has no such option"

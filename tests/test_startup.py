@@ -62,6 +62,21 @@ def test_check_of_every_catalog_hand_imports_nothing_heavy():
     assert not (heavy := modules & set(NOT_FOR_CHECK)), f"check imported {sorted(heavy)}"
 
 
+def test_a_command_loads_its_own_family_of_commands_only():
+    _, own = imported_by([["check", str(HANDS_DIR / CATALOG[0])]])
+    assert {m for m in own if m.startswith("cli.")} <= {"cli.main", "cli.common", "cli.hands"}
+
+
+def test_help_lists_every_command_of_the_table_under_its_name():
+    from click.testing import CliRunner
+
+    from dexgroup.cli.main import COMMANDS, cli
+
+    listed = CliRunner().invoke(cli, ["--help"]).output.split("Commands:", 1)[1]
+    assert [line.split()[0] for line in listed.strip().splitlines()] == sorted(COMMANDS)
+    assert all(cli.get_command(None, name).name == name for name in COMMANDS)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["text", "json"])
 def test_analyze_without_certificate_imports_nothing_heavy(fmt):

@@ -1,5 +1,4 @@
-"""`check`, `catalog` and `contacts`: a hand as its file states it, the catalog's hands, and the
-contact types with their derived equivalents."""
+"""`check` and `catalog`: a hand as its file states it, and the catalog's hands."""
 
 from __future__ import annotations
 
@@ -9,7 +8,6 @@ import textwrap
 import click
 
 from .. import api
-from ..hand.catalog import load_contacts
 from .common import FORMATS, _emit
 
 
@@ -47,18 +45,3 @@ def _leading_comment(path, width: int = 64) -> str:
             break
         words.append(line.lstrip("#").strip())
     return textwrap.shorten(" ".join(words), width, placeholder=" …")
-
-
-@click.command()
-@click.argument("name", required=False)
-@click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
-@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
-def contacts(name: str | None, fmt: str, ascii: bool) -> None:
-    """Each contact type of the catalog (or NAME): its equivalent derived from the Bruyninckx–Hunt chain."""
-    from ..certificate.contacts import contact  # numpy: not for `check`
-    from ..present import contacts as printed
-
-    names = [name] if name else list(load_contacts())
-    found = [contact(n) for n in names]  # a catalog entry the chain contradicts is an error (exit 2)
-    _emit(fmt, "\n\n".join(printed.text(d, ascii) for d in found),
-          {"contacts": [printed.to_json(d, ascii) for d in found]})

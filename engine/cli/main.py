@@ -10,26 +10,42 @@ from __future__ import annotations
 
 import json
 import sys
+from importlib import import_module
 
 import click
 
 from ..errors import DexgroupError
-from . import analyze, design, graphs, hands, models, report, schemes, simplify, verify
 
 # Where an API error stands (its `path`), which the command line gives as an option.
 API_ARGUMENTS = ("<claim>", "<actuate>", "<at>", "<tip>", "<palm>", "<contact>", "<given>")
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+# Each command, and the module of its family that defines it (module:function).
+COMMANDS = {"check": "hands:check", "catalog": "hands:catalog", "contacts": "contacts:contacts",
+            "graph": "graphs:graph", "draw": "graphs:draw", "report": "report:report",
+            "analyze": "analyze:analyze", "check-rules": "analyze:check_rules", "schemes": "schemes:schemes",
+            "verify": "verify:verify", "simplify": "simplify:simplify", "import": "models:import_",
+            "design": "design:design", "repair": "design:repair"}
+
+
+class Commands(click.Group):
+    """The group of commands, each read from its family's module when it is asked for: a command
+    starts with its own family's modules, not with every command's (click's lazy subcommands)."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(COMMANDS)
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name not in COMMANDS:
+            return None
+        module, function = COMMANDS[cmd_name].split(":")
+        return getattr(import_module(f".{module}", __package__), function)
+
+
+@click.group(cls=Commands, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="dexgroup")
 def cli() -> None:
     """What a multi-fingered hand can do with an object held in its fingertips."""
-
-
-for command in (hands.check, graphs.graph, graphs.draw, report.report, analyze.analyze, analyze.check_rules, schemes.schemes,
-                verify.verify, simplify.simplify, models.import_, hands.contacts, hands.catalog, design.design,
-                design.repair):
-    cli.add_command(command)
 
 
 def main(argv: list[str] | None = None) -> None:
