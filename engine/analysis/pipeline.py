@@ -15,6 +15,7 @@ from ..certificate.dims import term_dim
 from ..certificate.rulecheck import shown_at
 from ..derivation.engine import Engine
 from ..errors import DexgroupError
+from ..hand.couplings import hold
 from ..hand.mobility import mobility
 from ..hand.model import AxisRef, Hand
 from ..language.validate import no_axis, resolve_axis
@@ -75,15 +76,16 @@ def analyze(
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
     if not actuate:
         for act in hand.actuations:
-            axes = [resolve_axis(hand, r)[0].name for r in act.axes]
+            axes = [resolve_axis(hand, r)[0].name for r in act.single]
+            held, still = hold(hand, act.combined)  # a combined actuator held still: one more coupling
             # With the certificate, each line has its own, and the same guard as the analysis
             # (with `certify_steps`, a step of its derivation that fails contradicts it too).
-            sub = analyze(hand, actuate=axes, certificate=certificate, certify_steps=certify_steps, rules=rules,
+            sub = analyze(held, actuate=axes + still, certificate=certificate, certify_steps=certify_steps, rules=rules,
                           progress=lambda stage, axes=axes: progress(f"actuate {' '.join(axes)}: {stage}"),
                           suggest=False, make=make)
-            a.actuation.append(Actuation(act.name, tuple(sorted(axes)), sub.result, sub.dim, sub.status,
-                                       sub.derivation.relation, sub.identification, sub.contradicted_at,
-                                       sub.agrees, sub))
+            named = tuple(sorted(axes)) + tuple(c.text for c in act.combined)
+            a.actuation.append(Actuation(act.name, named, sub.result, sub.dim, sub.status, sub.derivation.relation,
+                                         sub.identification, sub.contradicted_at, sub.agrees, sub))
     if certificate:
         from ..certificate.certify import certify
         from ..certificate.membership import check_membership

@@ -17,7 +17,7 @@ import hashlib
 from itertools import permutations, product
 from math import factorial, prod
 
-from ..hand.model import AxisRef, DirectionName, Finger, Hand, Line
+from ..hand.model import AxisRef, Combined, DirectionName, Finger, Hand, Line
 
 PALM = frozenset("xyz")
 MAX_ORDERS = 720  # finger orders tried among fingers that look alike; beyond, the given order
@@ -36,6 +36,9 @@ def hand_text(hand: Hand, name: str | None = None, rename=None, sort: bool = Fal
         return r(x.name)
 
     def axis(a) -> str:
+        if isinstance(a, Combined):  # one actuator on several axes
+            rhs = " ".join(f"{'-' if k < 0 else '+'} {abs(k):g} * {axis(ref)}" for k, ref in a.terms)
+            return f"({rhs[2:] if rhs.startswith('+') else '-' + rhs[1:]})"
         return ":".join(p if p == "slide" else r(p) for p in a.text.split(":"))
 
     lines = [f'hand "{hand.name if name is None else name}" {{']
@@ -137,7 +140,9 @@ def _by_class(hand: Hand, fingers: tuple[Finger, ...]) -> Hand:
                                   "along": f.contact.along and r(f.contact.along)})
         return f.model_copy({"joints": joints, "contact": c})
 
-    def ref(a: AxisRef) -> AxisRef:  # `A1:u1` names its direction by its class too
+    def ref(a):  # `A1:u1` names its direction by its class too
+        if isinstance(a, Combined):
+            return a.model_copy({"terms": tuple((k, ref(x)) for k, x in a.terms)})
         head, *rest = a.text.split(":")
         named = [x if x == "slide" else getattr(rep.get(("name", x)), "name", x) for x in rest]
         return AxisRef(text=":".join([head, *named]))

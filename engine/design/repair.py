@@ -66,7 +66,7 @@ def _resolved(hand: Hand) -> list[list[str]]:
 
     out = []
     for act in hand.actuations:
-        axes = [resolve_axis(hand, r)[0] for r in act.axes]
+        axes = [resolve_axis(hand, r)[0] for r in act.single]  # (a combined actuator is no one axis)
         out.append([a.name for a in axes if a is not None])
     return out
 

@@ -44,3 +44,36 @@ def check_within_fingers(hand: Hand) -> None:
             raise DexgroupError(f"`{c}` couples fingers {', '.join(sorted(fingers))}: the schemes survey works finger by"
                                 " finger and handles couplings within one finger only", path=hand.path, span=c.span,
                                 label="cross-finger-coupling")
+
+
+def hold(hand: Hand, combined) -> tuple[Hand, list[str]]:
+    """The hand with each combined actuator (`(1 * C1 + 1 * C2)`, resolved names) held still:
+    Σ cᵢ θᵢ = 0 is one more coupling. Written over the leaders (a follower by its own terms), it
+    makes the last leader it names follow the others, and the couplings that led by that axis
+    lead by the others instead, so no coupling is chained. A combination that the couplings
+    already hold (all its terms cancel) holds nothing more. Also the axes it holds still outright
+    (a combination of one axis, or a follower whose leaders all are), for `actuate`."""
+    from .model import AxisRef, Coupling
+
+    couplings = {c.axis.text: {ref.text: r for r, ref in c.terms} for c in hand.couplings}
+    for comb in combined:
+        row: dict[str, float] = {}
+        for c, ref in comb.terms:
+            for leader, r in (couplings.get(ref.text) or {ref.text: 1.0}).items():
+                row[leader] = row.get(leader, 0.0) + c * r
+        row = {k: v for k, v in row.items() if abs(v) > 1e-12}
+        if not row:
+            continue
+        follower = list(row)[-1]
+        own = {k: -v / row[follower] for k, v in row.items() if k != follower}
+        for terms in couplings.values():  # who led by the new follower now leads by its leaders
+            if follower in terms:
+                r = terms.pop(follower)
+                for k, v in own.items():
+                    terms[k] = terms.get(k, 0.0) + r * v
+        couplings[follower] = own
+    made = tuple(Coupling(axis=AxisRef(text=f), terms=tuple((r, AxisRef(text=k)) for k, r in terms.items()
+                                                             if abs(r) > 1e-12))
+                 for f, terms in couplings.items())
+    return hand.model_copy(update={"couplings": tuple(c for c in made if c.terms)}), [c.axis.text for c in made
+                                                                                       if not c.terms]

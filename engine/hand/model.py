@@ -189,12 +189,36 @@ class AxisRef(Frozen):
 
 
 @dataclass(frozen=True, kw_only=True)
+class Combined(Frozen):
+    """`(1 * C1 + 1 * C2)` in an `actuate` line: one actuator driving a linear combination of
+    axes (a tendon over several joints). Held still, it holds Σ cᵢ θᵢ, one condition."""
+
+    terms: tuple[tuple[float, AxisRef], ...]
+    span: Span = NOWHERE
+
+    @property
+    def text(self) -> str:
+        rhs = " ".join(f"{'-' if r < 0 else '+'} {abs(r):g} * {a.text}" for r, a in self.terms)
+        return "(" + (rhs[2:] if rhs.startswith("+") else "-" + rhs[1:]) + ")"
+
+
+@dataclass(frozen=True, kw_only=True)
 class Actuation(Frozen):
-    """An actuation scheme: the axes whose motion the actuators control."""
+    """An actuation scheme: the axes whose motion the actuators control (an actuator on one axis,
+    or `Combined` on several)."""
 
     name: str | None
-    axes: tuple[AxisRef, ...]
+    axes: tuple[AxisRef | Combined, ...]
     span: Span = NOWHERE
+
+    @property
+    def single(self) -> tuple[AxisRef, ...]:
+        """The actuators on one axis each."""
+        return tuple(a for a in self.axes if isinstance(a, AxisRef))
+
+    @property
+    def combined(self) -> tuple[Combined, ...]:
+        return tuple(a for a in self.axes if isinstance(a, Combined))
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -22,6 +22,7 @@ from ..errors import DexgroupError, Note, Span, did_you_mean, source_lines, unre
 from ..hand.model import (
     Actuation,
     AxisRef,
+    Combined,
     Contact,
     Coupling,
     DirectionName,
@@ -168,10 +169,13 @@ class _ToModel:
         return Line(p=str(c[2]), q=str(c[4]), span=_span(c[0], c[5]))
 
     # actuation
-    def actuation(self, c):  # "actuate" (NAME ":")? axis+
+    def actuation(self, c):  # "actuate" (NAME ":")? actuator+
         named = isinstance(c[1], Token)
         return Actuation(name=str(c[1]) if named else None, axes=tuple(c[3:] if named else c[1:]),
                          span=_span(c[0], c[-1]))
+
+    def combined(self, c):  # "(" coupling_first coupling_more* ")"
+        return Combined(terms=tuple(c[1:-1]), span=_span(c[0], c[-1]))
 
     # couplings
     def coupling(self, c):  # "couple" axis "=" coupling_first coupling_more*
@@ -300,7 +304,8 @@ FORMS = {
     "contact": "contact C TYPE [normal n] [along w]",
     "parallel": "parallel a b …, over directions and line(P, Q)",
     "perpendicular": "perpendicular a b …, over directions and line(P, Q)",
-    "actuate": "actuate A1 B1 …, or actuate NAME: A1 B1 … (axes separated by spaces)",
+    "actuate": "actuate A1 B1 …, or actuate NAME: A1 B1 … (axes separated by spaces), an actuator on several"
+               " axes in brackets: (1 * A1 + 1 * B1)",
     "couple": "couple D1 = 1.0 * B1, or couple D1 = 0.5 * B1 - 0.2 * C1",
 }
 _JOINTS = {"revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"}

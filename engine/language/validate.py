@@ -20,6 +20,7 @@ from ..hand.model import (
     Actuation,
     AxisRef,
     Body,
+    Combined,
     Contact,
     Coupling,
     DirectionName,
@@ -133,7 +134,7 @@ def validate(raw, text: str, path: str) -> Hand:
         _check_graph(check, hand)
     _check_names(check, hand)
     names_ok = not check.errors
-    _check_actuations(check, hand)
+    hand = hand.model_copy(update={"actuations": _check_actuations(check, hand)})
     if couplings:
         with check.unit():
             hand = hand.model_copy(update={"couplings": _check_couplings(check, hand, couplings)})
@@ -466,22 +467,45 @@ def resolve_axis(hand: Hand, ref: AxisRef):
     at_point = [a for a in axes if a.point == ref.text]
     if len(at_point) == 1:
         return at_point[0], []
+    # an axis by its direction's name, where one axis alone goes along it (a universal joint's
+    # `u` names `P:u`); the palm's x, y, z are everyone's
+    along = [a for a in axes if str(a.direction) == ref.text] if not at_point and ref.text not in ("x", "y", "z") else []
+    if len(along) == 1:
+        return along[0], []
     return None, at_point
 
 
-def _check_actuations(check: _Checker, hand: Hand) -> None:
+def _check_actuations(check: _Checker, hand: Hand) -> tuple[Actuation, ...]:
+    """Each scheme's actuators name axes, none twice; a combined actuator's terms are stored by
+    their axes' full names, with nonzero finite coefficients."""
     names: dict[str, Actuation] = {}
+    out = []
     for act in hand.actuations:
         if act.name is not None:
             with check.unit():
                 check.once(names, act.name, act, "duplicate-actuation", f"actuation scheme '{act.name}' is declared twice",
                            act.span, "first declared here", lambda a: a.span)
         chosen: dict[str, AxisRef] = {}
-        for ref in act.axes:
-            with check.unit():
-                axis = _axis(check, hand, ref)
-                check.once(chosen, axis.name, ref, "duplicate-axis", f"axis {axis.name} is actuated twice in one scheme",
-                           ref.span, "first named here", lambda r: r.span)
+        actuators: list = []
+        for item in act.axes:
+            refs = [item] if isinstance(item, AxisRef) else [ref for _, ref in item.terms]
+            full = []
+            for ref in refs:
+                with check.unit():
+                    axis = _axis(check, hand, ref)
+                    check.once(chosen, axis.name, ref, "duplicate-axis", f"axis {axis.name} is actuated twice in one"
+                               " scheme", ref.span, "first named here", lambda r: r.span)
+                    full.append(ref.model_copy(update={"text": axis.name}))
+            if isinstance(item, Combined):
+                for (ratio, ref) in item.terms:
+                    if ratio == 0 or not math.isfinite(ratio) or abs(ratio) > MAX_NUMBER:
+                        raise check.fail("bad-number", f"the coefficient of {ref.text} is {ratio:g}: write a nonzero"
+                                         f" number up to {MAX_NUMBER:g} in absolute value", ref.span)
+                if len(full) == len(item.terms):
+                    item = item.model_copy(update={"terms": tuple((r, f) for (r, _), f in zip(item.terms, full))})
+            actuators.append(item)
+        out.append(act.model_copy(update={"axes": tuple(actuators)}))
+    return tuple(out)
 
 
 def _axis(check: _Checker, hand: Hand, ref: AxisRef):

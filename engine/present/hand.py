@@ -63,7 +63,9 @@ def summary_json(hand: Hand) -> dict:
            if not hand.serial else {}),
         "mobility": mobility(hand).model_dump(),
         "actuations": [
-            {"name": a.name, "axes": [resolve_axis(hand, r)[0].name for r in a.axes]} for a in hand.actuations
+            {"name": a.name, "axes": [resolve_axis(hand, r)[0].name for r in a.single],
+             **({"combined": [[{"ratio": k, "axis": ref.text} for k, ref in c.terms] for c in a.combined]}
+                if a.combined else {})} for a in hand.actuations
         ],
         **({"couplings": [{"axis": c.axis.text, "terms": [{"ratio": r, "axis": ref.text} for r, ref in c.terms]}
                           for c in hand.couplings]} if hand.couplings else {}),

@@ -145,6 +145,10 @@ def _actuation(a) -> tuple[Phrase, ...]:
                     if x.status == "identified" else
                     [": controls the object by the certificate only (no rule reduces ", x.result,
                      "; its dimension near the grasp is 0)"])
+        elif x.relation == "⊆" and getattr(x.analysis, "certificate", None) is not None:  # coupled joints
+            k = x.analysis.certificate.finite_dim
+            tail = [f": the certificate finds dim {k} uncontrolled" if k else ": the certificate finds it controls"
+                    " the object", ", inside the outer bound ", x.result, f" (dim {x.dim}, {status_phrase(x)})"]
         elif x.relation == "⊆":  # coupled joints: an outer bound
             tail = [": leaves at most ", x.result, f" uncontrolled (an outer bound, dim {x.dim},"
                     f" {status_phrase(x)})"]
