@@ -3,14 +3,18 @@ processes): the same answers as in this process. All slow: a cluster takes secon
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 import dexgroup
 from dask_cluster import cluster  # noqa: F401  (the fixture)
 from dexgroup.design.cluster import executor
+from dexgroup.design.family import parse_family
 from dexgroup.design.repair import repair
 from dexgroup.design.search import Problem, design
 from dexgroup.design.space import Vocabulary
+from dexgroup.design.sweep import sweep, table
 
 pytestmark = pytest.mark.slow
 
@@ -36,3 +40,14 @@ def test_the_repairs_are_the_same_on_a_local_cluster(cluster):  # noqa: F811
         there = repair(hand, limit=3, executor=ex)
     assert [(r.edits, r.text) for r in there.repairs] == [(r.edits, r.text) for r in here.repairs]
     assert len(here.repairs) == 3 and (there.tried, there.screened) == (here.tried, here.screened)
+
+
+def test_a_sweep_gives_the_same_table_on_a_local_cluster(cluster, tmp_path):  # noqa: F811
+    spec = Path("catalogs/families/planar-fingers.family")
+    family = parse_family(spec.read_text(), str(spec))
+    here = sweep(family, tmp_path / "here.sqlite")
+    with executor(scheduler=cluster.scheduler_address) as ex:
+        there = sweep(family, tmp_path / "there.sqlite", ex)
+    assert there.complete and there.analysed == here.analysed == 8 and "2 workers" in there.where
+    assert table(tmp_path / "there.sqlite") == table(tmp_path / "here.sqlite")
+    assert [r["params"] for r in there.rows] == [r["params"] for r in here.rows]

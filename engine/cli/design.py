@@ -16,6 +16,7 @@ from .common import FORCE, Choice, _emit, _plain, _write_new
 FORMATS3 = Choice(["text", "json", "markdown"])
 WORKERS = click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
                        help="Worker processes: 1 runs here; N starts a local Dask cluster of N processes.")
+BAR = 24  # the progress bar's width
 SCHEDULER = click.option("--scheduler", metavar="tcp://HOST:8786", help="Run on this running Dask cluster instead.")
 
 
@@ -77,7 +78,8 @@ def _reporter(label: str, fmt: str):
             return
         shown[0] = now
         of = f"/{total:,}" if total else ""
-        click.echo(f"\r\x1b[K{label}: {stage} {done:,}{of} ({now - start:.0f} s)", nl=False, err=True)
+        bar = f"[{'#' * (BAR * done // total):<{BAR}}] " if total else ""
+        click.echo(f"\r\x1b[K{label}: {bar}{stage} {done:,}{of} ({now - start:.0f} s)", nl=False, err=True)
 
     try:
         yield show
@@ -170,6 +172,34 @@ def repair(file, target, max_edits, limit, workers, scheduler, fmt, ascii) -> No
     with executor(workers, scheduler) as ex, _reporter("repair", fmt) as progress:
         result = search(hand, target, max_edits, limit, ex, progress)
     _show(fmt, ascii, result, rep.repair_markdown, rep.repair_text, rep.repair_json, "repairs above are those verified")
+
+
+@click.command()
+@click.argument("spec", type=click.Path())
+@click.option("--db", type=click.Path(), help="The SQLite table of results (default: SPEC with .sqlite); a rerun "
+              "skips what it holds.")
+@WORKERS
+@SCHEDULER
+@click.option("--format", "fmt", type=FORMATS3, default="text", show_default=True)
+@click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
+def sweep(spec, db, workers, scheduler, fmt, ascii) -> None:
+    """Every member of the family SPEC (a .hand template with slots {name: A | B}, a repeat block over the
+    fingers) analysed: its set, status, certificate and fewest actuators, in a table keyed by each member's
+    canonical hash; a rerun skips what is done, Ctrl-C keeps every finished result."""
+    from ..design.family import parse_family
+    from ..design.sweep import sweep as run
+    from ..present import design as rep
+
+    path = Path(spec)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise DexgroupError(f"cannot read {spec}: {err.strerror}", path=spec, label="unreadable") from None
+    family = parse_family(text, spec)
+    table = Path(db) if db else path.with_suffix(".sqlite")
+    with executor(workers, scheduler) as ex, _reporter("sweep", fmt) as progress:
+        result = run(family, table, ex, progress)
+    _show(fmt, ascii, result, rep.sweep_markdown, rep.sweep_text, rep.sweep_json, "results above are those finished")
 
 
 def _show(fmt: str, ascii: bool, result, markdown, text, as_json, which: str) -> None:

@@ -25,7 +25,7 @@ COMMANDS = {"check": "hands:check", "catalog": "hands:catalog", "contacts": "con
             "graph": "graphs:graph", "draw": "graphs:draw", "report": "report:report",
             "analyze": "analyze:analyze", "check-rules": "analyze:check_rules", "schemes": "schemes:schemes",
             "verify": "verify:verify", "simplify": "simplify:simplify", "import": "models:import_",
-            "design": "design:design", "repair": "design:repair"}
+            "design": "design:design", "repair": "design:repair", "sweep": "design:sweep"}
 
 
 class Commands(click.Group):

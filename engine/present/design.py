@@ -194,3 +194,70 @@ def repair_markdown(result) -> str:
     for n, r in enumerate(result.repairs, 1):
         lines += [f"{n}. {'; '.join(r.edits)}: " + "; ".join(_after(r))]
     return "\n".join(lines)
+
+
+# -- sweep ----------------------------------------------------------------------------------
+
+def _member(r: dict) -> str:
+    values = ", ".join(f"{k}={v}" for k, v in r["params"].items())
+    if r["error"]:
+        return f"{values}: not a hand: {r['error'].splitlines()[0]}"
+    if r.get("set") is None:
+        return f"{values}: not analysed yet"
+    k = "no actuation controls it" if r["actuators"] is None else f"fewest actuators {r['actuators']}"
+    left = "" if r["uncontrolled"] is None else f"; its actuate lines leave dim {r['uncontrolled']} uncontrolled"
+    flag = "" if r["ok"] else "; CONTRADICTED by the certificate"
+    return f"{values}: {r['set']} (dim {r['dim']}, {r['status']}); {k}{left}{flag}  [{r['hash']}]"
+
+
+def _summary_lines(result) -> list[str]:
+    lines = []
+    for name, per in result.summary().items():
+        lines.append(f"  {name}:")
+        for value, s in per.items():
+            sets = ", ".join(f"{k} ×{n}" for k, n in s["sets"].items()) or "none analysed"
+            k = "—" if s["fewest_actuators"] is None else str(s["fewest_actuators"])
+            extra = "".join(f"; {s[x]} {x}" for x in ("uncontrollable", "invalid") if s[x])
+            lines.append(f"    {value or '(empty)'}: {sets}; fewest actuators {k}{extra}")
+    return lines
+
+
+def sweep_text(result) -> str:
+    f = result.family
+    lines = [f"sweep of {f.path}: {plural(result.members, 'member')} over "
+             + ", ".join(f"{n} ({len(a)})" for n, a in f.slots.items())]
+    lines += [f"  {_member(r)}" for r in result.rows]
+    lines.append("by slot value (object's sets, how many members; fewest actuators):")
+    lines += _summary_lines(result)
+    lines.append(f"{plural(result.distinct, 'distinct hand')}: {result.analysed:,} analysed now, {result.skipped:,} "
+                 f"found in {result.db}" + (f", {result.invalid:,} not hands" if result.invalid else "")
+                 + f"; {result.seconds:.1f} s, {result.where}")
+    return "\n".join(lines)
+
+
+def sweep_json(result) -> dict:
+    return {
+        "family": result.family.path,
+        "slots": {k: list(v) for k, v in result.family.slots.items()},
+        "members": result.rows,
+        "summary": result.summary(),
+        "complete": result.complete,
+        "table": str(result.db),
+        "stats": {"members": result.members, "distinct": result.distinct, "analysed": result.analysed,
+                  "skipped": result.skipped, "invalid": result.invalid, "seconds": round(result.seconds, 3),
+                  "where": result.where},
+    }
+
+
+def sweep_markdown(result) -> str:
+    names = list(result.family.slots)
+    lines = [f"# Sweep of {result.family.path}", "", "| " + " | ".join([*names, "set", "dim", "status",
+                                                                        "fewest actuators", "hash"]) + " |",
+             "|" + "---|" * (len(names) + 5)]
+    for r in result.rows:
+        cells = [r["params"][n] for n in names]
+        cells += ([r["error"].splitlines()[0], "", "not a hand", "", ""] if r["error"] else
+                  [f"`{r.get('set')}`", str(r.get("dim")), str(r.get("status")),
+                   "—" if r.get("actuators") is None else str(r["actuators"]), r["hash"]])
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join([*lines, "", "By slot value:", "", *(x.strip() and f"- {x.strip()}" for x in _summary_lines(result))])

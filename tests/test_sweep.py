@@ -1,0 +1,121 @@
+"""`dexgroup sweep`: a family's template, its members, and the SQLite table of their results,
+which a rerun or an interrupted run's resumption completes without redoing a finished member.
+
+The shipped family catalogs/families/planar-fingers.family has 8 members: two or three planar
+fingers, a first joint revolute or prismatic, hard or soft contacts. Its three revolute
+fingers with point contacts are the catalog's 3F-3RR-planar, whose set is {G(z)}."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+import dexgroup
+from dexgroup.cli import main
+from dexgroup.design.family import parse_family
+from dexgroup.design.hands import canonical_hash
+from dexgroup.design.sweep import sweep, table
+from dexgroup.errors import DexgroupError
+
+PLANAR = Path("catalogs/families/planar-fingers.family")
+
+
+def planar():
+    return parse_family(PLANAR.read_text(), str(PLANAR))
+
+
+def test_a_family_has_every_choice_of_its_slots_as_a_member():
+    family = planar()
+    assert family.slots == {"fingers": ("2", "3"), "first": ("revolute", "prismatic"),
+                            "contact": ("point-with-friction", "soft-finger")}
+    members = list(family.members())
+    assert len(members) == len(family) == 8
+    values, text = members[4]
+    assert values == {"fingers": "3", "first": "revolute", "contact": "point-with-friction"}
+    hand = dexgroup.loads(text)
+    assert hand.name == "planar-3F-revolute" and len(hand.fingers) == 3
+    stated = dexgroup.load("3F-3RR-planar")
+    assert canonical_hash(hand) == canonical_hash(stated.model_copy({"actuations": stated.actuations[:1]}))
+
+
+def test_an_empty_alternative_drops_its_text():
+    family = parse_family('hand "h" {\n finger 1 {\n  revolute A along u\n  contact C point-with-friction\n }\n'
+                          ' {axis: parallel u z | }\n}\n')
+    texts = [t for _, t in family.members()]
+    assert "parallel u z" in texts[0] and "parallel" not in texts[1]
+    assert [len(dexgroup.loads(t).relations) for t in texts] == [1, 0]
+
+
+@pytest.mark.parametrize("text, message, where", [
+    ('hand "{x}" {\n}\n', "slot {x} has no alternatives", (1, 7)),
+    ('hand "h" {\n  repeat {n: 2 | two} {\n  }\n}\n', "finger counts (1, 2, …), not 'two'", (2, 10)),
+    ('hand "h" {\n  parallel {each: u{i}} z {d: x | y}\n}\n', "number the fingers of a repeat block", (2, 12)),
+    ('hand "h" {\n  contact {c: a | b\n}\n', "slot 'c' is not closed", (2, 11)),
+    ('hand "h" {\n}\n', "at least one slot", (1, 1)),
+])
+def test_a_template_error_is_located(text, message, where):
+    with pytest.raises(DexgroupError, match=message.replace("(", r"\(").replace(")", r"\)")) as err:
+        parse_family(text, "f.family")
+    assert (err.value.span.line, err.value.span.column) == where and err.value.label == "bad-family"
+
+
+def test_the_command_reports_a_template_error_with_exit_2(tmp_path, capsys):
+    spec = tmp_path / "bad.family"
+    spec.write_text('hand "{x}" {\n}\n')
+    with pytest.raises(SystemExit) as exit:
+        main(["sweep", str(spec)])
+    err = capsys.readouterr().err
+    assert exit.value.code == 2 and "bad.family:1:7" in err and "^" in err and "Traceback" not in err
+
+
+def test_members_equal_up_to_names_are_analysed_once(tmp_path):
+    family = parse_family('hand "{label: one | two}" {\n finger 1 {\n  revolute A along z\n'
+                          '  contact C planar-without-friction normal z\n }\n}\n')
+    result = sweep(family, tmp_path / "t.sqlite")
+    assert (result.members, result.distinct, result.analysed) == (2, 1, 1)
+    assert result.rows[0]["hash"] == result.rows[1]["hash"] and result.rows[1]["set"] == result.rows[0]["set"]
+
+
+class Stop:
+    """A progress callback that interrupts the sweep, as Ctrl-C does, once n results are in."""
+
+    def __init__(self, n: int):
+        self.n = n
+
+    def __call__(self, stage, done, total):
+        if done >= self.n and self.n:
+            raise KeyboardInterrupt
+
+
+@pytest.mark.slow
+def test_a_sweep_interrupted_keeps_its_results_and_resumes_without_redoing_them(tmp_path):
+    whole = sweep(planar(), tmp_path / "whole.sqlite")
+    assert whole.complete and whole.analysed == whole.distinct == 8
+    [g] = [r for r in whole.rows if r["params"] == {"fingers": "3", "first": "revolute",
+                                                        "contact": "point-with-friction"}]
+    assert (g["set"], g["status"], g["ok"], g["actuators"], g["uncontrolled"]) == ("{G(z)}", "proved", 1, 3, 0)
+
+    db = tmp_path / "part.sqlite"
+    part = sweep(planar(), db, progress=Stop(3))
+    assert not part.complete and part.analysed == 3
+    assert len(table(db)) == 3  # committed as they came
+    rest = sweep(planar(), db)
+    assert rest.complete and (rest.skipped, rest.analysed) == (3, 5)
+    assert table(db) == table(tmp_path / "whole.sqlite")
+    again = sweep(planar(), db)
+    assert (again.skipped, again.analysed) == (8, 0)
+
+
+@pytest.mark.slow
+def test_the_command_writes_its_table_and_summarises_by_slot_value(tmp_path, capsys):
+    db = tmp_path / "t.sqlite"
+    main(["sweep", str(PLANAR), "--db", str(db), "--format", "json"])
+    data = json.loads(capsys.readouterr().out)
+    assert data["stats"]["analysed"] == 8 and len(data["members"]) == 8
+    assert data["summary"]["fingers"]["3"]["sets"]["{G(z)}"] == 1
+    assert data["summary"]["contact"]["point-with-friction"]["uncontrollable"] == 2  # two planar fingers: an axle
+    with sqlite3.connect(db) as con:
+        assert con.execute("select count(*) from results").fetchone() == (8,)
