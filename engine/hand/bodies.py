@@ -45,12 +45,12 @@ def links(hand: Hand) -> tuple[Link, ...]:
 def bodies(hand: Hand) -> list[str]:
     """The bodies in the paper's numbering: the palm first, the links finger by finger from the
     palm outwards (a named one where a link first names it), the object last."""
-    out = [PALM]
+    out = dict.fromkeys([PALM])  # a dict as an ordered set: a long file's check stays linear
     for x in links(hand):
         for b in (x.source, x.target):
-            if b != OBJECT and b not in out:
-                out.append(b)
-    return out + [OBJECT]
+            if b != OBJECT:
+                out.setdefault(b)
+    return [*out, OBJECT]
 
 
 def require_serial(hand: Hand, what: str) -> None:
