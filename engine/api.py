@@ -25,7 +25,7 @@ from .language import parser
 from .language.expressions import parse_term
 from .language.parser import parse_text
 from .language.validate import declared_names, geometry
-from .present import printers, simplify as simplify_printers, tikz
+from .present import printers, proof, simplify as simplify_printers, tikz
 from .present.hand import summary_json, summary_text
 from .present.report import report_parts
 from .present.schemes import minimal_text, schemes_text
@@ -129,8 +129,8 @@ class Analysis(results.Analysis):
     def latex(self, figures: bool = False) -> str:
         """The LaTeX document; with `figures`, the staged graphs of kinematic constraints as TikZ."""
         if not figures:
-            return printers.latex(self)
-        return printers.latex(self, preamble=tikz.PREAMBLE, body=(tikz.figures(self.hand, self.derivation),))
+            return proof.latex(self)
+        return proof.latex(self, preamble=tikz.PREAMBLE, body=(tikz.figures(self.hand, self.derivation),))
 
     def to_json(self, ascii: bool = False) -> dict:
         return printers.to_json(self, ascii)

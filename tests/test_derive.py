@@ -165,7 +165,7 @@ def test_outputs():
     assert "{G(y)}*{R(C1, line(C1,C2))}" in a.text(ascii=True)
     assert all(ord(ch) < 128 for ch in a.text(ascii=True))
     tex = a.latex()
-    assert tex.startswith(r"\documentclass") and r"\mathbf{G}(y)" in tex and tex.rstrip().endswith(r"\end{document}")
+    assert tex.startswith(r"\documentclass") and r"\mathbf{G}(\boldsymbol{y})" in tex and tex.rstrip().endswith(r"\end{document}")
 
 
 def test_a_rewrite_inside_a_product_is_certified_by_its_window():

@@ -9,6 +9,8 @@ from dexgroup.present.printers import STATUS, LatexPrinter, MarkdownPrinter, Tex
 from dexgroup.algebra.terms import Code
 from dexgroup.algebra.terms import Dir, LineDir, Phrase, Product, Sub
 from dexgroup.language.expressions import parse_term
+from dexgroup.present.proof import ProofPrinter
+from dexgroup.rulebook.bibliography import refs_of
 from support import CATALOG, catalog_hand
 
 
@@ -21,7 +23,7 @@ FORMATS = {
     "text": (UnicodePrinter(), lambda a: a.text()),
     "ascii": (TextPrinter(), lambda a: a.text(ascii=True)),
     "markdown": (MarkdownPrinter(), lambda a: a.markdown()),
-    "latex": (LatexPrinter(), lambda a: a.latex()),
+    "latex": (ProofPrinter(), lambda a: a.latex()),
 }
 
 
@@ -34,7 +36,10 @@ def test_every_format_prints_the_same_content(analyses, name, fmt):
     out = show(a)
     for s in a.derivation.steps:
         assert f"({s.number})" in out
-    assert printer.term(a.result) in out
+    if fmt == "latex":  # the theorem displays the result over rows, broken between factors
+        assert all(tex in out for tex, _ in printer.pieces(a.result))
+    else:
+        assert printer.term(a.result) in out
     actuate = {"text": "\nactuate ", "ascii": "\nactuate ", "markdown": "\n- actuate ", "latex": "\n\\item actuate "}[fmt]
     assert out.count(actuate) == len(a.actuation) == len(a.hand.actuations)
     for x in a.actuation:
@@ -43,6 +48,10 @@ def test_every_format_prints_the_same_content(analyses, name, fmt):
         for axis in x.actuated:
             assert printer.doprint(Code(axis)) in out
     for r in rules_used(a):
+        if fmt == "latex":  # a lemma: its id and title, its citations as \cite
+            assert printer.doprint(Code(r.id)) in out and (not hasattr(r, "lhs") or printer.doprint(r.name) in out)
+            assert all(rf"{{{k}}}" in out for k, _ in refs_of(r) if k), r.id
+            continue
         for piece in (Code(r.id), r.name, r.cite):
             assert printer.doprint(piece) in out, (r.id, piece)
 
@@ -145,7 +154,7 @@ def test_outer_bound_in_every_format():
     ascii = a.text(ascii=True)
     assert ascii.isascii() and "  (3) S1 <= {R(A1, u1)}" in ascii and "object <= {G(y)}" in ascii
     assert "| (3) | S1 | ⊆ `{R(A1, u1)}" in a.markdown()
-    assert r"\mathcal{S}_{\text{1}} &\subseteq \{\mathbf{R}(A_{1}, u_{1})\}" in a.latex()
+    assert r"\mathcal{S}_{\text{1}} &\subseteq \{\mathbf{R}(A_{1}, \boldsymbol{u_{1}})\}" in a.latex()
 
 
 def test_contact_derivations_end_with_their_rules():

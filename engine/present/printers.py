@@ -371,17 +371,6 @@ LATEX_PREAMBLE = (r"\documentclass{article}", r"\usepackage[utf8]{inputenc}", r"
                   r"\allowdisplaybreaks", r"\emergencystretch=3em")
 
 
-def latex(a, preamble=(), body=()) -> str:
-    """The LaTeX document of an analysis, for pdflatex.
-
-    `preamble`: extra preamble lines, after the standard packages (e.g. `\\usepackage{tikz}`).
-    `body`: extra blocks (strings of LaTeX) placed after the analysis, before `\\end{document}`
-    (e.g. TikZ figures of the hand). The caller escapes what it puts there (`tex_text`,
-    `tex_code`, `tex_name` help)."""
-    return "\n".join([*LATEX_PREAMBLE, *preamble, r"\begin{document}", LatexPrinter().body(content(a)), *body,
-                      r"\end{document}", ""])
-
-
 def latex_body(a) -> str:
     """The steps as an align block: what a notebook shows (`_repr_latex_`)."""
     return LatexPrinter().equations(content(a))
