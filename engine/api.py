@@ -18,7 +18,7 @@ from typing import cast
 from .algebra.terms import Cross, Dir, LineDir, Product, Pt, args_of, has_meet
 from .analysis import results
 from .derivation import simplify as simplification
-from .errors import DexgroupError, Note, Span, did_you_mean
+from .errors import DexgroupError, Span, did_you_mean
 from .hand.mobility import Mobility, mobility
 from .hand.model import DirectionName, Hand
 from .language import parser
@@ -36,13 +36,19 @@ __all__ = ["Analysis", "Mobility", "Simplification", "analyze", "catalog", "load
            "report", "simplify", "summary_json", "summary_text", "verify"]
 
 
+MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
+
+
 def catalog() -> dict[str, Path]:
     """The catalog's hands, by name (a file's name without `.hand`), in name order."""
     return {p.stem: p for p in sorted(data_dir("catalogs").joinpath("hands").glob("*.hand"))}
 
 
-def load(source: str | Path) -> Hand:
-    """Read, parse and validate a `.hand` file, or a catalog hand by name (`"2F-2RR"`).
+def load(source: str | Path, posture: str | None = None, options=None) -> Hand:
+    """Read, parse and validate a `.hand` file, or a catalog hand by name (`"2F-2RR"`), or a URDF
+    or MJCF model, imported as `dexgroup import` does (with `options`, an `importer.Options`) and
+    with its own geometry at `posture` (`"reference"`, the default; `"random:1"`, `"keyframe:home"`,
+    `"j1=0.3,j2=0.1"`), at which `analyze` evaluates the certificate too.
 
     A path that exists wins over a catalog name."""
     path = Path(source)
@@ -50,6 +56,16 @@ def load(source: str | Path) -> Hand:
         exists = path.exists()
     except OSError:  # e.g. a name too long: parser.load says why it cannot be read
         exists = True
+    if exists and path.suffix.lower() in MODEL_SUFFIXES:
+        from dataclasses import replace
+
+        from .models.importer import Options, import_model  # numpy, and mujoco for MJCF
+
+        opts = replace(options or Options(), **({"posture": posture} if posture is not None else {}))
+        return import_model(str(path), opts).hand
+    if posture is not None:
+        raise DexgroupError(f"posture={posture!r} reads a URDF or MJCF model; {source} is not one", path="<posture>",
+                            label="bad-posture")
     if not exists:
         hands = catalog()
         name = source.removesuffix(".hand") if isinstance(source, str) and path.name == source else None
@@ -58,13 +74,7 @@ def load(source: str | Path) -> Hand:
             return parser.load(hands[name])
         raise DexgroupError(f"no such file: {path}" + (f", and no catalog hand is called that{did_you_mean(name or '', hands)}"
                             " (`dexgroup catalog` lists them)" if bare else ""), path=str(path), label="no-file")
-    try:
-        return parser.load(path)
-    except Exception as err:
-        if isinstance(err, DexgroupError) and path.suffix.lower() in (".urdf", ".xml", ".mjcf"):  # a robot model
-            err.notes.append(Note(f"{path.name} looks like a URDF or MJCF model: `dexgroup import {path} -o "
-                                  f"{path.stem}.hand` writes it as a .hand file (`draw` takes the model itself)"))
-        raise
+    return parser.load(path)
 
 
 def loads(text: str, path: str = "<string>") -> Hand:
@@ -158,13 +168,14 @@ class Analysis(results.Analysis):
 
 
 def analyze(
-    hand: Hand,
+    hand: Hand | str | Path,
     actuate: list[str] | tuple[str, ...] | None = None,
     certificate: bool = True,
     certify_steps: bool = False,
     rules=None,
     progress=None,
     suggest: bool = True,
+    posture: str | None = None,
 ) -> Analysis:
     """Derive the object's displacement set (or, with `actuate`, what escapes those
     actuators), with each step's dimension and, optionally, the numeric certificate.
@@ -174,7 +185,15 @@ def analyze(
     derivation that a certificate refutes is never reported as proved). `progress(stage)`,
     if given, is called as the analysis moves from one stage to the next. With `suggest`, an
     identified set gets the rule that would prove it (dexgroup.learn: a property check); the
-    `actuate` lines' rules are made on demand, `Actuation.suggestion()`."""
+    `actuate` lines' rules are made on demand, `Actuation.suggestion()`.
+
+    `hand` may be a path (`load`'s): a URDF or MJCF model's geometry is taken at `posture`, and the
+    certificate is evaluated there too (`Analysis.model`)."""
+    if not isinstance(hand, Hand):
+        hand = load(hand, posture=posture)
+    elif posture is not None:
+        raise DexgroupError("posture= re-reads a model: give its path (dexgroup.analyze('hand.urdf', posture=…)), or"
+                            " dexgroup.load(path, posture=…)", path="<posture>", label="bad-posture")
     return _analyze(hand, actuate, certificate, certify_steps, rules, progress, suggest)
 
 
@@ -246,8 +265,6 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
                                     path="<claim>", span=Span(line=1, column=col, end_line=1, end_column=col + 5),
                                     text=text, label="bad-expression")
 
-
-MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 
 
 def report(source, actuate: list[str] | None = None, options=None, analysis=None):

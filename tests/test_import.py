@@ -66,7 +66,9 @@ def cli(*args, cwd=None):
 
 @pytest.fixture(scope="module")
 def imported():
-    return {name: import_model(REAL / name) for name in HANDS}
+    # at the import's first random sample, a generic posture (the reference posture, straight
+    # fingers, is a singular grasp of most of these hands: test_posture)
+    return {name: import_model(REAL / name, Options(posture="random:0")) for name in HANDS}
 
 
 @pytest.mark.parametrize("name", HANDS)
@@ -204,7 +206,7 @@ def test_coupled_model(model):
     G(y)·R(C1, line(C1,C2)), dim 4. Finger a's joints are coupled (URDF mimic, 0.8; MJCF
     tendon held at its length, q_prox + q_dist constant, so −1): one parameter fewer and no
     idle motion, so the object's mobility is 3, which the derivation bounds by 4."""
-    imp = import_model(MODELS / model)
+    imp = import_model(MODELS / model, Options(posture="random:0"))
     assert len(imp.hand.couplings) == 1
     c = imp.hand.couplings[0]
     ratio = 0.8 if model.endswith(".urdf") else -1.0
@@ -354,7 +356,7 @@ def test_shadow_nearly_degenerate_scheme_is_rigid_at_the_real_geometry(imported)
 
 
 def test_mjcf_joint_kinds_and_a_free_root():
-    imp = import_model(MODELS / "kinds.xml")
+    imp = import_model(MODELS / "kinds.xml", Options(posture="random:0"))
     assert imp.report["left_out"] == [{"joint": "float", "kind": "floating", "body": "base"}]
     kinds = [[j["kind"] for j in f["joints"]] for f in imp.report["fingers"]]
     assert kinds == [["prismatic", "spherical"], ["revolute"]]

@@ -81,12 +81,13 @@ def test_a_drawing_or_plot_over_an_existing_file_needs_force(tmp_path, capsys):
         assert run(capsys, *args, name, out)[0] == 0 and out.read_bytes() == drawn  # the same picture each run
 
 
-def test_a_robot_model_where_a_hand_file_is_expected_says_how_to_import_it(tmp_path, capsys):
+def test_a_robot_model_is_read_as_import_reads_it(tmp_path, capsys):
+    """`analyze` takes a URDF or MJCF model itself; one with no hand in it says so, located."""
     model = tmp_path / "arm.urdf"
     model.write_text('<?xml version="1.0"?>\n<robot name="arm"></robot>\n', encoding="utf-8")
     code, _, err = run(capsys, "analyze", model)
-    assert code == 2 and "arm.urdf:1:1: error[syntax]" in err
-    assert f"`dexgroup import {model} -o arm.hand`" in err and "Traceback" not in err
+    assert code == 2 and "arm.urdf:1:1: error[bad-model]" in err and "no hand in it" in err
+    assert "Traceback" not in err
 
 
 def test_the_api_catalog_is_the_function_even_after_the_tables_are_read():

@@ -92,6 +92,11 @@ def analyze(
 
         progress("certificate")
         a.certificate = certify(hand, locked=locked)
+        if hand.coordinates is not None:
+            from .model import at_model
+
+            progress("the model's own geometry")
+            a.model = at_model(hand, locked, a.certificate)
         if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
             _identify(a, suggest)
         elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:

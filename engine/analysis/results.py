@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from ..certificate.certify import Certificate
     from ..naming.identify import Identification
     from ..rulebook.ruleset import RuleSet
+    from .model import AtModel
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,7 @@ class Analysis:
     contradicted_at: int | None = None  # the first step its own certificate refutes, where one does
     identification: Identification | None = None  # where no rule proved the set
     membership: tuple[str, str] | None = None  # (verdict, detail) of a proved set's two-way membership check
+    model: AtModel | None = None  # the certificate at the model's own geometry, where the hand has it
 
     def __repr__(self) -> str:
         what = f" with {', '.join(self.actuated)} actuated" if self.actuated else ""

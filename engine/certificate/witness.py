@@ -358,3 +358,42 @@ def _repair(w: Witness, kept: set[str], rng, places: dict | None = None) -> floa
                 w.points.update(old)
         worst = min(worst, ratio)
     return worst
+
+
+def given_witness(hand: Hand, points: dict, directions: dict, seed: int = 0) -> Witness:
+    """A Witness holding given geometry, not drawn: a model's own (`Hand.coordinates`, the import's).
+    Each parallel class takes the direction of one member (a palm axis where it has one, else a
+    named direction, else a `line(P, Q)`'s); the points are as given; a contact's frame is its
+    declared normal and tangent, else drawn from `seed` (a point contact's does not matter)."""
+    g = geometry(hand)
+    directions = {**dict(zip(PALM, np.eye(3))), **directions}  # the palm's frame is the coordinates'
+    classes: dict[tuple, list[tuple]] = {}
+    for k in g.order:
+        classes.setdefault(g.find(k), []).append(k)
+    vectors = {}
+    for r, members in classes.items():
+        pick = next((m for m in members if m[0] == "name" and m[1] in PALM), None) \
+            or next((m for m in members if m[0] == "name"), None) or members[0]
+        v = np.asarray(directions[pick[1]] if pick[0] == "name" else
+                       np.asarray(points[pick[2]], float) - np.asarray(points[pick[1]], float), float)
+        vectors[r] = _unit(v)
+    rng = np.random.default_rng(seed)
+    names, _ = declared_names(hand)
+    normals, tangents = {}, {}
+    for f in hand.fingers:
+        c = f.contact
+        n = vectors[g.find(c.normal.key)] if c.normal is not None else _unit(rng.normal(size=3))
+        a = vectors[g.find(c.along.key)] if c.along is not None else _unit(np.cross(n, rng.normal(size=3)))
+        normals[c.name], tangents[c.name] = n, (a, np.cross(n, a))
+    pitches = {j.pitch: float(rng.uniform(0.2, 1.0)) for f in hand.fingers for j in f.joints
+               if isinstance(j.pitch, str)}
+    return Witness(hand, -1, {p: np.asarray(points[p], float) for p in names}, vectors, normals, tangents, pitches, g)
+
+
+@lru_cache(maxsize=64)
+def model_witness(hand: Hand) -> Witness | None:
+    """The witness at the hand's own coordinates (a model's geometry at its posture), or None."""
+    c = hand.coordinates
+    if c is None:
+        return None
+    return given_witness(hand, {p: np.array(v) for p, v in c.points}, {d: np.array(v) for d, v in c.directions})

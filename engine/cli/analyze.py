@@ -12,6 +12,7 @@ from .. import api
 from ..errors import DexgroupError, Note, unreadable
 from ..rulebook.files import load_rules, rule_set
 from .common import DISAGREES, FORMATS, Choice, _axes, _output_target, _stages
+from .models import load_file, model_options
 
 RULES = click.option("--rules", "rule_files", multiple=True, type=click.Path(),
                      help="A rule file to use besides the shipped tables (repeatable); its rules are checked first.")
@@ -31,13 +32,19 @@ RULES = click.option("--rules", "rule_files", multiple=True, type=click.Path(),
 @click.option("--suggest-rules", "suggest_file", type=click.Path(),
               help="Append the rules proposed for identified sets that pass the property check to this file "
                    "(never overwrites; a rule already there is not written again).")
+@model_options
 def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps: bool, no_certificate: bool,
-            rule_files: tuple[str, ...], figures: bool, explain_rules: bool, suggest_file: str | None) -> None:
-    """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set."""
+            rule_files: tuple[str, ...], figures: bool, explain_rules: bool, suggest_file: str | None,
+            **model) -> None:
+    """Steps 1–4 of the analysis of FILE: the derivation of the object's displacement set.
+
+    FILE is a .hand file, a catalog hand, or a URDF or MJCF model, read as `import` reads it: the
+    derivation is its architecture's, and the certificate is evaluated at the model's own geometry
+    in its posture too."""
     if figures and fmt != "latex":
         raise click.BadParameter("the figures are TikZ pictures in the LaTeX output: add --format latex",
                                  param_hint="--figures")
-    hand = api.load(file)
+    hand = load_file(file, **model)
     if suggest_file:
         _rule_file_to_append(suggest_file)  # before the analysis, which may take a while
     rules = user_rules(rule_files)

@@ -8,32 +8,63 @@ from pathlib import Path
 
 import click
 
-from .common import FORCE, FORMATS, _write_new
+from .common import FORCE, FORMATS, MODEL_SUFFIXES, _write_new
+
+POSTURE = click.option(
+    "--posture", metavar="reference|random[:SEED]|keyframe:NAME|JOINT=VALUE,…",
+    help="A URDF or MJCF model's posture, at whose own geometry the certificate is also evaluated (default"
+         " reference; random draws within the joint limits; VALUEs in radians and metres).")
 
 
-def model_options(command):
-    """The options of how a URDF or MJCF model is read, as `import` takes them (and `report`)."""
-    for option in reversed([
+def model_options(command=None, *, at: bool = True):
+    """The options of how a URDF or MJCF model is read, as `import` takes them (and `report`,
+    `analyze`, `schemes`, `verify`, `graph`; `draw` without `--at`, which means something else there)."""
+    if command is None:
+        return lambda c: model_options(c, at=at)
+    options = [
         click.option("--palm", help="The palm body (default: where the tips' chains meet)."),
         click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
                      help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf"
                           " bodies)."),
         click.option("--contact", default="point-with-friction", show_default=True,
                      help="The contact type of every tip."),
-        click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
-                     help="Analyse this one configuration (radians, metres; repeatable); the relations that hold"
-                          " there are kept."),
+        *([click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
+                        help="Analyse this one configuration (radians, metres; repeatable); the relations that hold"
+                             " there are kept.")] if at else []),
         click.option("--tol", metavar="DEG,METRES", help="Tolerance of the relations (default 0.5,0.0005)."),
-    ]):
+        POSTURE,
+    ]
+    for option in reversed(options):
         command = option(command)
     return command
 
 
-def _model_options(palm, tips, contact, at, tol):
+def load_file(file: str, palm=None, tips=(), contact="point-with-friction", at=(), tol=None, posture=None):
+    """FILE as a Hand: a `.hand` file or catalog name, or a URDF or MJCF model imported with these
+    options (its warnings on stderr), with its own geometry at `posture`. The model options with
+    a `.hand` file are refused."""
+    from .. import api
+
+    if Path(file).suffix.lower() not in MODEL_SUFFIXES:
+        given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol),
+                                ("--posture", posture), ("--contact", contact != "point-with-friction")) if v]
+        if given:
+            raise click.BadParameter(f"{', '.join(given)} read a URDF or MJCF model; {file} is a .hand file",
+                                     param_hint=given[0])
+        return api.load(file)
+    from ..models.importer import import_model  # numpy, and mujoco for MJCF: not for `check`
+
+    imp = import_model(file, _model_options(palm, tips, contact, at, tol, posture))
+    for w in imp.warnings:
+        click.echo(f"warning: {w}", err=True)
+    return imp.hand
+
+
+def _model_options(palm, tips, contact, at, tol, posture=None):
     """The importer's Options from `model_options`."""
     from ..models.importer import Options  # numpy: not for `check`
 
-    opts = Options(palm=palm, tips=[_tip(t) for t in tips], contact=contact)
+    opts = Options(palm=palm, tips=[_tip(t) for t in tips], contact=contact, posture=posture)
     if at:
         opts.at = dict(_assignment(a) for a in at)
     if tol:
@@ -51,11 +82,11 @@ def _model_options(palm, tips, contact, at, tol):
               help="Write the .hand file here (never over a different file without --force).")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @FORCE
-def import_(file: str, palm, tips, contact, at, tol, out, fmt, force) -> None:
+def import_(file: str, palm, tips, contact, at, tol, posture, out, fmt, force) -> None:
     """A URDF or MJCF model FILE as a .hand file: fingers, architectural relations, couplings."""
     from ..models.importer import import_model  # numpy, and mujoco for MJCF: not for `check`
 
-    imp = import_model(file, _model_options(palm, tips, contact, at, tol))
+    imp = import_model(file, _model_options(palm, tips, contact, at, tol, posture))
     for w in imp.warnings:
         click.echo(f"warning: {w}", err=True)
     if out:

@@ -21,7 +21,8 @@ from .models import _model_options, model_options
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True,
               help="What to print besides the file: a line, or what the page holds.")
 @FORCE
-def report(file: str, output: str, actuate: str | None, palm, tips, contact, at, tol, fmt: str, force: bool) -> None:
+def report(file: str, output: str, actuate: str | None, palm, tips, contact, at, tol, posture, fmt: str,
+           force: bool) -> None:
     """One self-contained HTML page of FILE (a URDF or MJCF model at its real geometry, read as
     `import` reads it): an interactive 3-D view of the hand and the object's screws, with a
     slider per screw, the derivation, the staged graphs, the actuation schemes. The page
@@ -30,14 +31,14 @@ def report(file: str, output: str, actuate: str | None, palm, tips, contact, at,
         raise DexgroupError(f"cannot write a report as '{Path(output).suffix}': use .html", path=output,
                             label="bad-output")
     model = Path(file).suffix.lower() in MODEL_SUFFIXES
-    given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol),
+    given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol), ("--posture", posture),
                             ("--contact", contact != "point-with-friction")) if v]
     if given and not model:
         raise click.BadParameter(f"{', '.join(given)} read a URDF or MJCF model; {file} is a .hand file",
                                  param_hint=given[0])
     source = file if model else api.load(file)
     page = api.report(source, actuate=_axes(actuate),
-                      options=_model_options(palm, tips, contact, at, tol) if model else None)
+                      options=_model_options(palm, tips, contact, at, tol, posture) if model else None)
     _write_new(output, page.save, force)
     a, size = page.analysis, len(page.html.encode("utf-8"))
     scene = page.scene

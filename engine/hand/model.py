@@ -236,6 +236,20 @@ class Coupling(Frozen):
 
 
 @dataclass(frozen=True, kw_only=True)
+class Coordinates(Frozen):
+    """A model's own geometry at one posture, at which the certificate is evaluated besides its
+    generic witnesses: coordinates of the hand's points and directions in the palm's frame
+    (metres), and the joint values of that posture (radians, metres; a ball joint's rotation vector)."""
+
+    points: tuple[tuple[str, tuple[float, float, float]], ...]
+    directions: tuple[tuple[str, tuple[float, float, float]], ...]
+    posture: tuple[tuple[str, float | tuple[float, ...]], ...] = ()
+    how: str = ""  # reference, random:SEED, keyframe:NAME, or the JOINT=VALUE list given
+    source: str = ""  # the model file it was taken from
+    span: Span = NOWHERE
+
+
+@dataclass(frozen=True, kw_only=True)
 class Hand(Frozen):
     """A hand as its `.hand` file states it: fingers, relations, actuation schemes, couplings,
     and, beyond serial fingers from the palm, named bodies and the joints between them."""
@@ -245,6 +259,7 @@ class Hand(Frozen):
     relations: tuple[Relation, ...] = ()
     actuations: tuple[Actuation, ...] = ()
     couplings: tuple[Coupling, ...] = ()  # follower and leaders by their axis names (resolved)
+    coordinates: Coordinates | None = None  # a model's own geometry, where the hand came from one
     path: str = "<string>"
     span: Span = NOWHERE
     bodies: tuple[Body, ...] = ()  # `body` lines: the named links
@@ -257,7 +272,7 @@ class Hand(Frozen):
         h = self.__dict__.get("_hash")
         if h is None:
             h = self.__dict__["_hash"] = hash((self.name, self.fingers, self.relations, self.actuations,
-                                               self.couplings, self.path, self.span, self.bodies, self.joints))
+                                               self.couplings, self.coordinates, self.path, self.span, self.bodies, self.joints))
         return h
 
     def __getstate__(self) -> dict:

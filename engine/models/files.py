@@ -172,7 +172,7 @@ def _urdf(robot, lines, text: str, path: str) -> Tree:
             raise fail(f"joint '{name}' mimics '{leader}', which is not a moving joint of the file", path, text, line,
                        label="missing-joint")
         ratio = float(m.get("multiplier", "1"))
-        tree.couplings.append(CouplingSpec(name, [(ratio, leader)], "mimic", line))
+        tree.couplings.append(CouplingSpec(name, [(ratio, leader)], "mimic", line, float(m.get("offset", "0"))))
     return tree
 
 

@@ -19,13 +19,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..certificate.witness import Witness, admits_witness
+from ..certificate.witness import Witness, admits_witness, given_witness
 from ..errors import DexgroupError, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
-from ..hand.model import Hand
+from ..hand.model import Coordinates, Hand
 from ..language.parser import parse_text
-from ..language.validate import declared_names, geometry
 from .files import JointSpec, Tree, fail, read
+from .posture import posture_values
 from .relations import (
     PALM_AXES,
     _between,
@@ -57,6 +57,7 @@ class Options:
     tol_m: float = TOL_M
     samples: int = SAMPLES
     seed: int = SEED
+    posture: str | None = None  # the model's own geometry at: reference (default), random:SEED, keyframe:NAME, J=V,…
 
 
 @dataclass
@@ -84,8 +85,8 @@ class Finger:
 @dataclass
 class Imported:
     text: str  # the .hand file
-    hand: Hand  # its parsed Hand
-    witness: Witness  # the real geometry at the grasp configuration, for the certificate
+    hand: Hand  # its parsed Hand, with the model's geometry at the posture (`Hand.coordinates`)
+    witness: Witness  # the model's geometry at the posture, for the certificate
     report: dict  # what was found, kept, skipped: the JSON of `import --format json`
     warnings: list[str]
 
@@ -196,6 +197,10 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                                    "values": {k: float(v) if np.ndim(v) == 0 else [float(x) for x in np.ravel(v)]
                                               for k, v in configs[0].items()}}
     reference = {j.name: j.ref for j in finger_joints}
+    if opts.at is not None and opts.posture is None:  # --at's configuration is the grasp's
+        posture, posture_how = configs[0], "given by --at"
+    else:
+        posture, posture_how = posture_values(tree, finger_joints, opts.posture)
 
     def frames(q):
         """Joint lines and contact points in the palm's frame at q."""
@@ -274,7 +279,15 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
 
     hand = parse_text(text, f"<import of {tree.path}>")
     hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm)
-    witness = real_witness(hand, samples[0], opts.seed)
+    pts, dirs = geometry_at(frames(posture))
+    hand = hand.model_copy(update={"coordinates": Coordinates(
+        points=tuple((p, _xyz(v)) for p, v in pts.items()),
+        directions=tuple((d, _xyz(v / np.linalg.norm(v))) for d, v in dirs.items() if d not in PALM_AXES),
+        posture=tuple((k, float(v) if np.ndim(v) == 0 else tuple(float(x) for x in np.ravel(v)))
+                      for k, v in posture.items()),
+        how=posture_how, source=tree.path)})
+    witness = real_witness(hand, (pts, dirs), opts.seed)
+    report["posture"] = {"how": posture_how, "values": dict(hand.coordinates.posture)}
     report["fingers"] = [{"name": f.name, "tip": f.tip, "contact": f.contact, "contact_point": f.contact_how,
                           "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
                                      for fj in f.joints]} for f in fingers]
@@ -384,29 +397,11 @@ def _check_witness(hand, text, tree, opts, report, fingers, relations, comments,
 
 
 def real_witness(hand, geo, seed: int = 0):
-    """A Witness holding the imported geometry at the grasp configuration: each parallel
-    class takes the real direction of one member (a palm axis where it has one)."""
+    """A Witness holding the imported geometry (points, directions) at one configuration."""
     pts, dirs = geo
-    g = geometry(hand)
-    classes: dict[tuple, list[tuple]] = {}
-    for k in g.order:
-        classes.setdefault(g.find(k), []).append(k)
-    vectors = {}
-    for r, members in classes.items():
-        pick = next((m for m in members if m[0] == "name" and m[1] in PALM_AXES), None) \
-            or next((m for m in members if m[0] == "name"), None) or members[0]
-        if pick[0] == "name":
-            v = dirs[pick[1]]
-        else:
-            v = pts[pick[2]] - pts[pick[1]]
-        vectors[r] = v / np.linalg.norm(v)
-    rng = np.random.default_rng(seed)
-    points, _ = declared_names(hand)
-    normals, tangents = {}, {}
-    for f in hand.fingers:
-        n = rng.normal(size=3)
-        n /= np.linalg.norm(n)
-        a = np.cross(n, rng.normal(size=3))
-        a /= np.linalg.norm(a)
-        normals[f.contact.name], tangents[f.contact.name] = n, (a, np.cross(n, a))
-    return Witness(hand, -1, {p: np.asarray(pts[p], float) for p in points}, vectors, normals, tangents, {}, g)
+    return given_witness(hand, pts, dirs, seed)
+
+
+def _xyz(v) -> tuple[float, float, float]:
+    x, y, z = (float(c) for c in v)
+    return x, y, z

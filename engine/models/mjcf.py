@@ -146,6 +146,10 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
             bodies[n].inertial = np.array(m.body_ipos[i], dtype=float)
     tree = Tree(path, "MJCF", model_name or Path(path).stem, text, bodies)
     joint_names = [name_of(OBJ.mjOBJ_JOINT, j) for j in range(m.njnt)]
+    one_value = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+    for k in range(m.nkey):  # `--posture keyframe:NAME`: each hinge's and slide's value in the key's qpos
+        tree.keyframes[mujoco.mj_id2name(m, OBJ.mjOBJ_KEY, k) or f"key{k}"] = {
+            joint_names[j]: float(m.key_qpos[k][m.jnt_qposadr[j]]) for j in range(m.njnt) if int(m.jnt_type[j]) in one_value}
     tendon_names = [name_of(OBJ.mjOBJ_TENDON, t) for t in range(m.ntendon)]
 
     def tendon_joints(t):
@@ -173,7 +177,7 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
             if np.any(np.abs(coef[2:]) > 0):
                 raise fail(f"the joint equality {ja} = polynomial({jb}) is not linear (polycoef {list(coef)}): only linear"
                            " couplings are supported", path, text, line, label="unsupported-coupling")
-            tree.couplings.append(CouplingSpec(ja, [(float(coef[1]), jb)], "joint equality", line))
+            tree.couplings.append(CouplingSpec(ja, [(float(coef[1]), jb)], "joint equality", line, float(coef[0])))
         elif kind == int(mujoco.mjtEq.mjEQ_TENDON):
             t1 = m.eq_obj1id[e]
             line = _line_eq(text, "tendon", tendon_names[t1])

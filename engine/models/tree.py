@@ -43,6 +43,7 @@ class CouplingSpec:
     terms: list[tuple[float, str]]
     source: str  # "mimic", "joint equality", "tendon T"
     line: int = 0
+    offset: float = 0.0  # θ_f − ref_f = offset + Σ r (θ_l − ref_l): a mimic's offset, a joint equality's polycoef[0]
 
 
 @dataclass
@@ -68,6 +69,7 @@ class Tree:
     loops: list[tuple[str, int]] = field(default_factory=list)  # unsupported closures: (what, line)
     notes: list[str] = field(default_factory=list)  # reported, not modelled (e.g. stripped plugins)
     actuators: list[ActuatorSpec] = field(default_factory=list)
+    keyframes: dict[str, dict[str, float]] = field(default_factory=dict)  # MJCF <key>: name -> joint values
 
     @property
     def root(self) -> str:

@@ -126,6 +126,8 @@ def _mobility(a) -> tuple[Phrase, ...]:
             ("is within the bound" if a.agrees else "EXCEEDS the bound")
         out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}): {agree} with dim {a.dim}"
                           + (f"; UNSTABLE: {', '.join(c.unstable)}" if c.unstable else "")))
+        if a.model is not None:  # the certificate at the model's own geometry in its posture
+            out += [Phrase(line) for line in a.model.lines("uncontrolled" if a.actuated else "free")]
         if a.membership is not None:  # a proved set: is it the hand's, beyond its dimension?
             verdict, detail = a.membership
             out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == "holds" else
@@ -155,6 +157,8 @@ def _actuation(a) -> tuple[Phrase, ...]:
         else:
             tail = [": leaves ", x.result, f" uncontrolled (dim {x.dim}, {status_phrase(x)})"]
         out.append(Phrase(*head, *tail))
+        if x.analysis is not None and x.analysis.model is not None:
+            out += [Phrase("  " + line) for line in x.analysis.model.lines("uncontrolled")]
     return tuple(out)
 
 
@@ -384,6 +388,22 @@ def markdown(a) -> str:
     return MarkdownPrinter().doprint(content(a))
 
 
+def model_json(a) -> dict:
+    """`certificate.model`: the certificate at the model's own geometry, its free screws (with
+    `--actuate`, what escapes those axes) and, per `actuate` line, what its actuators leave
+    uncontrolled there."""
+    m = a.model.to_json()
+    out = {k: v for k, v in m.items() if k != "screws"}
+    out["free"] = m["screws"]
+    lines = [(None, a.actuated, a.model)] if a.actuated else []
+    lines += [(x.name, x.actuated, x.analysis.model) for x in a.actuation
+              if x.analysis is not None and x.analysis.model is not None]
+    out["uncontrolled"] = [{"name": name, "actuated": list(axes),
+                            **{k: v for k, v in at.to_json().items() if k not in ("posture", "source", "frame")}}
+                           for name, axes, at in lines]
+    return out
+
+
 def to_json(a, ascii: bool = False) -> dict:
     p = TEXT if ascii else UNICODE
     c = a.certificate
@@ -428,6 +448,8 @@ def to_json(a, ascii: bool = False) -> dict:
             "membership": ({"verdict": a.membership[0], "detail": a.membership[1]}
                            if a.membership is not None else None),
         }
+        if a.model is not None:  # at the model's own geometry in its posture
+            data["certificate"]["model"] = model_json(a)
     if a.actuated:
         data["actuated"] = list(a.actuated)
     data["actuation"] = [
