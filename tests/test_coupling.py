@@ -77,13 +77,36 @@ def test_derivation_is_an_outer_bound_never_an_equality():
     serial = [s for s in a.derivation.steps if s.label == "S1" and s.rule == "serial"]
     assert serial[0].relation == "⊆" and "outer bound" in serial[0].note
     text = a.text()
-    assert "displacement set of the object ⊆ {G(y)}·{R(C1, line(C1,C2))}" in text
-    assert "displacement set of the object:" not in text
+    assert ("displacement set of the object: dim 3 by the certificate, inside the outer bound"
+            " {G(y)}·{R(C1, line(C1,C2))} (dim 4, proved") in text
     assert "S1 ⊆" in text
+    # without the certificate, only the bound
+    assert "displacement set of the object ⊆ {G(y)}·{R(C1, line(C1,C2))}" in analyze(a.hand, certificate=False).text()
     assert a.certificate.finite_dim == 3 < a.dim == 4
     assert a.to_json()["displacement"]["relation"] == "⊆"
     # an uncoupled hand keeps its equality
     assert analyze(dexgroup.parse_text(BASE % "", "f.hand")).derivation.relation == "="
+
+
+def test_a_coupled_result_gives_the_certificates_dimension_first_in_every_format():
+    """The certificate's own dimension (3, the coupled hand's), then the derivation's outer bound
+    (4, the uncoupled chains'): never "within the bound with dim 4", which reads as 4."""
+    a = analyze(coupled("couple B1 = 1.0 * A1"))
+    said = "finds dim 3, inside the outer bound of dim 4"
+    assert f"certificate (seeds 0, 1, 2) {said}" in a.text()
+    assert said in a.markdown() and said in a.latex()
+    data = a.to_json()["certificate"]
+    assert (data["agreement"], data["agrees"], data["finite_dim"]) == (said, True, 3)
+    plain = analyze(dexgroup.parse_text(BASE % "", "f.hand")).to_json()["certificate"]
+    assert (plain["agreement"], plain["agrees"]) == ("agrees with dim 4", True)
+
+
+def test_an_actuation_of_a_coupled_hand_gives_the_certificates_dimension_first():
+    """Actuating A2 and B2 leaves finger 1's coupled motion: the certificate finds 1 where the
+    uncoupled chain's bound is 2 (as `test_schemes_drive_coupled_groups`)."""
+    a = analyze(coupled("couple B1 = 1.0 * A1\n    actuate A2 B2"))
+    line = next(x for x in a.text().splitlines() if x.startswith("actuate"))
+    assert "the certificate finds dim 1 uncontrolled, inside the outer bound" in line and "(dim 2," in line
 
 
 def test_an_actuator_drives_its_coupled_group():

@@ -336,3 +336,17 @@ def test_a_frictionless_fingertip_on_its_flexion_axis_is_decided_without_samplin
             dims.append(cc.object_tangent(Theta).shape[1])
             mobs.append(cc.chain_mobility(Theta))
     assert (max(dims), max(mobs)) == (5, 6)
+
+
+def test_seeds_that_differ_only_in_the_order_reached_are_not_unstable():
+    """`UNSTABLE` is for seeds that disagree in a verdict or a dimension: rigid at order 2 at one
+    seed and at order 3 at another is one verdict. A different dimension is unstable."""
+    from dexgroup.certificate.certify import SeedReport, unstable
+    from dexgroup.certificate.higher_order import Local
+
+    def report(seed, order, dim=0):
+        local = Local("rigid", order, dim, tangent_dim=1, kernel=1, cokernel=1)
+        return SeedReport(seed, 1, dim, [], 0, 0, {"1": 0}, {}, local)
+
+    assert unstable([report(0, 2), report(1, 3), report(2, 2)]) == []
+    assert unstable([report(0, 2), report(1, 2, dim=1)]) == ["finite_dim", "verdict"]

@@ -269,9 +269,11 @@ def _value(r: SeedReport, name: str):
 def certify(hand: Hand, seeds=SEEDS, locked: frozenset[str] = frozenset(), witness: Witness | None = None) -> Certificate:
     """The certificate at the seeds' witnesses, or at the one given `witness`."""
     reports = [certify_seed(hand, s, locked, witness) for s in (seeds if witness is None else (witness.seed,))]
-    unstable = [
-        name
-        for name in ("tangent_dim", "finite_dim", "chain_mobility", "idle", "grasp_classes", "verdict")
-        if len({repr(_value(r, name)) for r in reports}) > 1
-    ]
-    return Certificate(hand, reports, locked, unstable)
+    return Certificate(hand, reports, locked, unstable(reports))
+
+
+def unstable(reports: list[SeedReport]) -> list[str]:
+    """The quantities the seeds disagree on: a dimension, or the verdict (not the order the
+    local analysis reached, `Local.key`)."""
+    return [name for name in ("tangent_dim", "finite_dim", "chain_mobility", "idle", "grasp_classes", "verdict")
+            if len({repr(_value(r, name)) for r in reports}) > 1]

@@ -125,8 +125,9 @@ class Local:
         return self.dim is not None
 
     def key(self) -> tuple:
-        """What must agree between witness seeds."""
-        return (self.verdict, self.order, self.dim, self.tangent_dim, tuple(b.dim for b in self.branches))
+        """What must agree between witness seeds: the verdict and the dimensions, not the order the
+        expansion reached (rigid at order 2 at one seed and at order 3 at another is one verdict)."""
+        return (self.verdict, self.dim, self.tangent_dim, tuple(b.dim for b in self.branches))
 
     def describe(self) -> str:
         n = self.numbers

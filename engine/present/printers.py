@@ -106,6 +106,11 @@ def _headline(a) -> Phrase:
             if a.actuated else "displacement set of the object")
     verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != "contradicted" else "")
     if a.derivation.relation == "⊆":  # coupled joints: the derivation is of the uncoupled chains
+        if a.certificate is not None:  # the certificate's own dimension first, the bound second
+            return Phrase(f"{what}: dim {a.certificate.finite_dim} by the certificate, "
+                          + ("inside" if a.agrees else "OUTSIDE") + " the outer bound ", a.result,
+                          f" (dim {a.dim}, {verdict}: the derivation is of the uncoupled chains, and coupled joints"
+                          " move less)")
         return Phrase(f"{what} ⊆ ", a.result, f" (an outer bound, dim {a.dim}, {verdict}: the derivation is of the"
                       " uncoupled chains, and coupled joints move less)")
     return Phrase(f"{what}: ", a.result, f" (dim {a.dim}; {verdict})")
@@ -122,9 +127,7 @@ def _mobility(a) -> tuple[Phrase, ...]:
         eps = c.finite_dim - m.M
         if eps and not a.actuated:
             out.append(Phrase(f"ε = object mobility − M = {eps:+d}"))
-        agree = ("agrees" if a.agrees else "DISAGREES") if a.derivation.relation == "=" else \
-            ("is within the bound" if a.agrees else "EXCEEDS the bound")
-        out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}): {agree} with dim {a.dim}"
+        out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}){agreement(a)}"
                           + (f"; UNSTABLE: {', '.join(c.unstable)}" if c.unstable else "")))
         if a.model is not None:  # the certificate at the model's own geometry in its posture
             out += [Phrase(line) for line in a.model.lines("uncontrolled" if a.actuated else "free")]
@@ -133,6 +136,15 @@ def _mobility(a) -> tuple[Phrase, ...]:
             out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == "holds" else
                               f"membership: the derived set FAILS ({detail})"))
     return tuple(out)
+
+
+def agreement(a) -> str:
+    """How the certificate compares with the derivation: ': agrees with dim 4', or, for an outer
+    bound (coupled joints), its own dimension first: ' finds dim 3, inside the outer bound of dim 4'."""
+    if a.derivation.relation == "=":
+        return f": {'agrees' if a.agrees else 'DISAGREES'} with dim {a.dim}"
+    return (f" finds dim {a.certificate.finite_dim}, " + ("inside" if a.agrees else "OUTSIDE")
+            + f" the outer bound of dim {a.dim}")
 
 
 def _actuation(a) -> tuple[Phrase, ...]:
@@ -440,6 +452,9 @@ def to_json(a, ascii: bool = False) -> dict:
             "branch_point": c.branch_point,
             "steps_certified": certified,
             "steps_total": len(a.step_certificates) if a.step_certificates else 0,
+            # the certificate against the derivation, as the text says it (an outer bound: its dimension first)
+            "agrees": a.agrees,
+            "agreement": agreement(a).removeprefix(": ").strip(),
             "unstable": c.unstable,
             "singular": c.singular,
             "local": c.local.to_json() if c.local is not None else None,

@@ -26,8 +26,8 @@ def _how(o) -> str:
     if o.status == "bound":
         return "an outer bound (⊆): derived from the coupled fingers' uncoupled chains"
     if o.status == "certified" and o.bound:
-        return (f"by the finite survey near the grasp, within the outer bound (⊆, dim {o.tangent}) derived from the"
-                " coupled fingers' uncoupled chains")
+        return (f"the certificate's, by the finite survey near the grasp, inside the outer bound of dim {o.tangent} (⊆)"
+                " derived from the coupled fingers' uncoupled chains")
     if o.status == "certified":
         return f"{o.verdict}; tangent space {o.tangent}-dimensional"
     if o.status == "rigid":
