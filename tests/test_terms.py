@@ -1,9 +1,11 @@
 """Terms are canonical on construction, and print back in the paper's notation."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dexgroup.errors import DexgroupError
-from dexgroup.algebra.terms import IDENTITY, Meet, Product, Sub, meet, product, sub
+from dexgroup.algebra.terms import IDENTITY, Cross, Dir, LineDir, Meet, Product, Pt, Sub, meet, order, product, sub
 from dexgroup.language.expressions import parse_term
 
 
@@ -116,3 +118,51 @@ def test_a_rule_author_may_ask_for_a_nonzero_pitch(tmp_path):
     assert holds(c, Valuation(points={}, directions={}, pitches={"p": 0.7}))
     assert not holds(c, Valuation(points={}, directions={}, pitches={"p": 0.01}))
     assert check_rule(rule).holds
+
+
+# -- the canonical order is the terms' structure, not their printed text -----------------
+
+_NAMES = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,3}", fullmatch=True)
+
+
+def _terms():
+    """Terms over named points and directions (line(P, Q) and cross(u, v) among them), in
+    products and meets nested as the engine makes them."""
+    d = _NAMES.map(Dir) | st.tuples(_NAMES, _NAMES).map(lambda x: LineDir(*x)) | \
+        st.tuples(_NAMES, _NAMES).map(lambda x: Cross(*x))
+    subs = st.one_of(
+        st.tuples(st.sampled_from("RC"), _NAMES, d).map(lambda x: Sub(x[0], (Pt(x[1]), x[2]))),
+        st.tuples(st.sampled_from("TPGX"), d).map(lambda x: Sub(x[0], (x[1],))),
+        st.tuples(st.sampled_from(["S", "S2"]), _NAMES).map(lambda x: Sub(x[0], (Pt(x[1]),))),
+        st.sampled_from([Sub("T3"), Sub("D")]),
+    )
+    factor = subs | st.lists(subs, min_size=2, max_size=3).map(lambda ps: meet(*ps))
+    return st.lists(factor, min_size=1, max_size=3).map(lambda fs: product(*fs)) | \
+        st.lists(st.lists(subs, min_size=1, max_size=2).map(lambda fs: product(*fs)), min_size=2, max_size=3).map(
+            lambda ps: meet(*ps))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(_terms(), min_size=2, max_size=5))
+def test_the_structural_order_is_the_order_the_text_gave(ts):
+    """`order` replaced sorting by the printed text; for terms without numeric pitches it
+    orders them as that text did, so no printed result moved."""
+    assert sorted(ts, key=order) == sorted(ts, key=str)
+
+
+def test_meets_are_ordered_without_printing_a_term(monkeypatch):
+    a, b, c = parse_term("G(z)·S(C2)"), parse_term("R(A1, z)·S(C1)"), parse_term("D")
+    printed = meet(a, b, c)
+
+    def refuse(self, ascii=False):
+        raise AssertionError("a printer was asked for the canonical order")
+
+    for cls in (Sub, Product, Meet):
+        monkeypatch.setattr(cls, "render", refuse)
+    fresh = [parse_term(t) for t in ("R(A1, z)·S(C1)", "D", "G(z)·S(C2)")]
+    assert meet(*fresh).parts == printed.parts == (c, a, b)
+
+
+def test_numeric_pitches_order_by_value_before_named_ones():
+    ts = [parse_term(t) for t in ("H(A, z, 10)", "H(A, z, h)", "H(A, z, 2)", "H(A, z, -1)")]
+    assert [str(t.args[2]) for t in sorted(ts, key=order)] == ["-1", "2", "10", "h"]

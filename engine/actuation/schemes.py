@@ -32,7 +32,7 @@ from math import comb, prod
 
 import numpy as np
 
-from ..algebra.terms import IDENTITY, Meet, Term, has_meet
+from ..algebra.terms import IDENTITY, Meet, Term, has_meet, order
 from ..certificate import lie
 from ..certificate.certify import certify
 from ..certificate.chains import chain
@@ -120,7 +120,7 @@ class Survey:
         for c in self.classes:
             if not c.outcome.controls:
                 out.setdefault(c.outcome.term, []).append(c)
-        return dict(sorted(out.items(), key=lambda kv: (-sum(c.count for c in kv[1]), str(kv[0]))))
+        return dict(sorted(out.items(), key=lambda kv: (-sum(c.count for c in kv[1]), order(kv[0]))))
 
     @property
     def failing_total(self) -> int:

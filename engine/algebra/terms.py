@@ -17,12 +17,13 @@ import re
 import unicodedata
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar
 
 
 class _Kept:
-    """A term's hash and text, kept beside its fields once computed: terms key the rules'
-    memos and are sorted by their text throughout step 5, and both walk the whole tree."""
+    """A term's hash, order key and text, kept beside its fields once computed: terms key
+    the rules' memos and are sorted throughout step 5, and each walks the whole tree."""
 
     __dataclass_fields__: ClassVar[dict]
 
@@ -41,9 +42,16 @@ class _Kept:
             s = self.__dict__["_str"] = self.render()
         return s
 
+    @cached_property
+    def key(self) -> tuple:
+        """The term's place in the canonical order (`order`), by its structure alone."""
+        if isinstance(self, Meet):
+            return _joined(self.parts)
+        return tuple(_factor_key(f) for f in (self.factors if isinstance(self, Product) else (self,)))
+
     def __getstate__(self) -> dict:
         # Not the kept hash: a string's hash differs from one process to the next.
-        return {k: v for k, v in self.__dict__.items() if k not in ("_hash", "_str")}
+        return {k: v for k, v in self.__dict__.items() if k not in ("_hash", "_str", "key")}
 
 
 @dataclass(frozen=True, order=True)
@@ -225,6 +233,10 @@ class Var:
     def __str__(self) -> str:
         return self.name
 
+    @property
+    def key(self) -> tuple:
+        return ((1, self.name),)
+
 
 Term = Sub | Product | Meet
 
@@ -270,7 +282,48 @@ def meet(*terms: Term) -> Term:
         parts.update(t.parts if isinstance(t, Meet) else (t,))
     if len(parts) == 1:
         return parts.pop()
-    return Meet(tuple(sorted(parts, key=str)))
+    return Meet(tuple(sorted(parts, key=order)))
+
+
+def order(t: Term | Var) -> tuple:
+    """The canonical order of terms (a meet's parts, step 4's constraints), by structure, not
+    by any printer: a term is the sequence of its factors, compared factor by factor (a term
+    before the products it begins), an intersection the sequence of its parts; a factor is an
+    intersection, a rule's term variable or a subgroup, in that order; subgroups by kind, then
+    arguments (names as strings, `line(P, Q)`
+    and `cross(u, v)` tagged to fall among the names where their text would, numeric pitches
+    by value, before named ones). It agrees with the order of their text in the paper's
+    notation, which it replaces, wherever the engine compared terms: no printed result moved."""
+    return t.key
+
+
+_BETWEEN, _END = (-2,), (-1,)  # a meet's parts: before any factor, as " ∩ " and ")" are in its text
+
+
+def _joined(parts: tuple) -> tuple:
+    """A meet's parts in sequence, each followed by `_BETWEEN` but the last."""
+    out: tuple = ()
+    for i, p in enumerate(parts):
+        out += ((_BETWEEN,) if i else ()) + order(p)
+    return out
+
+
+def _factor_key(f) -> tuple:
+    if isinstance(f, Meet):  # written (A ∩ B) inside a product
+        return (0, _joined(f.parts) + (_END,))
+    if isinstance(f, Var):
+        return (1, f.name)
+    return (2, f.kind, tuple(_arg_key(a) for a in f.args))
+
+
+def _arg_key(a: Arg) -> tuple:
+    if isinstance(a, (Pt, Dir)):
+        return (a.name,)
+    if isinstance(a, LineDir):
+        return ("line(", a.p, a.q)
+    if isinstance(a, Cross):
+        return ("cross(", a.u, a.v)
+    return ("", 0, a.value, "") if isinstance(a.value, float) else ("", 1, 0.0, a.value)
 
 
 def has_meet(t: Term) -> bool:

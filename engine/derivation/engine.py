@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from itertools import combinations, permutations
 
 from ..algebra import instances as lattice
-from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, product
+from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, order, product
 from ..hand.bodies import require_serial
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
@@ -283,10 +283,10 @@ class Engine:
             if len(r.lhs.parts) != len(ts):
                 continue
             count = self._count(r)
-            for order in permutations(ts):
+            for perm in permutations(ts):
                 count.tried += 1
                 b: dict | None = {}
-                for pat, t in zip(r.lhs.parts, order):
+                for pat, t in zip(r.lhs.parts, perm):
                     b = match_whole(pat, t, b, self.ctx) if b is not None else None
                     if b is None:
                         break
@@ -333,7 +333,7 @@ class Engine:
         count = 0
         reduced = list(reduced)
         while len(reduced) > 1:
-            reduced.sort(key=lambda x: (str(x[1]), x[0]))
+            reduced.sort(key=lambda x: (order(x[1]), x[0]))
             found = self.next_reduction(tuple(r[1] for r in reduced))
             if found is None:
                 break
@@ -403,7 +403,7 @@ class Engine:
         same reductions, in the same order, each result simplified; the intersection of what
         no rule reduces. Memoised on each set of constraints it passes through, so that step 5,
         which asks it of many combinations of the fingers' constraints, shares the work."""
-        state = tuple(sorted(ts, key=str))
+        state = tuple(sorted(ts, key=order))
         key = ("∥", state)
         hit = self.memo.get(key)
         if hit is None:

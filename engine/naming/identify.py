@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..algebra.terms import Term, product, sub
+from ..algebra.terms import Term, order, product, sub
 from ..certificate import lie
 from ..certificate.certify import closed_chain, object_tangent, object_term
 from ..certificate.compare import germ
@@ -119,17 +119,17 @@ def candidates(T: np.ndarray, dim: int, hand: Hand, w: Witness, rng):
             if S.shape[1] != n:
                 continue
             found.append(combo)
-        found.sort(key=lambda c: (sum(s.dim for s in c), [str(s) for s in c]))
+        found.sort(key=lambda c: (sum(s.dim for s in c), [order(s) for s in c]))
         for combo in found:
-            for order in _orders(combo):
-                t = product(*order)
+            for factors in _orders(combo):
+                t = product(*factors)
                 if generic_dim(t, w, rng) == dim:
                     yield t, looked
 
 
 def _orders(combo):
     """Every order of the factors, the largest subgroups first (the paper's G(u)·R(…))."""
-    first = tuple(sorted(combo, key=lambda s: (-s.dim, str(s))))
+    first = tuple(sorted(combo, key=lambda s: (-s.dim, order(s))))
     yield first
     for p in permutations(combo):
         if p != first:
