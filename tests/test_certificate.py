@@ -162,3 +162,32 @@ def test_the_caret_of_a_claims_unknown_name_is_under_the_name():
     assert r.returncode == 2 and "the claim names 'C'" in r.stderr
     [(line, col)] = caret_columns(r.stderr)
     assert line == claim and col == claim.index("S(C)") + 3
+
+
+def test_a_claim_with_a_definite_counterexample_does_not_hold():
+    """R(C1, line(C1, C2))·G(y) has the set's dimension and tangent space, and is not the set: a
+    sampled element of each is not in the other, every solve settling away from it. That is a
+    counterexample, not an inconclusive check (issue 21, item 9)."""
+    r = run("verify", str(HANDS / "2F-2RR.hand"), "--claim", "{R(C1, line(C1,C2))}·{G(y)}")
+    assert r.returncode == 1, r.stderr
+    claim = r.stdout[r.stdout.index("claim "):]
+    assert "does not hold:" in claim and "inconclusive" not in claim
+    assert "a sampled element of the claim is not in the set (every solve settled away from it)" in claim
+    _, _, cmp = verify(hand("2F-2RR"), "{R(C1, line(C1,C2))}·{G(y)}")
+    assert (cmp.lhs_dim, cmp.rhs_dim, cmp.same_tangent, cmp.definite, cmp.verdict) == (4, 4, True, True, "fails")
+
+
+def test_membership_refutes_at_the_first_seed_with_a_definite_counterexample(monkeypatch):
+    """A definite counterexample at seed 0 is not outvoted by a later seed (issue 21, item 3);
+    only a solve that did not settle is asked again at the next."""
+    from dexgroup.certificate import membership
+    from dexgroup.language.expressions import parse_term
+
+    h = hand("2F-2RR")
+    verdict, detail = membership.check_membership(parse_term("{R(C1, line(C1,C2))}·{G(y)}"), h)
+    assert verdict == "fails" and "at seed 0" in detail and "settled away" in detail
+    assert membership.check_membership(parse_term("{G(y)}·{R(C1, line(C1,C2))}"), h)[0] == "holds"
+    seen = []
+    monkeypatch.setattr(membership, "locate", lambda *a, **k: seen.append(1) or "unknown")
+    verdict, detail = membership.check_membership(parse_term("{G(y)}·{R(C1, line(C1,C2))}"), h)
+    assert verdict == "inconclusive" and len(seen) == len(membership.MEMBERSHIP_SEEDS)  # each seed asked once

@@ -13,7 +13,7 @@ from ..threads import single_threaded
 from . import lie
 from .certify import SEEDS, Certificate, certify, object_term
 from .chains import chain
-from .numeric import contains, generic_dim, sample_path, tangent_at_identity
+from .numeric import generic_dim, locate, sample_path, tangent_at_identity
 from .witness import make_witness
 
 
@@ -28,6 +28,7 @@ class Comparison:
     rhs_in_lhs: bool
     seeds: list[int]
     unstable: bool = False
+    definite: bool = False  # a sampled element not found is a definite counterexample (numeric.locate)
 
     @property
     def equal(self) -> bool:
@@ -40,11 +41,12 @@ class Comparison:
         Dimensions and tangent spaces are decided by SVD ranks and are firm. A
         sampled element that least squares does not find in the other set is
         evidence, not proof (the solve can lose its way in an ill-conditioned
-        chain), so where it is the only difference the verdict is inconclusive.
+        chain), so where it is the only difference the verdict is inconclusive, unless every
+        solve settled at a local minimum away from it (`definite`: numeric.locate).
         """
         if self.equal:
             return "holds"
-        if self.lhs_dim != self.rhs_dim or not self.same_tangent:
+        if self.lhs_dim != self.rhs_dim or not self.same_tangent or self.definite:
             return "fails"
         return "inconclusive"
 
@@ -76,19 +78,24 @@ def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples
         dl, dr = generic_dim(lhs, w, rng), generic_dim(rhs, w, rng)
         same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
 
-        results.append((dl, dr, same, _inside(lhs, rhs, w, rng, samples), _inside(rhs, lhs, w, rng, samples)))
+        ab, ba = _inside(lhs, rhs, w, rng, samples), _inside(rhs, lhs, w, rng, samples)
+        results.append((dl, dr, same, ab == "in", ba == "in", "out" in (ab, ba)))
     first = results[0]
-    return Comparison(*first, seeds=list(seeds), unstable=any(r != first for r in results))
+    return Comparison(*first[:5], seeds=list(seeds), unstable=any(r[:5] != first[:5] for r in results),
+                      definite=any(r[5] for r in results))
 
 
-def _inside(a: Term, b: Term, w, rng, samples: int) -> bool:
-    """Are the sampled elements of a (as a germ at the identity) in b?"""
+def _inside(a: Term, b: Term, w, rng, samples: int) -> str:
+    """Are the sampled elements of a (as a germ at the identity) in b? 'in', or the verdict
+    (numeric.locate) on the first that is not found: 'out' or 'unknown'."""
     a, b = germ(a, w), germ(b, w)
     for _ in range(samples):
         path = sample_path(a, w, rng)
-        if path is not None and not contains(b, path, w, rng):
-            return False
-    return True
+        if path is not None:
+            verdict = locate(b, path, w, rng)
+            if verdict != "in":
+                return verdict
+    return "in"
 
 
 def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:

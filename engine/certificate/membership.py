@@ -9,7 +9,7 @@ from ..hand.model import Hand
 from . import lie
 from .certify import object_tangent, object_term
 from .compare import germ
-from .numeric import PATH_STEPS, NumericLimit, contains, follows_path, sample_path, tangent_at_identity
+from .numeric import PATH_STEPS, NumericLimit, follows_path, locate, sample_path, tangent_at_identity
 from .witness import make_witness
 
 MEMBERSHIP_SEEDS = (0, 1, 2)  # a witness, and the next ones where least squares lost their way
@@ -24,8 +24,10 @@ def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) 
     identity (ranks: firm, 'fails'), then, as dexgroup.identify checks a candidate, sampled
     finite motions of the hand's closure must lie in t and sampled elements of t must keep
     every contact, both compared as germs at the identity (`certificate.germ`). A sampled
-    element not found is asked again at the next witness, another generic geometry, not a
-    looser test ('inconclusive' where none settles it). Returns (verdict, detail)."""
+    element not found where every solve settled away from it (numeric.locate) is a definite
+    counterexample, at whichever seed: 'fails'. One the solver did not settle is asked again at
+    the next witness, another generic geometry ('inconclusive' where none settles it).
+    Returns (verdict, detail)."""
     obj = object_term(hand, locked)
     try:
         w = make_witness(hand, MEMBERSHIP_SEEDS[0])
@@ -38,15 +40,19 @@ def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) 
             why = None
             for _ in range(MEMBERSHIP_SAMPLES):
                 path = sample_path(mine, w, rng)
-                if path is not None and not contains(hands, path, w, rng):
+                verdict = "in" if path is None else locate(hands, path, w, rng)
+                if verdict != "in":
                     why = f"a sampled element breaks a contact at seed {seed}"
                     break
                 path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
-                if path is not None and not contains(mine, path, w, rng):
+                verdict = "in" if path is None else locate(mine, path, w, rng)
+                if verdict != "in":
                     why = f"a finite motion of the hand is not in it at seed {seed}"
                     break
             if why is None:
                 return "holds", f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
+            if verdict == "out":  # every solve settled away from it: no other seed can undo it
+                return "fails", why + " (every solve settled away from it)"
     except (NumericLimit, np.linalg.LinAlgError) as exc:
         return "inconclusive", f"the numbers cannot decide: {exc}"
     return "inconclusive", f"{why} (and at the seeds before it)"

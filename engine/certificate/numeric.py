@@ -128,68 +128,95 @@ def contains(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) ->
     of membership whatever the solver (a solve that does not is evidence, not proof).
     Where the path's solve does not reach g, `starts` more solves start at random parameters
     within ±1, or with `far` anywhere a far element's could be (`far_parameters`)."""
+    return locate(t, g, w, rng, starts, far) == "in"
+
+
+def locate(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> str:
+    """`contains`, with a verdict where g is not found: 'in'; 'out', a definite counterexample,
+    where for some part every solve (the path's and each start's) settled at a local minimum of
+    the residual (stationary: the residual normal to every direction the parameters move it in)
+    at least OUT_GAP away from g; else 'unknown' (a solve that stopped before it settled)."""
     path = g if isinstance(g, list) else [g]
-    target = path[-1]
+    unknown = False
     for p in parts(t):
         if has_meet(p):
-            if not _in_linkage(Linkage(p, w), path, rng, starts, far):
-                return False
-            continue
-        C = chain(p, w)
-        if C.shape[0] == 0:
-            if np.linalg.norm(lie.log(target)) > MEMBER_TOL:
-                return False
-            continue
-
-        theta = np.zeros(C.shape[0])
-        for h in path:
-            theta, best = _reach(C, h, theta)
-        for _ in range(starts):
-            if best < MEMBER_TOL:
-                break
-            x0 = far_parameters(C, rng) if far else rng.uniform(-1, 1, C.shape[0])
-            best = min(best, _reach(C, target, x0)[1])
-        if best >= MEMBER_TOL:
-            return False
-    return True
+            verdict = _in_linkage(Linkage(p, w), path, rng, starts, far)
+        else:
+            verdict = _in_chain(chain(p, w), path, rng, starts, far)
+        if verdict == "out":
+            return "out"
+        unknown = unknown or verdict == "unknown"
+    return "unknown" if unknown else "in"
 
 
-def _reach(C: np.ndarray, h: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least squares for the chain C's parameters whose displacement is h, from x0."""
+OUT_GAP = 1e-6  # a settled residual this far from the target is a definite miss (10 × MEMBER_TOL)
 
-    def f(theta):
+
+def _settled(f, x: np.ndarray, res: float) -> bool:
+    """Did a solve that ended at x with residual `res` settle at a local minimum far from a zero?"""
+    if res < OUT_GAP:
+        return False
+    r, J = f(x)
+    scale = float(np.linalg.norm(J)) * float(np.linalg.norm(r))
+    return scale > 0 and float(np.linalg.norm(J.T @ r)) <= 1e-6 * scale
+
+
+def _verdict(f, x0s, path, starts_x0) -> str:
+    """'in', 'out' or 'unknown' for one part: follow the path from x0s, then try each start."""
+    theta, best = x0s, np.inf
+    for h in path:
+        theta, best = least_squares(lambda x, h=h: f(x, h), theta)
+    target = path[-1]
+
+    def g(x):
+        return f(x, target)
+
+    settled = _settled(g, theta, best)
+    for x0 in starts_x0():
+        if best < MEMBER_TOL:
+            break
+        x, res = least_squares(g, x0)
+        best = min(best, res)
+        settled = settled and _settled(g, x, res)
+    if best < MEMBER_TOL:
+        return "in"
+    return "out" if settled else "unknown"
+
+
+def _in_chain(C: np.ndarray, path: list[np.ndarray], rng, starts: int, far: bool) -> str:
+    target = path[-1]
+    if C.shape[0] == 0:
+        return "in" if np.linalg.norm(lie.log(target)) <= MEMBER_TOL else "out"
+
+    def f(theta, h):
         g, J = lie.forward(C, theta)
         gi = lie.inverse(g)
         # The Jacobian to first order in the residual, −Ad(g⁻¹)·J (exact at a solution).
         return lie.log(gi @ h), -lie.adjoint(gi) @ J
 
-    return least_squares(f, x0)
+    def x0s():
+        for _ in range(starts):
+            yield far_parameters(C, rng) if far else rng.uniform(-1, 1, C.shape[0])
+
+    return _verdict(f, np.zeros(C.shape[0]), path, x0s)
 
 
-def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int, far: bool = False) -> bool:
+def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int, far: bool = False) -> str:
     """Membership in a Linkage's set: least squares over all its parameters, for the
     displacement to reach the target while every closure holds (H's parameters and
     the intersection's closed chain at once). Followed along the path, as `contains`."""
 
-    def solve(h, x0):
-        def f(Theta):
-            g, J, r, C = link.evaluate(Theta)
-            gi = lie.inverse(g)
-            # The body twist's Jacobian to first order, −Ad(g⁻¹)·J, and the closure rows as they are.
-            return np.concatenate([lie.log(gi @ h), r]), np.vstack([-lie.adjoint(gi) @ J, C])
+    def f(Theta, h):
+        g, J, r, C = link.evaluate(Theta)
+        gi = lie.inverse(g)
+        # The body twist's Jacobian to first order, −Ad(g⁻¹)·J, and the closure rows as they are.
+        return np.concatenate([lie.log(gi @ h), r]), np.vstack([-lie.adjoint(gi) @ J, C])
 
-        return least_squares(f, x0)
+    def x0s():
+        for _ in range(starts):
+            yield far_parameters(link.twists, rng) if far else rng.uniform(-1, 1, link.n)
 
-    theta = np.zeros(link.n)
-    for h in path:
-        theta, best = solve(h, theta)
-    target = path[-1]
-    for _ in range(starts):
-        if best < MEMBER_TOL:
-            break
-        x0 = far_parameters(link.twists, rng) if far else rng.uniform(-1, 1, link.n)
-        best = min(best, solve(target, x0)[1])
-    return best < MEMBER_TOL
+    return _verdict(f, np.zeros(link.n), path, x0s)
 
 
 FAR_LENGTH = 20.0  # a far translation: many times the size of the (unit-scale) geometry

@@ -19,16 +19,19 @@ def _claim_verdict(c: Comparison) -> list[str]:
     if c.verdict == "holds":
         return ["holds: same dimension, same tangent space at the grasp, sampled elements of each lie in the other"]
     out = ["does not hold:" if c.verdict == "fails" else
-           "inconclusive: same dimension and tangent space, but least squares did not find a sampled element:"]
+           "inconclusive: same dimension and tangent space, but least squares did not find a sampled element, "
+           "and did not settle (evidence, not a counterexample):"]
     if c.lhs_dim != c.rhs_dim:
         out.append(f"  the displacement set is {c.lhs_dim}-dimensional, the claim {c.rhs_dim}-dimensional")
     if not c.same_tangent:
         out.append("  their tangent spaces at the grasp differ")
+    how = " (every solve settled away from it)" if c.definite else " (not found)"
     if not c.rhs_in_lhs:
-        out.append("  the claim contains displacements the hand does not allow (a sampled element of the claim is not in"
-                   " the set)")
+        out.append("  the claim contains displacements the hand does not allow: a sampled element of the claim is not in"
+                   " the set" + how)
     if not c.lhs_in_rhs:
-        out.append("  the hand allows displacements outside the claim (a sampled element of the set is not in the claim)")
+        out.append("  the hand allows displacements outside the claim: a sampled element of the set is not in the claim"
+                   + how)
     return out
 
 
@@ -74,5 +77,6 @@ def verify_json(hand: Hand, cert: Certificate, term, comparison: Comparison | No
             "claim_in_set": comparison.rhs_in_lhs,
             "set_in_claim": comparison.lhs_in_rhs,
             "unstable": comparison.unstable,
+            "definite": comparison.definite,
         }
     return data
