@@ -252,3 +252,43 @@ def test_a_nearly_singular_finger_does_not_refute_the_set_near_the_identity(monk
     monkeypatch.setattr(identify_module, "make_witness", nearly_singular)
     verdict, detail = identify_module._membership(finger_term(second, finite=True), hand, frozenset())
     assert verdict == "holds", detail
+
+
+def test_no_name_where_a_frictionless_normal_is_parallel_to_a_free_revolute_of_its_finger():
+    """Finger 3's fingertip slides about a circle in its frictionless contact's tangent plane while
+    the object stays put: there the first-order model is singular, and whether the object moves is
+    an inequality of the geometry, which three generic seeds can all miss (issue 21, item 8). Where
+    every joint is actuated none turns, and {I} is named."""
+    from pathlib import Path
+
+    src = Path(catalog_hand("3F-3RR-planar").path).read_text(encoding="utf-8")
+    a = analyze(dexgroup.parse_text(src.replace("contact C3 point-with-friction",
+                                                "contact C3 point-without-friction normal z"), "f.hand"))
+    proximal = next(x for x in a.actuation if x.name == "proximal")
+    for x in (a, proximal):
+        assert x.status == "unresolved" and x.identification.name is None
+        assert "depends on the geometry" in x.identification.reason and "C3's normal z" in x.identification.reason
+    assert "free axis A3:u3 of finger 3" in a.identification.reason
+    assert "free axis B3:v3" in proximal.identification.reason  # A3 is actuated there
+    every = next(x for x in a.actuation if x.name is None)
+    assert every.status == "identified" and str(every.identification.name) == "{I}"
+    assert "depends on the geometry" in a.text() and a.to_json()["displacement"]["status"] == "unresolved"
+
+
+def test_a_proposal_that_does_not_read_is_dropped_with_a_note(monkeypatch):
+    """The learner never breaks an analysis (issue 21, item 7): a proposed rule whose result names
+    a point its pattern does not is refused by the rule language, and dropped with a note."""
+    from dexgroup.naming import learn
+
+    real = learn.propose
+
+    def broken(lhs, name, hand, source):
+        text = real(lhs, name, hand, source)
+        return text.replace("gives  ", "gives  S(N99) · ") if text else text
+
+    monkeypatch.setattr(learn, "propose", broken)
+    a = analyze(dexgroup.parse_text(LIFTED, "lifted.hand"), rules=_without_the_lifted_rule())
+    sug = a.identification.suggestion
+    assert a.status == "identified" and sug.verdict == "dropped" and not sug.holds
+    assert "'N99' appears in the result but not in `match`" in sug.evidence
+    assert "the rule that would prove it was dropped: the proposal does not read as a rule" in a.text()

@@ -52,7 +52,9 @@ from ..certificate.numeric import (
     tangent_at_identity,
 )
 from ..certificate.witness import Witness, make_witness
+from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Hand
+from ..language.validate import geometry
 from .picture import Screw, _contained, algebra, first_order_picture, subgroups_in
 
 if TYPE_CHECKING:
@@ -241,6 +243,9 @@ def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budg
     picture = first_order_picture(T, hand, w)
     c = certificate
     dim, tangent = c.finite_dim, c.tangent_dim
+    singular = singular_contact(hand, locked)
+    if singular is not None:
+        return Identification("unresolved", None, picture, "no search", singular)
     if c.unstable:
         return Identification("unresolved", None, picture, "no search",
                               f"the certificate's seeds disagree ({', '.join(c.unstable)})")
@@ -295,6 +300,31 @@ def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budg
                           moved=moved)
 
 
+def singular_contact(hand: Hand, locked: frozenset[str] = frozenset()) -> str | None:
+    """Why the set's dimension may depend on the geometry, or None: a contact whose model is
+    first-order (a frictionless point) with its normal parallel, by the relations, to a free
+    rotation axis of its own finger. There the model is singular at the grasp: that joint turns
+    the fingertip about a circle in the contact's tangent plane while the object stays put, and
+    from there the object may move. Whether it can is an inequality of the geometry (the seeds'
+    generic geometries can all fall on one side of it), so no dimension of the certificate
+    names the set. An actuated (`locked`) axis does not turn."""
+    kinds = contact_names(load_contacts())
+    kb = geometry(hand)
+    for f in hand.fingers:
+        c = f.contact
+        entry = kinds.get(c.type)
+        if entry is None or entry.equality != "first-order" or c.normal is None:
+            continue
+        for axis in f.axes():
+            if axis.motion in ("R", "H") and axis.name not in locked and kb.parallel(axis.direction, c.normal):
+                return (f"the set's dimension depends on the geometry: the {c.type} contact {c.name}'s normal "
+                        f"{c.normal.name} is parallel to the free axis {axis.name} of finger {f.name}, where the "
+                        "contact's first-order model is singular at the grasp (that joint slides the fingertip "
+                        "about a circle in the contact's tangent plane while the object stays put); an inequality "
+                        "of the geometry decides whether the object can move from there")
+    return None
+
+
 def _how_far(looked, decided: int) -> str:
     return (f"products of up to {MAX_FACTORS} of Hervé's subgroups over the named geometry (points, palm and axis "
             f"directions, line(P, Q), cross(u, v), named pitches), every order; {decided} decided by finite membership")
@@ -317,6 +347,8 @@ def status_text(ident: Identification) -> list[str]:
     if sug is not None and sug.holds:
         out.append("suggested rule (property-checked at random geometry, not proved; paste into a .rules file):")
         out += [f"  {line}" for line in sug.text.rstrip().splitlines()]
+    elif sug is not None and sug.verdict == "dropped":
+        out.append(f"the rule that would prove it was dropped: {sug.evidence}")
     elif sug is not None:
         out.append(f"the rule that would prove it does not pass the property check ({sug.verdict}: {sug.evidence})")
     if ident.moved:

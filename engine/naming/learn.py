@@ -28,6 +28,7 @@ from ..algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term,
 from ..certificate.conditions import Instance, Uninstantiable, general_position, holds, valuation
 from ..certificate.rulecheck import check_rule
 from ..derivation.matching import conditions_hold, hand_context as context
+from ..errors import DexgroupError
 from ..rulebook.files import parse_rules
 from ..rulebook.ruleset import Condition
 
@@ -38,7 +39,7 @@ class Suggestion:
 
     rule_id: str
     text: str
-    verdict: str  # "holds", "fails" or "cannot-check" (rulecheck's verdicts)
+    verdict: str  # "holds", "fails" or "cannot-check" (rulecheck's verdicts), or "dropped": it does not read
     evidence: str
 
     @property
@@ -158,7 +159,10 @@ def _forced_by(stated: list, c) -> bool:
 def _applies_to_source(text: str, pv: dict, dv: dict, ctx) -> bool:
     """Do the rule's conditions hold at the hand it was learned from? Where they do not, the hand
     has a special relation among the names that they do not state, and the rule is not proposed."""
-    (rule,) = parse_rules(text, "<learned>")
+    try:
+        (rule,) = parse_rules(text, "<learned>")
+    except DexgroupError:
+        return True  # `suggest` reads it again, and drops it with the note
     binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()}
     return conditions_hold(rule, binding, ctx) is not None
 
@@ -185,7 +189,10 @@ def suggest(analysis) -> Suggestion | None:
     text = propose(pair, ident.name, analysis.hand, f"hand {analysis.hand.name}") if isinstance(pair, Meet) else None
     if text is None:
         return None
-    (rule,) = parse_rules(text, "<suggested>")
+    try:
+        (rule,) = parse_rules(text, "<suggested>")
+    except DexgroupError as exc:  # the learner wrote a rule the language refuses: dropped, with a note
+        return Suggestion(text.split()[1], text, "dropped", f"the proposal does not read as a rule: {exc.message}")
     check = check_rule(rule)
     return Suggestion(rule.id, text, check.verdict, check.evidence)
 
