@@ -292,3 +292,33 @@ def test_a_proposal_that_does_not_read_is_dropped_with_a_note(monkeypatch):
     assert a.status == "identified" and sug.verdict == "dropped" and not sug.holds
     assert "'N99' appears in the result but not in `match`" in sug.evidence
     assert "the rule that would prove it was dropped: the proposal does not read as a rule" in a.text()
+
+
+def test_a_learned_rule_is_not_about_the_pitch_it_was_learned_at():
+    """A pitch becomes a pitch variable, with `nonzero` (issue 21, item 7): the rule learned from
+    H(E1, z, 0.3) matches the same intersection at pitch 0.7, its conditions holding there."""
+    from dexgroup.derivation.matching import conditions_hold, hand_context, match_whole
+    from dexgroup.naming.learn import propose
+    from dexgroup.rulebook.files import parse_rules
+
+    src = """hand "screw" {
+    finger 1 { helical E1 along z pitch 0.3  revolute A1 along y  contact C1 point-with-friction }
+    finger 4 { revolute A4 along y  revolute B4 along v4  revolute D4 along w4  contact C4 point-with-friction }
+    parallel y v4 w4
+}
+"""
+    meet = "{G(y)}·{S(C4)} ∩ {H(E1, z, %s)}·{R(A1, y)}·{S(C1)}"
+    text = propose(parse_term(meet % 0.3), parse_term("{H(E1, z, 0.3)}·{R(A1, y)}"), dexgroup.parse_text(src, "s.hand"),
+                   "hand screw")
+    assert "0.3" not in text and "H(N2, d2, p1)" in text and "nonzero(p1)" in text
+    [rule] = parse_rules(text, "learned.rules")
+    hand = dexgroup.parse_text(src.replace("0.3", "0.7"), "s.hand")
+    ctx = hand_context(hand)
+    b: dict | None = {}
+    for pat, part in zip(rule.lhs.parts, parse_term(meet % 0.7).parts):  # both in canonical order
+        b = match_whole(pat, part, b, ctx) if b is not None else None
+    assert b is not None and str(b["p1"]) == "0.7"
+    assert conditions_hold(rule, b, ctx) is None  # `general` needs the certificate's decision …
+    from dexgroup.certificate.conditions import general_position
+
+    assert conditions_hold(rule, b, hand_context(hand, general_position)) is not None  # … and holds with it

@@ -67,12 +67,26 @@ def _names(t: Term, points: list, dirs: list) -> None:
                     dirs.append(d)
 
 
-def _rename(t: Term, pv: dict, dv: dict) -> str:
-    """The term in the rule language, names replaced by variables: `G(u) · S(A)`."""
+def _pitches(t: Term, out: list) -> list:
+    """The nonzero numeric pitches of t's screws, in order of appearance, each once."""
+    if isinstance(t, (Product, Meet)):
+        for p in (t.factors if isinstance(t, Product) else t.parts):
+            _pitches(p, out)
+        return out
+    for a in t.args:
+        if isinstance(a, Pitch) and not isinstance(a.value, str) and not a.zero and a.value not in out:
+            out.append(a.value)
+    return out
+
+
+def _rename(t: Term, pv: dict, dv: dict, hv: dict | None = None) -> str:
+    """The term in the rule language, names replaced by variables (`G(u) · S(A)`), and each pitch
+    of `hv` by its pitch variable: a rule learned at pitch 0.3 is not about 0.3."""
+    hv = hv or {}
     if isinstance(t, Product):
-        return " · ".join(_rename(f, pv, dv) for f in t.factors)
+        return " · ".join(_rename(f, pv, dv, hv) for f in t.factors)
     if isinstance(t, Meet):
-        return " ∩ ".join(_rename(p, pv, dv) for p in t.parts)
+        return " ∩ ".join(_rename(p, pv, dv, hv) for p in t.parts)
 
     def arg(a):
         if isinstance(a, Pt):
@@ -84,7 +98,7 @@ def _rename(t: Term, pv: dict, dv: dict) -> str:
         if isinstance(a, Cross):
             return f"cross({dv[a.u]}, {dv[a.v]})"
         if isinstance(a, Pitch):
-            return str(a)
+            return hv.get(a.value, str(a))
         return str(a)
 
     return t.kind + (f"({', '.join(arg(a) for a in t.args)})" if t.args else "")
@@ -104,8 +118,13 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     ctx = context(hand, general_position)
     when = _stated(points, dirs, pv, dv, ctx)
     when.append(f"general({', '.join([*(pv[p] for p in points), *(dv[d] for d in dirs)])})")
-    match = " ∩ ".join(_rename(p, pv, dv) for p in lhs.parts)
-    result = _rename(name, pv, dv)
+    pitches: list = []
+    for t in (*lhs.parts, name):
+        _pitches(t, pitches)
+    hv = {h: f"p{k + 1}" for k, h in enumerate(pitches)}
+    when += [f"nonzero({v})" for v in hv.values()]  # a pitch variable matches every pitch but 0
+    match = " ∩ ".join(_rename(p, pv, dv, hv) for p in lhs.parts)
+    result = _rename(name, pv, dv, hv)
     digest = hashlib.sha1(f"{match} = {result}; {when}".encode()).hexdigest()[:6]
     rule_id = f"learned-{digest}"
     lines = [f'rule {rule_id} "learned from {source}: checked at random geometry, not proved" {{',
@@ -117,7 +136,7 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
     lines += [f'    cite   "proposed by dexgroup from the identified set of {source}; property-checked, not proved"',
               "}"]
     text = "\n".join(lines) + "\n"
-    return text if _applies_to_source(text, pv, dv, ctx) else None
+    return text if _applies_to_source(text, pv, dv, ctx, hv) else None
 
 
 def _stated(points, dirs, pv, dv, ctx) -> list[str]:
@@ -156,14 +175,15 @@ def _forced_by(stated: list, c) -> bool:
     return all(holds(c, valuation(inst, rng)) for _ in range(2))
 
 
-def _applies_to_source(text: str, pv: dict, dv: dict, ctx) -> bool:
+def _applies_to_source(text: str, pv: dict, dv: dict, ctx, hv: dict) -> bool:
     """Do the rule's conditions hold at the hand it was learned from? Where they do not, the hand
     has a special relation among the names that they do not state, and the rule is not proposed."""
     try:
         (rule,) = parse_rules(text, "<learned>")
     except DexgroupError:
         return True  # `suggest` reads it again, and drops it with the note
-    binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()}
+    binding = {v: Pt(p) for p, v in pv.items()} | {v: Dir(d) for d, v in dv.items()} | {
+        v: Pitch(h) for h, v in hv.items()}
     return conditions_hold(rule, binding, ctx) is not None
 
 
