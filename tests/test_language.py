@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import gc
+import pickle
+import weakref
+
 import pytest
 
 import dexgroup
@@ -339,3 +343,15 @@ def test_reading_leaves_the_garbage_collector_as_it_was(enabled, text):
         assert gc.isenabled() is enabled
     finally:
         (gc.enable if was else gc.disable)()
+
+
+def test_a_hands_knowledge_base_lives_as_long_as_the_hand_not_the_process():
+    hand = dexgroup.load(HANDS_DIR / "3F-2UR1RR.hand")
+    g = geometry(hand)
+    assert geometry(hand) is g  # made once per hand
+    assert pickle.loads(pickle.dumps(hand)) == hand  # not pickled with it: made again from the fields
+    dexgroup.api.summary_text(hand)  # what `check` does with it
+    gone = weakref.ref(hand)
+    del hand, g
+    gc.collect()
+    assert gone() is None, "a module-level cache still holds the hand"

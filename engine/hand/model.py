@@ -276,8 +276,9 @@ class Hand(Frozen):
         return h
 
     def __getstate__(self) -> dict:
-        # Not the kept hash: a string's hash differs from one process to the next.
-        return {k: v for k, v in self.__dict__.items() if k != "_hash"}
+        # Not what is kept beside the fields (`_hash`, `_geometry`): a string's hash differs from
+        # one process to the next, and the knowledge base is made again from the fields.
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_")}
 
     def axes(self) -> tuple[Axis, ...]:
         return tuple(a for j in self.all_joints() for a in j.axes())

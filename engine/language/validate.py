@@ -11,7 +11,6 @@ not run.
 from __future__ import annotations
 
 import math
-from functools import cache
 
 from ..algebra.geometry import PALM, Contradiction, Geometry
 from ..errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
@@ -375,9 +374,19 @@ def _relation_note(r: Relation) -> Note:
     return Note(f"`{r}`", r.span)
 
 
-@cache
 def geometry(hand: Hand) -> Geometry:
-    """The closed knowledge base of the hand's declared relations (and implied ones)."""
+    """The closed knowledge base of the hand's declared relations (and implied ones).
+
+    Made once per hand and kept beside its fields, as its hash is: it lives as long as the
+    hand, not as long as the process (a module-level cache kept every hand analysed, and a
+    long file's `check` paid at exit for the collector walking all of it)."""
+    g = hand.__dict__.get("_geometry")
+    if g is None:
+        g = hand.__dict__["_geometry"] = _geometry(hand)
+    return g
+
+
+def _geometry(hand: Hand) -> Geometry:
     g = Geometry.palm()
     for f, joints in _in_order(hand):
         for j in joints:
