@@ -230,7 +230,7 @@ def _check_claim_names(hand: Hand, term, text: str) -> None:
     """Every point, direction and named pitch a claim names must be the hand's, and a cross product's
     directions not parallel."""
     points, directions = declared_names(hand)
-    pitches = {j.pitch for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)}  # the named ones
+    pitches = {j.pitch for j in hand.all_joints() if isinstance(j.pitch, str)}  # the named ones
 
     known: dict | set
     for a in args_of(term):
@@ -291,10 +291,11 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
     u = analyze(hand, actuate=actuate) if actuate else None
     d = drawing(hand, actuate=actuate, geometry=geometry, analysis=a, where=where)
     m = mobility(hand)
-    fewest = minimal(hand)
-    header, sections = report_parts(a, u, d.geometry, d.notes, schemes_text(hand, survey(hand, m.M), m, a.dim,
-                                                                              limit=10),
-                                    minimal_text(hand, fewest, m, a.dim, limit=10))
+    schemes, fewest = "", ""  # step 5 at scale works finger by finger: serial fingers only
+    if hand.serial:
+        schemes = schemes_text(hand, survey(hand, m.M), m, a.dim, limit=10)
+        fewest = minimal_text(hand, minimal(hand), m, a.dim, limit=10)
+    header, sections = report_parts(a, u, d.geometry, d.notes, schemes, fewest)
     from importlib.metadata import version  # costs `check` a tenth of its start-up: only here
 
     footer = (f"Written by dexgroup {version('dexgroup')}. The page fetches nothing: three.js r187 (MIT licence, in "

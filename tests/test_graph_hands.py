@@ -5,9 +5,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import dexgroup
+from dexgroup.algebra.terms import Dir
+from dexgroup.certificate.certify import certify
+from dexgroup.certificate.witness import make_witness
 from dexgroup.hand.bodies import bodies, links
 from dexgroup.hand.mobility import mobility
 from test_new_user import run
@@ -97,6 +101,94 @@ def test_a_body_the_palm_does_not_reach_is_refused():
     assert err.label == "floating-body" and "p" in err.message
 
 
-def test_what_works_finger_by_finger_says_it_cannot_read_a_graph_hand(capsys):
+def test_the_schemes_survey_says_it_cannot_read_a_graph_hand(capsys):
     code, _, err = run(capsys, "schemes", GRAPHS / "spread.hand")
     assert code == 2 and "error[not-serial]" in err
+
+
+# -- the derivation and the certificate over the graph ------------------------------------------
+
+
+def _rotation(p: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The twist (ω, v) of a rotation about the axis through p along u."""
+    return np.concatenate([u, np.cross(p, u)])
+
+
+def first_order_dim(h: dexgroup.Hand, seed: int) -> int:
+    """The object's twists at the grasp, computed here from the model alone: every body but the
+    palm has an unknown twist, every joint and contact an unknown rate per generator, and each
+    edge from body a to body b says V_b − V_a = Σ ξ θ̇. The hands here have revolute joints and
+    point contacts with friction (three rotations about the contact point) only."""
+    w = make_witness(h, seed)
+    edges = []  # (a, b, generators as columns)
+    for f in h.fingers:
+        a = f.base
+        for k, j in enumerate(f.joints, 1):
+            assert j.kind == "revolute"
+            b = j.target or f"{f.name}.{k}"
+            edges.append((a, b, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))]))
+            a = b
+        assert f.contact.type == "point-with-friction"
+        edges.append((a, "object", [_rotation(w.point(f.contact.name), e) for e in np.eye(3)]))
+    for j in h.joints:
+        edges.append((j.source, j.target, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))]))
+    bodies = sorted({b for a, b, _ in edges} | {a for a, _, _ in edges} - {"palm"})
+    where = {b: 6 * i for i, b in enumerate(bodies)}
+    rates = sum(len(g) for *_, g in edges)
+    A = np.zeros((6 * len(edges), 6 * len(bodies) + rates))
+    col = 6 * len(bodies)
+    for r, (a, b, gens) in enumerate(edges):
+        rows = slice(6 * r, 6 * r + 6)
+        A[rows, where[b] : where[b] + 6] += np.eye(6)
+        if a != "palm":
+            A[rows, where[a] : where[a] + 6] -= np.eye(6)
+        for g in gens:
+            A[rows, col] = -g
+            col += 1
+    _, s, Vt = np.linalg.svd(A)
+    N = Vt[int(np.sum(s > 1e-9 * s[0])) :].T  # the solutions
+    return int(np.linalg.matrix_rank(N[where["object"] : where["object"] + 6], tol=1e-9))
+
+
+SLOW = pytest.mark.slow  # a closed loop's certificate: 0.7-1.4 s
+
+
+@pytest.mark.parametrize("name, dim", [("spread", 5), pytest.param("four-bar", 3, marks=SLOW),
+                                       pytest.param("five-bar", 4, marks=SLOW)])
+def test_the_certificate_follows_the_graph_s_loops(name, dim):
+    h = hand(name)
+    cert = certify(h)
+    assert not cert.unstable
+    for report in cert.seeds:
+        assert report.tangent_dim == report.finite_dim == first_order_dim(h, report.seed) == dim
+
+
+def test_a_shared_spread_joint_moves_the_object_less_than_one_joint_for_each_finger():
+    text = (GRAPHS / "spread.hand").read_text(encoding="utf-8")
+    own = text.replace("    body base\n    revolute S along z from palm to base\n", "").replace(" from base", "")
+    own = own.replace("revolute A1 along u1", "revolute S1 along z\n        revolute A1 along u1")
+    own = own.replace("revolute A2 along u2", "revolute S2 along z\n        revolute A2 along u2")
+    separate = dexgroup.loads(own, "own.hand")
+    assert separate.serial and first_order_dim(separate, 0) == certify(separate).finite_dim == 6
+    assert certify(hand("spread")).finite_dim == 5
+
+
+@pytest.mark.parametrize("name", ["spread", pytest.param("four-bar", marks=SLOW), pytest.param("five-bar", marks=SLOW)])
+def test_the_derivation_reduces_the_graph_and_its_certificate_agrees(name):
+    a = dexgroup.analyze(hand(name))
+    assert a.agrees and a.ok
+    d = a.derivation
+    edges = d.graph.alive()
+    assert len(edges) == 1 and (edges[0].source, edges[0].target) == ("palm", "object")
+    assert d.graph.loops == mobility(a.hand).loops
+
+
+def test_a_loop_s_serial_and_parallel_reductions_come_in_the_graph_s_order():
+    d = dexgroup.analyze(hand("five-bar"), certificate=False).derivation
+    made = [(e.kind, e.name, e.source, e.target) for e in d.graph.edges if e.kind not in ("joint", "contact")]
+    assert made == [("serial", "S(A, B)", "palm", "coupler"), ("serial", "S2", "palm", "object"),
+                    ("serial", "S(D, E, F)", "palm", "coupler"), ("parallel", "P1", "palm", "coupler"),
+                    ("serial", "S(P1, C1)", "palm", "object"), ("unreduced", "P", "palm", "object")]
+    # three parallel rotations generate the planar gliding G(u), which holds the finger's R(A, u)·R(B, u)
+    assert [s.rule for s in d.steps if s.label == "P1"] == ["law-within"]
+    assert str(d.result) == "{G(u)}·{S(C1)} ∩ {R(A2, u2)}·{R(B2, v2)}·{S(C2)}"

@@ -19,16 +19,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..algebra.terms import Term, meet
-from ..derivation.hand_terms import contact_term, finger_term
-from ..hand.bodies import require_serial
-from ..hand.model import Hand
+from ..algebra.terms import Term, meet, product
+from ..derivation.hand_terms import contact_term, finger_term, inverse, part_term
+from ..hand.bodies import PALM, Arc, links, series_parallel, walks
+from ..hand.model import Contact, Hand
 from ..threads import single_threaded
 from . import lie
 from .chains import ClosedChain, chain
 from .coupling import finger_rows, fixed_axes, parameter_map
 from .higher_order import Local, analyze_chains, describe_span
-from .numeric import SURVEY_SCALE
+from .numeric import SURVEY_SCALE, NumericLimit
 from .witness import Witness, make_witness
 
 SEEDS = (0, 1, 2)
@@ -147,23 +147,68 @@ class Certificate:
 
 
 def object_term(hand: Hand, locked: frozenset[str] = frozenset()) -> Term:
-    """S₁ ∩ S₂ ∩ …: the object's displacement set, unreduced."""
-    return meet(*(finger_term(f, locked, finite=True) for f in hand.fingers))
+    """S₁ ∩ S₂ ∩ …: the object's displacement set, unreduced; of a graph of bodies, its products
+    and intersections as the graph's series and parallel parts write it, no rule applied."""
+    if hand.serial:
+        return meet(*(finger_term(f, locked, finite=True) for f in hand.fingers))
+    arcs: list[Arc[Term]] = [Arc(x.source, x.target, part_term(x.part, locked, finite=True)) for x in links(hand)]
+
+    def walked(walk) -> list[Term]:
+        return [a.value if forward else inverse(a.value) for a, forward in walk]
+
+    left = series_parallel(arcs, lambda walk, *_: product(*walked(walk)), lambda walk, *_: meet(*walked(walk)))
+    if len(left) != 1:
+        raise NumericLimit(f"the graph of hand \"{hand.name}\" is not series-parallel: no term writes its set")
+    return left[0].value if left[0].source == PALM else inverse(left[0].value)
 
 
 def closed_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> ClosedChain:
     """The hand-object closed chain; coupled joints move together (coupling.py), exactly."""
-    require_serial(hand, "the certificate")  # until its chains follow the graph (issue 22, item 1)
+    if not hand.serial:
+        return graph_chain(hand, w, locked)
     fixed = fixed_axes(hand, locked)
     chains = [chain(finger_term(f, fixed, finite=True), w) for f in hand.fingers]
     rows = [finger_rows(f, fixed, C.shape[0]) for f, C in zip(hand.fingers, chains)]
     return ClosedChain(chains, parameter_map(hand, rows, fixed))
 
 
+def graph_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> ClosedChain:
+    """The closed chain of any graph of bodies: its walks from the palm to the object (one more
+    than its loops, `hand.bodies.walks`), each link's parameters shared by every walk that takes
+    it, a link walked back as its generators in reverse order, negated. The walks agreeing is
+    every loop closing; coupled joints move together as in `closed_chain`."""
+    fixed = fixed_axes(hand, locked)
+    ls = links(hand)
+    rows = [chain(part_term(x.part, fixed, finite=True), w) for x in ls]
+    names = [_link_rows(x.part, fixed, C.shape[0]) for x, C in zip(ls, rows)]
+    column = np.cumsum([0] + [C.shape[0] for C in rows])
+    chains, used = [], []
+    for walk in walks(hand):
+        parts, cols = [], []
+        for i, forward in walk:
+            k = list(range(column[i], column[i + 1]))
+            parts.append(rows[i] if forward else -rows[i][::-1])
+            cols += k if forward else k[::-1]
+        chains.append(np.vstack(parts) if parts else np.zeros((0, 6)))
+        used += cols
+    P = np.zeros((len(used), column[-1]))
+    P[np.arange(len(used)), used] = 1.0
+    M = parameter_map(hand, [[r for n in names for r in n]], fixed)
+    return ClosedChain(chains, P if M is None else P @ M)
+
+
+def _link_rows(part, locked: frozenset[str], total: int) -> list[str | None]:
+    """The axis of each generator row of a link's term (None: a contact's, a spherical joint's)."""
+    if isinstance(part, Contact):
+        return [None] * total
+    out: list[str | None] = [a.name for a in part.axes() if a.name not in locked]
+    return out + [None] * (total - len(out))
+
+
 def object_tangent(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) -> np.ndarray:
     """The object's twists at the grasp: the tangent space of its displacement set there."""
     cc = closed_chain(hand, w, locked)
-    return cc.object_tangent(np.zeros(sum(cc.sizes)))
+    return cc.object_tangent(np.zeros(cc.n))
 
 
 def _hand_jacobians(hand: Hand, w: Witness, locked: frozenset[str]):
@@ -217,14 +262,14 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
     cc = closed_chain(hand, w, locked)
     zero = np.zeros(cc.n)
     tangent = cc.object_tangent(zero).shape[1]
-    idle = {}
-    for i, (f, C) in enumerate(zip(hand.fingers, cc.chains)):
+    idle = {}  # per finger; a graph's walks share links, so none of them has its own idle motions
+    for i, (f, C) in enumerate(zip([f.name for f in hand.fingers] if hand.serial else [], cc.chains)):
         if cc.params is None:
-            idle[f.name] = C.shape[0] - lie.rank(C.T)
+            idle[f] = C.shape[0] - lie.rank(C.T)
         else:  # over the parameters that move this finger
             M = cc.params[cc.offsets[i] : cc.offsets[i + 1]]
             M = M[:, np.any(M != 0, axis=0)]
-            idle[f.name] = M.shape[1] - lie.rank(C.T @ M)
+            idle[f] = M.shape[1] - lie.rank(C.T @ M)
     local = analyze_chains(cc.chains, cc.params)
     dims: list[int] = []
     if local.decided and local.dim is not None:
@@ -233,6 +278,10 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
         finite = local.dim
         # (For `finite-image` the chain's set is not the object's: its own dimension, idle motions included.)
         chain_mob = local.chain_dim if local.chain_dim is not None else local.dim + sum(idle.values())
+        if not hand.serial and local.chain_dim is None:  # the chain's own generic rank, nearby
+            rng = np.random.default_rng(seed + 1000)
+            samples = (cc.sample(rng, SURVEY_SCALE) for _ in range(SURVEY_POINTS))
+            chain_mob = max([cc.chain_mobility(T) for T in samples if T is not None] or [cc.chain_mobility(zero)])
     else:
         rng = np.random.default_rng(seed + 1000)
         mobs: list[int] = []
@@ -253,7 +302,7 @@ def certify_seed(hand: Hand, seed: int, locked: frozenset[str] = frozenset(), wi
         chain_mobility_grasp=cc.chain_mobility(zero),
         chain_mobility=chain_mob,
         idle=idle,
-        grasp_classes=grasp_classes(hand, w, locked) if not hand.couplings else {},
+        grasp_classes=grasp_classes(hand, w, locked) if not hand.couplings and hand.serial else {},
         local=local,
         sampled=not local.decided,
     )

@@ -247,7 +247,7 @@ def _draw(hand: Hand, g: Geometry, point_names: list[str], rng, seed: int, place
             a = _unit(np.cross(n, rng.normal(size=3)))
         tangents[c.name] = (a, np.cross(n, a))
     pitches = {
-        j.pitch: float(rng.uniform(0.2, 1.0)) for f in hand.fingers for j in f.joints if isinstance(j.pitch, str)
+        j.pitch: float(rng.uniform(0.2, 1.0)) for j in hand.all_joints() if isinstance(j.pitch, str)
     }
     w = Witness(hand, seed, points, vec, normals, tangents, pitches, g)
     # points that a solved line or a contact frame depends on stay as they are

@@ -19,7 +19,6 @@ from itertools import combinations, permutations
 
 from ..algebra import instances as lattice
 from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, order, product
-from ..hand.bodies import require_serial
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
 from ..hand.model import Hand
@@ -38,6 +37,7 @@ from .matching import (
     match_word,
     normalize,
 )
+from .reduction import graph_reduce
 from .schedule import SCHEDULE, Schedule
 from .steps import Derivation, RuleCount, Steps, Unkept
 
@@ -80,6 +80,7 @@ class Engine:
         self.ctx = ctx
         self.memo: dict = {}
         self.counts: dict[str, RuleCount] = {}
+        self.parallels = 0  # the parallel reductions of the derivation under way
 
     def _count(self, rule: Rule) -> RuleCount:
         c = self.counts.get(rule.id)
@@ -312,25 +313,33 @@ class Engine:
             d.relation = "⊆"
             note += ("; coupled (" + "; ".join(c[0] for c in coupled) + "), so its set is only contained in"
                      " the uncoupled chain's, an outer bound")
-        s = d.add(label=label, lhs=raw, rhs=raw, relation="⊆" if coupled else "=", rule="serial", note=note)
+        first, t, last = self.in_series(d, label, raw, note, "⊆" if coupled else "=")
+        d.fingers[f.name] = t
+        if d.graph is not None:
+            d.graph.reduce("serial", label, PALM, OBJECT, t, _span(first, last), (f.name,),
+                           tuple(e.id for e in d.graph.of(f.name)), "⊆" if coupled else "=", f.name)
+        return label, t, last
+
+    def in_series(self, d: Derivation, label: str, raw: Term, note: str, relation: str = "=",
+                  premises: tuple[int, ...] = ()) -> tuple[int, Term, int | None]:
+        """A serial reduction's steps: the product as written, its directions by their parallel
+        class, then the product rules: (its first step, the reduced term, its last step)."""
+        s = d.add(label=label, lhs=raw, rhs=raw, relation=relation, rule="serial", note=note, premises=premises)
         last: int | None = s.number
         norm = self.normalize(raw)
         if norm != raw:
             last = d.add(label=label, lhs=raw, rhs=norm, relation="=", rule="relations", premises=(last,),
                          note="directions written by their parallel class, from the declared relations").number
         t, last = self.simplify(d, label, norm, last)
-        d.fingers[f.name] = t
-        if d.graph is not None:
-            d.graph.reduce("serial", label, PALM, OBJECT, t, _span(s.number, last), (f.name,),
-                           tuple(e.id for e in d.graph.of(f.name)), "⊆" if coupled else "=", f.name)
-        return label, t, last
+        return s.number, t, last
 
-    def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int | None]]) -> int | None:
-        """Intersect finger constraints, each reduction as `next_reduction` chooses it in the
-        canonical order of the constraints (so that the result does not depend on the order of
-        the fingers), each result simplified. Sets d.result and d.status; returns the last
-        step's number."""
-        count = 0
+    def parallel_reduce(self, d: Derivation, reduced: list[tuple[str, Term, int | None]], source: str = PALM,
+                        target: str = OBJECT) -> int | None:
+        """Intersect finger constraints (of a graph: the constraints between two bodies), each
+        reduction as `next_reduction` chooses it in the canonical order of the constraints (so
+        that the result does not depend on the order of the fingers), each result simplified.
+        Sets d.result and d.status; returns the last step's number."""
+        count = self.parallels
         reduced = list(reduced)
         while len(reduced) > 1:
             reduced.sort(key=lambda x: (order(x[1]), x[0]))
@@ -350,8 +359,9 @@ class Engine:
                                           premises=premises, assumptions=st.assumptions, note=note)
                 lhs, premises = st.result, (s.number,)
             t, last = self.simplify(d, label, steps[-1].result, s.number)
-            _record(d, "parallel", label, t, first, last, tuple(r[0] for r in taken))
+            _record(d, "parallel", label, t, first, last, tuple(r[0] for r in taken), source, target)
             reduced = [r for k, r in enumerate(reduced) if k not in members] + [(label, t, last)]
+        self.parallels = count
         if len(reduced) == 1:
             d.result = reduced[0][1]
             if has_meet(d.result):
@@ -359,10 +369,12 @@ class Engine:
             return reduced[0][2]
         d.result = meet(*(r[1] for r in reduced))
         d.status = "unresolved"
-        s = d.add(label="P", lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
+        label = "P" if (source, target) == (PALM, OBJECT) else f"P{count + 1}"  # inside a graph: one more
+        self.parallels += label != "P"
+        s = d.add(label=label, lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
                   premises=tuple(r[2] for r in reduced),
                   note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
-        _record(d, "unreduced", "P", d.result, s.number, s.number, tuple(r[0] for r in reduced))
+        _record(d, "unreduced", label, d.result, s.number, s.number, tuple(r[0] for r in reduced), source, target)
         return s.number
 
     def next_reduction(self, ts: tuple[Term, ...]) -> tuple[tuple[int, ...], tuple[PairStep, ...]] | None:
@@ -435,8 +447,8 @@ class Engine:
         hand = self.hand
         if hand is None:
             raise ValueError("an Engine without a hand simplifies terms, it derives nothing")
-        require_serial(hand, "the derivation")  # until the graph's own reduction (issue 22, item 1)
         self.counts = {}  # this derivation's work (a memoised pair is not tried again)
+        self.parallels = 0  # parallel reductions so far: P1, P2, …
         graph = ConstraintGraph.written(hand)
         d = Derivation(hand=hand, locked=locked, rule_counts=self.counts, graph=graph)
         catalog = contact_names(load_contacts())
@@ -453,8 +465,11 @@ class Engine:
                   note=f"{entry.name}: {entry.fingertip} fingertip, {entry.object} object, friction {entry.friction}; "
                        f"{entry.source}{finite}")
 
-        reduced = [self.serial_reduce(d, f, locked) for f in hand.fingers]
-        last = self.parallel_reduce(d, reduced)
+        if hand.serial:
+            reduced = [self.serial_reduce(d, f, locked) for f in hand.fingers]
+            last = self.parallel_reduce(d, reduced)
+        else:  # any graph of bodies: Hervé's reduction in the order the graph allows
+            last = graph_reduce(self, d, locked)
 
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
         rw, t = self.present(d.result) if d.result is not None else (None, None)
@@ -473,14 +488,15 @@ def _span(first: int, last: int | None) -> tuple[int, ...]:
 
 
 def _record(d: Derivation, kind: str, label: str, t: Term, first: int, last: int | None,
-            operands: tuple[str, ...]) -> None:
-    """A parallel reduction of the edges `operands` into the edge `label`, palm to object, in the
-    derivation's graph, with its steps (`first` to `last`); an outer bound if one of them is."""
+            operands: tuple[str, ...], source: str = PALM, target: str = OBJECT) -> None:
+    """A parallel reduction of the edges `operands` into the edge `label`, between two bodies (the
+    palm and the object), in the derivation's graph, with its steps (`first` to `last`); an outer
+    bound if one of them is."""
     if d.graph is None:
         return
     alive = {e.name: e for e in d.graph.alive()}
     relation = "⊆" if any(alive[o].relation == "⊆" for o in operands) else "="
-    d.graph.reduce(kind, label, PALM, OBJECT, t, _span(first, last), operands, relation=relation)
+    d.graph.reduce(kind, label, source, target, t, _span(first, last), operands, relation=relation)
 
 
 def _cite(d, rule):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from functools import cache, lru_cache
 
-from ..algebra.terms import Dir, LineDir, Pitch, Pt, Term, factors, map_args, product, sub
+from ..algebra.terms import Dir, LineDir, Meet, Pitch, Pt, Sub, Term, factors, map_args, meet, product, sub
 from ..hand.catalog import contact_names, joint_kinds, load_contacts
 from ..hand.model import Contact, Finger, Joint, Line
 from ..language.expressions import parse_term
@@ -103,19 +103,44 @@ def finger_term(f: Finger, locked: frozenset[str] = frozenset(), finite: bool = 
 
     `locked` names axes (`A1:u1`) an actuation holds still: their subgroups become {I}.
     """
-    factors_ = []
-    for j in f.joints:
-        axes = j.axes()
-        if not locked or not any(a.name in locked for a in axes):
-            factors_.append(joint_term(j))
-            continue
-        for a in axes:  # lock axis by axis: a universal joint keeps its free rotation
-            if a.name not in locked:
-                factors_.append(
-                    sub(a.motion, a.point, _direction(a.direction)) if a.motion == "R"
-                    else sub("T", _direction(a.direction)) if a.motion == "T"
-                    else sub("H", a.point, _direction(a.direction), a.pitch)
-                )
-        if j.kind == "spherical":
-            factors_.append(joint_term(j))
+    factors_ = [t for j in f.joints for t in joint_factors(j, locked)]
     return product(*factors_, finite_contact_term(f.contact) if finite else contact_term(f.contact))
+
+
+def joint_factors(j: Joint, locked: frozenset[str] = frozenset()) -> list[Term]:
+    """A joint's subgroup as factors, with the axes `locked` names held still ({I})."""
+    axes = j.axes()
+    if not locked or not any(a.name in locked for a in axes):
+        return [joint_term(j)]
+    out: list[Term] = []
+    for a in axes:  # lock axis by axis: a universal joint keeps its free rotation
+        if a.name not in locked:
+            out.append(
+                sub(a.motion, a.point, _direction(a.direction)) if a.motion == "R"
+                else sub("T", _direction(a.direction)) if a.motion == "T"
+                else sub("H", a.point, _direction(a.direction), a.pitch)
+            )
+    if j.kind == "spherical":
+        out.append(joint_term(j))
+    return out
+
+
+def part_term(part: Joint | Contact, locked: frozenset[str] = frozenset(), finite: bool = False) -> Term:
+    """The term of one edge of the hand's graph: a joint's (with `locked` axes held), or a
+    contact's equivalent (with `finite`, its finite model)."""
+    if isinstance(part, Contact):
+        return finite_contact_term(part) if finite else contact_term(part)
+    return product(*joint_factors(part, locked))
+
+
+def inverse(t: Term) -> Term:
+    """The set of inverses of t's elements: an edge walked from its object side to its palm side.
+    A subgroup is its own; a product's is its factors' in reverse order, an intersection's its
+    parts'. S2 (not a subgroup) has none written here: ValueError."""
+    if isinstance(t, Sub):
+        if not t.is_subgroup:
+            raise ValueError(f"no inverse of {t} is written in the algebra")
+        return t
+    if isinstance(t, Meet):
+        return meet(*(inverse(p) for p in t.parts))
+    return product(*(inverse(f) for f in reversed(factors(t))))

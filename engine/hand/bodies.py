@@ -7,7 +7,9 @@ the derivation's recorded graph (dexgroup.derivation.graph) is built from it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 from ..errors import DexgroupError
 from .model import Contact, Finger, Hand, Joint
@@ -61,3 +63,140 @@ def require_serial(hand: Hand, what: str) -> None:
         raise DexgroupError(f"{what} works on serial fingers from the palm; this hand has named bodies and joints"
                             " between them (a shared joint, or a loop inside a finger)", path=hand.path, span=span,
                             label="not-serial")
+
+
+# -- the graph's loops, for the certificate ------------------------------------------------
+
+Walk = list[tuple[int, bool]]  # links(hand) by index, each walked forward (palm side first) or back
+
+
+def walks(hand: Hand) -> list[Walk]:
+    """Walks from the palm to the object, one more than the graph has loops, whose agreeing is
+    the graph's every loop closing: the path to the object in a spanning tree (links taken in
+    file order), and for each link off the tree, the tree's path to its palm side, the link, and
+    the tree's path from its other side on to the object. For serial fingers: the fingers."""
+    ls = links(hand)
+    root: dict[str, str] = {}
+
+    def find(b: str) -> str:
+        while root.setdefault(b, b) != b:
+            b = root[b]
+        return b
+
+    adjacent: dict[str, list[tuple[str, int, bool]]] = {}
+    off: list[int] = []
+    for i, x in enumerate(ls):
+        a, b = find(x.source), find(x.target)
+        if a == b:
+            off.append(i)
+            continue
+        root[a] = b
+        adjacent.setdefault(x.source, []).append((x.target, i, True))
+        adjacent.setdefault(x.target, []).append((x.source, i, False))
+    path: dict[str, Walk] = {PALM: []}
+    todo = [PALM]
+    while todo:
+        b = todo.pop(0)
+        for c, i, forward in adjacent.get(b, ()):
+            if c not in path:
+                path[c] = path[b] + [(i, forward)]
+                todo.append(c)
+
+    def onward(b: str) -> Walk:  # from body b to the object, in the tree
+        back = [(i, not forward) for i, forward in reversed(path[b])]
+        return back + path[OBJECT]
+
+    return [_cancel(w) for w in [path[OBJECT], *(path[ls[i].source] + [(i, True)] + onward(ls[i].target) for i in off)]]
+
+
+def _cancel(w: Walk) -> Walk:
+    """The walk without a link walked there and straight back."""
+    out: Walk = []
+    for i, forward in w:
+        if out and out[-1] == (i, not forward):
+            out.pop()
+        else:
+            out.append((i, forward))
+    return out
+
+
+# -- Hervé's reduction of the graph -------------------------------------------------------
+
+
+V = TypeVar("V")
+
+
+@dataclass
+class Arc(Generic[V]):
+    """An edge of the graph under reduction: its ends and its value (a term, a label …)."""
+
+    source: str
+    target: str
+    value: V
+
+
+def series_parallel(arcs: list[Arc[V]], serial: Callable[..., V], parallel: Callable[..., V],
+                    ends: tuple[str, ...] = (PALM, OBJECT)) -> list[Arc[V]]:
+    """Hervé's reduction of a graph, in the order the graph allows: each round replaces every
+    path through bodies that two arcs join (other than `ends`) by one arc, `serial(walk, source,
+    target)`, then every set of arcs between the same two bodies by one, `parallel(walk, source,
+    target)`; a walk is the arcs with the direction each is taken in (True: source to target).
+    A loop that comes back to its body moves the rest nothing and goes. Returns the arcs left:
+    one, from the palm to the object, where the graph is series-parallel."""
+    arcs = list(arcs)
+    while True:
+        paths = _paths(arcs, ends)
+        for walk, source, target in paths:
+            new = Arc(source, target, serial(walk, source, target))
+            at = min(arcs.index(a) for a, _ in walk)
+            arcs = [a for a in arcs if all(a is not b for b, _ in walk)]
+            if source != target:
+                arcs.insert(at, new)
+        groups: dict[frozenset, list[Arc]] = {}
+        for a in arcs:
+            groups.setdefault(frozenset((a.source, a.target)), []).append(a)
+        many = [g for g in groups.values() if len(g) > 1]
+        for g in many:
+            source, target = g[0].source, g[0].target
+            walk = [(a, a.source == source) for a in g]
+            new = Arc(source, target, parallel(walk, source, target))
+            at = arcs.index(g[0])
+            arcs = [a for a in arcs if all(a is not b for b in g)]
+            arcs.insert(at, new)
+        if not paths and not many:
+            return arcs
+
+
+def _paths(arcs: list[Arc], ends: tuple[str, ...]) -> list[tuple[list[tuple[Arc, bool]], str, str]]:
+    """The maximal paths through bodies joined by exactly two arcs (not `ends`), each walked from
+    the palm, or towards the object, or else in its first arc's direction."""
+    touching: dict[str, list[Arc]] = {}
+    for a in arcs:
+        touching.setdefault(a.source, []).append(a)
+        touching.setdefault(a.target, []).append(a)
+
+    def inner(b: str) -> bool:
+        return b not in ends and len(touching[b]) == 2
+
+    used: set[int] = set()
+    out = []
+    for a in arcs:
+        if id(a) in used or not (inner(a.source) or inner(a.target)):
+            continue
+        walk = [(a, True)]
+        end = a.target
+        while inner(end) and len(walk) < len(arcs):  # onwards from the arc's target
+            nxt = next(b for b in touching[end] if b is not walk[-1][0])
+            walk.append((nxt, nxt.source == end))
+            end = nxt.target if nxt.source == end else nxt.source
+        start = a.source
+        while inner(start) and len(walk) < len(arcs):  # and back from its source
+            prv = next(b for b in touching[start] if b is not walk[0][0])
+            walk.insert(0, (prv, prv.target == start))
+            start = prv.source if prv.target == start else prv.target
+        if end == PALM or start == OBJECT:
+            walk = [(b, not forward) for b, forward in reversed(walk)]
+            start, end = end, start
+        used.update(id(b) for b, _ in walk)
+        out.append((walk, start, end))
+    return out

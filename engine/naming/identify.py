@@ -182,7 +182,7 @@ def _finite_motions(hand: Hand, locked: frozenset[str], seed: int):
     `drift` and `moved_picture`, which look at the same motions."""
     w = make_witness(hand, seed)
     cc = closed_chain(hand, w, locked)
-    Te = cc.object_tangent(np.zeros(sum(cc.sizes)))
+    Te = cc.object_tangent(np.zeros(cc.n))
     rng = np.random.default_rng(seed + 3000)
     motions = []
     for _ in range(6):

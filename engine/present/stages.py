@@ -15,7 +15,7 @@ def layout(stage: Stage) -> dict[str, tuple[float, float]]:
     fingers left to right in file order, 3 apart, a link every 1.6; a reduced graph palm over
     object. TikZ (y upwards) and the report's SVG draw from it."""
     if stage.letter != "a":
-        return {"palm": (0.0, 0.0), "object": (0.0, 3.2)}
+        return _others(stage, {"palm": (0.0, 0.0), "object": (0.0, 3.2)}, 1.6)
     fingers: list[str] = []
     for e in stage.edges:
         if e.finger is not None and e.finger not in fingers:  # (a written edge is a finger's)
@@ -27,7 +27,25 @@ def layout(stage: Stage) -> dict[str, tuple[float, float]]:
             depth[e.finger] += 1
             column = fingers.index(e.finger) - (len(fingers) - 1) / 2
             at[e.target] = (3.0 * column, 1.6 * depth[e.finger])
-    at["object"] = (0.0, 1.6 * (max(depth.values(), default=0) + 1))
+    at = _others(stage, at, 1.6)
+    at["object"] = (0.0, max((y for _, y in at.values()), default=0.0) + 1.6)
+    return at
+
+
+def _others(stage: Stage, at: dict[str, tuple[float, float]], step: float) -> dict[str, tuple[float, float]]:
+    """`at` with the bodies it has no place for (the named bodies of a graph): each a row below
+    the nearest placed body it is joined to, side by side, 3 apart, to the right of the rest."""
+    todo = [n.id for n in stage.nodes if n.id not in at and n.id != "object"]
+    right = max((x for x, _ in at.values()), default=0.0)
+    while todo:
+        for b in list(todo):
+            near = [at[e.source if e.target == b else e.target] for e in stage.edges
+                    if b in (e.source, e.target) and (e.target if e.source == b else e.source) in at
+                    and (e.target if e.source == b else e.source) != "object"]
+            if near or b == todo[0]:
+                right += 3.0
+                at[b] = (right, (min(y for _, y in near) if near else 0.0) + step)
+                todo.remove(b)
     return at
 
 
