@@ -82,7 +82,7 @@ def test_4F_4RRR():
                + [(f"C{i}", f"{{S2(C{i})}}")] for i in range(1, 5)]
     assert _structure(a) == (list(range(1, 15)), _written(fingers, 14))
     # (b) three rotations about parallels to u1 (fingers 1, 3) or u2 (2, 4) generate G,
-    # and G(u)·S2(C) is G(u)·S(C) where u is not tangent to the contact
+    # and G(u)·S2(C) is G(u)·S(C) where u is not tangent to the touching surfaces
     assert _structure(b) == ([1, 14], [(1, 14, f"S{i}", f"{{G(u{2 - i % 2})}}·{{S(C{i})}}") for i in range(1, 5)])
     # (c) one round of two disjoint reductions: fingers 1 and 3 share G(u1), 2 and 4 G(u2)
     assert _structure(c) == ([1, 14], [(1, 14, "P1", "{G(u1)}·{R(C1, line(C1,C3))}"),

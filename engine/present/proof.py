@@ -145,7 +145,7 @@ def condition(c) -> str:
     if c.name == "off-axis":
         return f"${a[0]}$ not on the axis $({a[1]}, {a[2]})$"
     if c.name == "transversal":
-        return f"${a[0]}$ not tangent to the contact surface at ${a[1]}$"
+        return f"${a[0]}$ not tangent to the touching surfaces at ${a[1]}$"
     if c.name in ("spanning", "spanning-c"):
         axes = ", ".join(f"$({a[i]}, {a[i + 1]})$" for i in range(1, len(a) - 1, 2))
         return f"the axes {axes} with independent moments about ${a[0]}$"

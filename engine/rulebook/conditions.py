@@ -184,10 +184,14 @@ def _noncoplanar(ctx, *ds):
 
 
 def _transversal(ctx, u, n):
+    """u is not tangent at the contact N: not ⊥ its declared normal, or, where the hand declares
+    none, not tangent to the touching surfaces there (said in the names the hand has)."""
     normal = ctx.normals.get(n.name)
     if normal is not None and ctx.perpendicular(u, Dir(normal)):
         return False, None
-    return True, Phrase(u, " is not tangent to the contact at ", n)
+    if normal is not None:
+        return True, None if ctx.parallel(u, Dir(normal)) else Phrase(u, " not ⊥ ", Dir(normal), ", the normal at ", n)
+    return True, Phrase(u, " is not tangent to the touching surfaces at ", n)
 
 
 def _nonzero(ctx, p):
