@@ -139,7 +139,7 @@ def test_real_hand_cli_end_to_end(name, tmp_path):
     assert r.returncode == 0, r.stderr
     _, M, failing = HANDS[name]
     assert "fingers, ok" in cli("check", str(out)).stdout
-    assert "{D} (dim 6; proved)" in cli("analyze", str(out)).stdout
+    assert "{D} (dim 6; proved" in cli("analyze", str(out)).stdout
     r = cli("verify", str(out), "--format", "json")
     assert r.returncode == 0 and json.loads(r.stdout)["certificate"]["finite_dim"] == 6
     r = cli("schemes", str(out), "--format", "json")
@@ -161,7 +161,7 @@ def test_structure_of_the_real_hands(imported):
     allegro = imported["allegro_hand_right.urdf"]
     assert [x["body"] for x in allegro.report["skipped_leaves"]] == ["wrist"]
     # the index finger's abduction and first flexion axes cross: one universal joint
-    assert allegro.report["fingers"][0]["joints"][0] == {"kind": "universal", "point": "joint_0_0",
+    assert allegro.report["fingers"][0]["joints"][0] == {"kind": "universal", "point": "joint_0_0_1_0",
                                                          "sources": ["joint_0.0", "joint_1.0"]}
     # LEAP's joints are named 0..15, out of chain order: names sanitised, chain order kept
     leap = imported["leap_hand_right.urdf"].report["fingers"][0]
@@ -176,10 +176,10 @@ def test_relations_are_architectural(imported):
     0.09°: kept at the default tolerance, dropped at a tighter one."""
     allegro = imported["allegro_hand_right.urdf"]
     kept = [r["text"] for r in allegro.report["relations"]]
-    assert "parallel u_joint_1_0 u_joint_2_0 u_joint_3_0" in kept
-    assert not any("u_joint_1_0" in r and "u_joint_5_0" in r for r in kept)
-    assert any(r["text"] == "perpendicular x u_joint_1_0" for r in allegro.report["reference_only"])
-    assert "    # perpendicular x u_joint_1_0    [" in allegro.text
+    assert "parallel joint_1_0 u_joint_2_0 u_joint_3_0" in kept  # (a universal joint's axes: by their joints)
+    assert not any("joint_1_0" in r and "joint_5_0" in r for r in kept)
+    assert any(r["text"] == "perpendicular x joint_1_0" for r in allegro.report["reference_only"])
+    assert "    # perpendicular x joint_1_0    [" in allegro.text
     dclaw = imported["robel_dclaw.urdf"]
     assert "parallel y u_joint_f3_0" in [r["text"] for r in dclaw.report["relations"]]
     tight = import_model(REAL / "robel_dclaw.urdf", Options(tol_deg=0.01))
@@ -192,9 +192,9 @@ def test_at_keeps_the_relations_of_that_grasp():
     the degenerate contact is warned about."""
     imp = import_model(REAL / "allegro_hand_right.urdf", Options(at={}))  # every joint at its reference value
     kept = [r["text"] for r in imp.report["relations"]]
-    assert "parallel y u_joint_5_0 u_joint_6_0 u_joint_7_0" in kept
+    assert "parallel y joint_5_0 u_joint_6_0 u_joint_7_0" in kept
     assert "given by --at" in imp.text
-    assert any("C_link_3_0_tip" in w and "lies on the axis u_joint_0_0" in w for w in imp.warnings)
+    assert any("C_link_3_0_tip" in w and "lies on the axis joint_0_0" in w for w in imp.warnings)
 
 
 # -- coupled models made for the tests ------------------------------------------------
@@ -347,8 +347,8 @@ def test_shadow_nearly_degenerate_scheme_is_rigid_at_the_real_geometry(imported)
     Shadow grasp (least eigenvalue ~1e-13): the certificate, first order and finite, at the
     real geometry and at the witness, finds the object held."""
     imp = imported["shadow_hand_right.urdf"]
-    locked = frozenset(["FFJ4:u_FFJ3", "MFJ4:u_MFJ4", "MFJ4:u_MFJ3", "RFJ4:u_RFJ3", "RFJ1:u_RFJ1", "LFJ5:u_LFJ5",
-                        "LFJ4:u_LFJ4", "LFJ4:u_LFJ3", "LFJ2:u_LFJ2", "LFJ1:u_LFJ1", "THJ5:u_THJ4", "THJ3:u_THJ3",
+    locked = frozenset(["FFJ4_3:FFJ3", "MFJ4_3:MFJ4", "MFJ4_3:MFJ3", "RFJ4_3:RFJ3", "RFJ1:u_RFJ1", "LFJ5:u_LFJ5",
+                        "LFJ4_3:LFJ4", "LFJ4_3:LFJ3", "LFJ2:u_LFJ2", "LFJ1:u_LFJ1", "THJ5_4:THJ4", "THJ3_2:THJ3",
                         "THJ1:u_THJ1"])
     real = certify(imp.hand, witness=imp.witness, locked=locked)
     assert (real.tangent_dim, real.finite_dim) == (0, 0)
@@ -403,11 +403,11 @@ def test_many_fingers_relations_by_reasoning(tmp_path):
     p = tmp_path / "s.urdf"
     p.write_text(synthetic(n))
     imp = import_model(p)
-    expected = {"parallel z " + " ".join(f"u_f{f}_j0" for f in range(n))}
+    expected = {"parallel z " + " ".join(f"f{f}_j0" for f in range(n))}
     for f in range(n):
-        expected |= {f"parallel u_f{f}_j1 u_f{f}_j2 u_f{f}_j3", f"perpendicular z u_f{f}_j1",
-                     f"perpendicular line(f{f}_j0, C_f{f}_tip) u_f{f}_j1"}
+        expected |= {f"parallel f{f}_j1 u_f{f}_j2 u_f{f}_j3", f"perpendicular z f{f}_j1",
+                     f"perpendicular line(f{f}_j0_1, C_f{f}_tip) f{f}_j1"}
     assert {r["text"] for r in imp.report["relations"]} == expected
-    assert {r["text"] for r in imp.report["reference_only"]} == {"perpendicular x u_f0_j1", "parallel y u_f0_j1"}
+    assert {r["text"] for r in imp.report["reference_only"]} == {"perpendicular x f0_j1", "parallel y f0_j1"}
     assert "relations between points are comments" not in imp.text  # a generic witness admits them
     assert import_model(p).text == imp.text

@@ -82,3 +82,51 @@ def test_a_wrong_tip_lists_the_candidate_leaf_bodies():
     with pytest.raises(DexgroupError) as exc:  # a body that is not below the palm chosen
         import_model(CLASSES / "plugin_hand.xml", Options(palm="a1", tips=[("b_tip", None)]))
     assert exc.value.label == "bad-tip" and "a_tip" in exc.value.message
+
+
+# -- (c) the model's actuators are the hand's actuation -------------------------------------
+
+ALLEGRO_JOINTS = [f"{f}_{k}" for f in ("index", "middle", "ring") for k in ("abd", "1", "2", "3")] + \
+    [f"thumb_{k}" for k in ("rot", "abd", "1", "2")]
+
+
+def test_sixteen_joint_actuators_are_one_actuate_line_of_sixteen_axes(tmp_path):
+    text = (MODELS / "allegro_like.xml").read_text()
+    joints = re.findall(r'<joint name="([^"]+)"', text)
+    assert len(joints) == 16
+    motors = "".join(f'<position name="m_{j}" joint="{j}" kp="1"/>' for j in joints)
+    p = tmp_path / "allegro_actuated.xml"
+    p.write_text(text.replace("</mujoco>", f"<actuator>{motors}</actuator>\n</mujoco>"))
+    imp = import_model(p)
+    (act,) = imp.hand.actuations
+    assert act.name == "model" and len(act.axes) == 16 and not act.combined
+    # a one-axis joint is named by its joint alone, a universal joint's axes by theirs
+    line = next(x for x in imp.text.splitlines() if x.strip().startswith("actuate"))
+    assert line.split("#")[0].split()[2:] == [j.replace(".", "_") for j in joints]
+    assert "universal index_abd_1 along index_abd, index_1" in imp.text
+    a = analyze(imp.hand, actuate=["index_1", "index_2"])  # the merged joint's second name is an alias
+    assert a.actuated == ("index_2:u_index_2", "index_abd_1:index_1")
+    # fully actuated, the model's actuators control the object: MuJoCo's Jacobians agree
+    x = analyze(imp.hand).actuation[0]
+    tips = contact_points(imp)
+    assert x.dim == 0 == generic_dim(text, tips, joints, held=[{j: 1.0} for j in joints])
+
+
+def test_a_tendon_actuator_is_one_actuator_driving_its_joints(tmp_path):
+    # tendon_2f.xml without its equality: the tendon a_flex (a_prox + a_dist) is pulled, not held
+    text = (MODELS / "tendon_2f.xml").read_text().replace('<equality><tendon tendon1="a_flex"/></equality>', "")
+    text = text.replace("</actuator>", '<motor name="b_motor" joint="b_prox"/></actuator>')
+    p = tmp_path / "pulled.xml"
+    p.write_text(text)
+    imp = import_model(p)
+    (act,) = imp.hand.actuations
+    assert [c.text for c in act.combined] == ["(1 * a_prox:u_a_prox + 1 * a_dist:u_a_dist)"] and len(act.axes) == 2
+    assert "    actuate model: b_prox (1 * a_prox + 1 * a_dist)" in imp.text or \
+        "    actuate model: (1 * a_prox + 1 * a_dist) b_prox" in imp.text
+    assert imp.report["actuators"][0]["kind"] == "tendon" and imp.hand.couplings == ()
+    x = analyze(imp.hand).actuation[0]
+    # held still, the tendon holds a_prox + a_dist; b_dist is free: by MuJoCo's Jacobians of the file
+    expected = generic_dim(plain(text), contact_points(imp), ["a_prox", "a_dist", "b_prox", "b_dist"],
+                           held=[{"a_prox": 1.0, "a_dist": 1.0}, {"b_prox": 1.0}])
+    assert x.analysis.certificate.finite_dim == expected == 2
+    assert "uncontrolled" in analyze(imp.hand).text()

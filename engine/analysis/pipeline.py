@@ -74,7 +74,7 @@ def analyze(
     d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
     dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
-    if not actuate:
+    if actuate is None:  # (an actuate line analysed is given its axes, perhaps none: a held combination)
         for act in hand.actuations:
             axes = [resolve_axis(hand, r)[0].name for r in act.single]
             held, still = hold(hand, act.combined)  # a combined actuator held still: one more coupling

@@ -14,6 +14,7 @@ that satisfies the relations.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, field
 
@@ -24,6 +25,7 @@ from ..errors import DexgroupError, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Coordinates, Hand
 from ..language.parser import parse_text
+from .actuators import actuation
 from .files import JointSpec, Tree, fail, read
 from .posture import posture_values
 from .relations import (
@@ -228,14 +230,23 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                                       [j]))
         f.joints = merged
 
-    # names: the point is the (first) joint's name, each axis u_<joint>
-    axis_of: dict[str, str] = {}  # source joint -> its direction name
+    # names: a one-axis joint's point is its joint's name (which names its axis), its direction
+    # u_<joint>; a universal joint's axes are named by their joints (the language names an axis
+    # by its direction's name), its point by both (joint_0_0 and joint_1_0 meet at joint_0_0_1_0)
     for f in fingers:
         for fj in f.joints:
+            if fj.kind == "universal":
+                first, second = fj.sources[0].name, fj.sources[1].name
+                cut = next((i for i, (a, b) in enumerate(zip(first, second)) if a != b), len(second))
+                while 0 < cut < len(second) and second[cut - 1].isdigit() and second[cut].isdigit():
+                    cut -= 1  # not inside a number: joint_13 and joint_14 share joint_
+                rest = second[cut:] or second  # (the part of the second name after what it shares)
+                fj.point = names.make(f"{first}_{rest}")
+                fj.dirs = [names.make(j.name) for j in fj.sources]
+                continue
             fj.point = names.make(fj.sources[0].name)
             if fj.kind != "spherical":
                 fj.dirs = [names.make(j.name, "u_") for j in fj.sources]
-                axis_of.update({j.name: d for j, d in zip(fj.sources, fj.dirs)})
         f.contact = names.make(f.name, "C_")
 
     def point_of(fj, frame):
@@ -273,7 +284,8 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         couplings.append((c, [axis_ref(fingers, m) for m in members]))
     report["couplings"] = [{"follower": c.follower, "terms": [{"ratio": r, "joint": j} for r, j in c.terms],
                             "source": c.source, "line": c.line} for c, _ in couplings]
-    report["notes"] = list(tree.notes)
+    report["actuate"], report["actuators"], notes = actuation(tree, in_fingers, lambda j: axis_ref(fingers, j))
+    report["notes"] = list(tree.notes) + notes
 
     text = _write(tree, opts, report, fingers, relations, comments, couplings, palm)
 
@@ -301,8 +313,8 @@ def axis_ref(fingers: list[Finger], joint: str) -> str:
     for f in fingers:
         for fj in f.joints:
             for j, d in zip(fj.sources, fj.dirs):
-                if j.name == joint:
-                    return fj.point if len(fj.dirs) == 1 else f"{fj.point}:{d}"
+                if j.name == joint:  # a universal joint's axis by its direction's name
+                    return fj.point if len(fj.dirs) == 1 else d
     raise KeyError(joint)
 
 
@@ -324,8 +336,6 @@ def _limits(j: JointSpec) -> str:
 
 
 def _write(tree: Tree, opts: Options, report, fingers, relations, comments, couplings, palm, note: str = "") -> str:
-    import os
-
     src = os.path.basename(tree.path)
     out = [f"# Imported by `dexgroup import` from {comment_text(src)} ({tree.format}, model \"{comment_text(tree.name)}\").",
            f"# Palm: {comment_text(palm)}."]
@@ -342,7 +352,7 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
                    f" tolerance {opts.tol_deg:g}° and {opts.tol_m:g} m; each with its worst residual.")
     for w in report["warnings"]:
         out.append(f"# warning: {comment_text(w)}")
-    for n in tree.notes:
+    for n in report["notes"]:
         out.append(f"# note: {comment_text(n)}")
     if note:
         out.append(f"# note: {note}")
@@ -376,6 +386,10 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
             rhs += (f"{r:.6g} * {ref}" if not rhs else f" {'-' if r < 0 else '+'} {abs(r):.6g} * {ref}")
         out.append(f"    couple {follower} = {rhs}    # {comment_text(c.source)}: {comment_text(c.follower)}"
                    + (f", line {c.line}" if c.line else ""))
+    if report["actuate"]:
+        n = len(report["actuators"])
+        out.append(f"    actuate model: {' '.join(report['actuate'])}    # the model's {n} actuator{'s' * (n != 1)}: "
+                   + comment_text(", ".join(a["name"] for a in report["actuators"])))
     out.append("}")
     return "\n".join(out) + "\n"
 
