@@ -192,3 +192,19 @@ def test_a_loop_s_serial_and_parallel_reductions_come_in_the_graph_s_order():
     # three parallel rotations generate the planar gliding G(u), which holds the finger's R(A, u)·R(B, u)
     assert [s.rule for s in d.steps if s.label == "P1"] == ["law-within"]
     assert str(d.result) == "{G(u)}·{S(C1)} ∩ {R(A2, u2)}·{R(B2, v2)}·{S(C2)}"
+
+
+@SLOW
+def test_a_graph_that_is_not_series_parallel_is_left_unreduced_inside_an_outer_bound(capsys):
+    h = hand("bridge")
+    a = dexgroup.analyze(h)
+    d = a.derivation
+    assert d.relation == "⊆" and d.status == "unresolved"
+    (last,) = [s for s in d.steps if s.rule == "unreduced"]
+    assert "not series-parallel: bodies a, b" in last.note
+    # palm–a–object, palm–a–b–object, palm–b–object, palm–b–a–object: four paths, each carrying the object
+    assert len(d.result.parts) == 4
+    dim = first_order_dim(h, 0)
+    assert dim == 2 and a.certificate.finite_dim == dim < a.dim and a.agrees
+    code, _, err = run(capsys, "verify", GRAPHS / "bridge.hand", "--claim", "{D}")
+    assert code == 2 and "error[not-series-parallel]" in err

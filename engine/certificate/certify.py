@@ -21,6 +21,7 @@ import numpy as np
 
 from ..algebra.terms import Term, meet, product
 from ..derivation.hand_terms import contact_term, finger_term, inverse, part_term
+from ..errors import DexgroupError
 from ..hand.bodies import PALM, Arc, links, series_parallel, walks
 from ..hand.model import Contact, Hand
 from ..threads import single_threaded
@@ -28,7 +29,7 @@ from . import lie
 from .chains import ClosedChain, chain
 from .coupling import finger_rows, fixed_axes, parameter_map
 from .higher_order import Local, analyze_chains, describe_span
-from .numeric import SURVEY_SCALE, NumericLimit
+from .numeric import SURVEY_SCALE
 from .witness import Witness, make_witness
 
 SEEDS = (0, 1, 2)
@@ -157,8 +158,9 @@ def object_term(hand: Hand, locked: frozenset[str] = frozenset()) -> Term:
         return [a.value if forward else inverse(a.value) for a, forward in walk]
 
     left = series_parallel(arcs, lambda walk, *_: product(*walked(walk)), lambda walk, *_: meet(*walked(walk)))
-    if len(left) != 1:
-        raise NumericLimit(f"the graph of hand \"{hand.name}\" is not series-parallel: no term writes its set")
+    if len(left) != 1:  # (the derivation gives an outer bound, the certificate the graph's own numbers)
+        raise DexgroupError(f"the graph of hand \"{hand.name}\" is not series-parallel: no term writes the object's"
+                            " set to compare with", path=hand.path, label="not-series-parallel")
     return left[0].value if left[0].source == PALM else inverse(left[0].value)
 
 

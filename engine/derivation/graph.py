@@ -56,6 +56,7 @@ class Edge:
     steps: tuple[int, ...] = ()  # the derivation's steps that derive it
     replaced: tuple[int, ...] = ()  # the edges it replaced, by id
     part: Joint | Contact | None = None  # a written edge's joint or contact
+    bound: str = "coupled joints"  # why an outer bound ("⊆") is one
 
     @property
     def status(self) -> str:
@@ -113,7 +114,7 @@ class ConstraintGraph:
 
     def reduce(self, kind: str, name: str, source: str, target: str, subgroup: Term, steps: tuple[int, ...],
                operands: tuple[str, ...] = (), replaced: tuple[int, ...] | None = None, relation: str = "=",
-               finger: str | None = None) -> Edge:
+               finger: str | None = None, bound: str = "coupled joints") -> Edge:
         """Record a reduction: a new edge `name` in place of the edges `replaced` (by default the
         edges now named `operands`). It opens a new stage when it replaces an edge the current
         stage made, or when it is the first."""
@@ -124,7 +125,7 @@ class ConstraintGraph:
             self.stage += 1
             self._fresh = set()
         e = Edge(name, source, target, subgroup, kind, finger, operands, relation, len(self.edges), self.stage,
-                 steps, replaced)
+                 steps, replaced, bound=bound)
         for i in replaced:
             self.ended[i] = self.stage
         self.edges.append(e)

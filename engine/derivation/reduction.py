@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-from ..algebra.terms import Term, has_meet, product
+from ..algebra.terms import Term, has_meet, meet, product
 from ..errors import DexgroupError
 from ..hand.bodies import OBJECT, PALM, Arc, links, series_parallel
 from ..hand.couplings import active_couplings
@@ -99,12 +99,42 @@ def graph_reduce(engine: Engine, d: Derivation, locked: frozenset[str]) -> int |
         return _Edge(e.name, d.result, last, e.id, e.relation, frozenset().union(*(x.axes for x in edges)))
 
     left = series_parallel(arcs, serial, parallel)
-    if len(left) != 1 or {left[0].source, left[0].target} != {PALM, OBJECT}:
-        bodies = sorted({b for a in left for b in (a.source, a.target)} - {PALM, OBJECT})
-        raise DexgroupError(f"the graph of hand \"{hand.name}\" is not series-parallel: bodies {', '.join(bodies)} stay"
-                            " joined by edges no serial or parallel reduction replaces (a bridge between loops);"
-                            " the rules cannot write its set", path=hand.path, label="not-series-parallel")
+    if len(left) != 1:
+        return _unreduced(d, left, oriented)
     (arc,) = left
     d.result = arc.value.term if arc.source == PALM else inverse(arc.value.term)
     d.status = "unresolved" if has_meet(d.result) else "proved"
     return arc.value.last
+
+
+def _unreduced(d: Derivation, left: list[Arc[_Edge]], oriented) -> int:
+    """A graph that is not series-parallel: the edges left, which no serial or parallel reduction
+    replaces, are kept. Each path of them from the palm to the object carries the object, so their
+    products' intersection contains its set: the result is that outer bound (⊆), unresolved, its
+    dimension the certificate's, which follows the graph itself."""
+    assert d.graph is not None
+    paths = [product(*oriented(p)) for p in _walks(left, PALM, OBJECT, [])]
+    d.result, d.status, d.relation = meet(*paths), "unresolved", "⊆"
+    bodies = sorted({b for a in left for b in (a.source, a.target)} - {PALM, OBJECT})
+    edges = [a.value for a in left]
+    s = d.add(label="P", lhs=d.result, rhs=d.result, relation="⊆", rule="unreduced",
+              premises=tuple(e.last for e in edges if e.last is not None),
+              note=f"not series-parallel: bodies {', '.join(bodies)} stay joined by edges "
+                   f"{', '.join(e.label for e in edges)}, which no serial or parallel reduction replaces; the"
+                   f" {len(paths)} paths from the palm to the object each carry it, so their intersection contains"
+                   " the object's set, an outer bound, with its dimension from the certificate")
+    d.graph.reduce("unreduced", "P", PALM, OBJECT, d.result, (s.number,), tuple(e.label for e in edges),
+                   tuple(e.edge for e in edges), "⊆", bound="not series-parallel")
+    return s.number
+
+
+def _walks(arcs: list[Arc[_Edge]], at: str, end: str, seen: list[str]):
+    """The simple paths from body `at` to `end` over the arcs, each arc with the way it is taken."""
+    if at == end:
+        yield []
+        return
+    for a in arcs:
+        for here, there, forward in ((a.source, a.target, True), (a.target, a.source, False)):
+            if here == at and there not in seen and there != at:
+                for rest in _walks(arcs, there, end, [*seen, at]):
+                    yield [(a, forward), *rest]

@@ -73,7 +73,7 @@ def figures(hand, derivation) -> str:
             for e in st.edges:
                 rel = "⊆" if e.relation == "⊆" else "="
                 what = " (no rule reduces it)" if e.status == "unresolved" else ""
-                what += " (an outer bound: coupled joints)" if e.relation == "⊆" else ""
+                what += f" (an outer bound: {e.bound})" if e.relation == "⊆" else ""
                 equation = MATHML.label(e.name) + MATHML.mo(rel) + MATHML.doprint(e.subgroup)
                 lis.append(f"<li>{math(equation)}{esc(what)}</li>")
             items = '<ul class="edges">' + "".join(lis) + "</ul>"

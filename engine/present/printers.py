@@ -105,14 +105,14 @@ def _headline(a) -> Phrase:
     what = ("uncontrollable displacement set with " + ", ".join(a.actuated) + " actuated"
             if a.actuated else "displacement set of the object")
     verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != "contradicted" else "")
-    if a.derivation.relation == "⊆":  # coupled joints: the derivation is of the uncoupled chains
+    if a.derivation.relation == "⊆":  # coupled joints, or a graph that is not series-parallel
+        why = ("the derivation is of the uncoupled chains, and coupled joints move less" if a.hand.couplings else
+               "the graph is not series-parallel, and each of its paths from the palm to the object carries it")
         if a.certificate is not None:  # the certificate's own dimension first, the bound second
             return Phrase(f"{what}: dim {a.certificate.finite_dim} by the certificate, "
                           + ("inside" if a.agrees else "OUTSIDE") + " the outer bound ", a.result,
-                          f" (dim {a.dim}, {verdict}: the derivation is of the uncoupled chains, and coupled joints"
-                          " move less)")
-        return Phrase(f"{what} ⊆ ", a.result, f" (an outer bound, dim {a.dim}, {verdict}: the derivation is of the"
-                      " uncoupled chains, and coupled joints move less)")
+                          f" (dim {a.dim}, {verdict}: {why})")
+        return Phrase(f"{what} ⊆ ", a.result, f" (an outer bound, dim {a.dim}, {verdict}: {why})")
     return Phrase(f"{what}: ", a.result, f" (dim {a.dim}; {verdict})")
 
 

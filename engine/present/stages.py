@@ -67,7 +67,7 @@ def text(hand: Hand, staged: list[Stage], ascii: bool = False) -> str:
         width = max(len(e.name) for e in st.edges)
         for e in st.edges:
             status = ("  (unresolved)" if e.status == "unresolved" else "") + \
-                ("  (an outer bound: coupled joints)" if e.relation == "⊆" else "")
+                (f"  (an outer bound: {e.bound})" if e.relation == "⊆" else "")
             out.append(f"  {num[e.source]:>3} – {num[e.target]:<3} {e.name:<{width}}  {e.subgroup.render(ascii)}{status}")
     result = "\n".join(out)
     if ascii:

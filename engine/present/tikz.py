@@ -92,7 +92,7 @@ def figures(hand: Hand, derivation) -> str:
             for e in st.edges:
                 what = " (no rule reduces it)" if e.status == "unresolved" else ""
                 rel = r"\subseteq" if e.relation == "⊆" else "="
-                what += " (an outer bound: coupled joints)" if e.relation == "⊆" else ""
+                what += f" (an outer bound: {e.bound})" if e.relation == "⊆" else ""
                 out.append(rf"\item ${_edge_name(e.name)} {rel} {_math(e.subgroup)}${what}")
             out.append(r"\end{itemize}\par}")
     return "\n".join(out)
