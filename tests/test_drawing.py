@@ -39,7 +39,12 @@ def _first_actuation(hand):
     return [r.text for r in hand.actuations[0].axes] if hand.actuations else None
 
 
-@pytest.mark.parametrize("name", CATALOG)
+# In the quick loop, the hands whose joints draw differently (cylindrical and helical with its
+# pitch, prismatic, universal, planar revolutes); the rest, each about a second of CPU, are slow.
+QUICK_DRAWN = ("2F-1CR1HR.hand", "2F-2P-gripper.hand", "3F-2UR1RR.hand", "3F-3RR-planar.hand")
+
+
+@pytest.mark.parametrize("name", [n if n in QUICK_DRAWN else pytest.param(n, marks=pytest.mark.slow) for n in CATALOG])
 def test_draw_every_catalog_hand(tmp_path, name):
     """SVG and PNG files of every catalog hand: well formed, carrying the names of its points."""
     hand = catalog_hand(name)
