@@ -79,7 +79,8 @@ def test_typography():
     assert r"&\text{contact } C_{1} \colon \{\mathbf{S}(C_{1})\} \tag{1}" in eqs
     # a step cites the lemma it applies; the names in its assumptions in math too; JSON keeps their text
     just = tex[tex.index(r"\item[\eqref{eq:11}]"):].split("\n")[0]
-    assert r"by Lemma~\ref{lem:int-GS-GS} applied to \eqref{eq:6}, \eqref{eq:10}" in just
+    assert (r"by Lemma~\ref{lem:int-GS-GS} (the paper's eq. (7)~\cite{rojas2016}) applied to \eqref{eq:6}, "
+            r"\eqref{eq:10}") in just
     assert r"$C_{1}$ $\neq$ $C_{2}$; $\widehat{C_{1}C_{2}}$ $\nparallel$ $\boldsymbol{y}$" in just
     assert a.to_json()["steps"][10]["assumptions"] == ["C1 ≠ C2", "line(C1,C2) ∦ y"]
     # the result in the theorem, near the grasp (gen-G-3R is local)
@@ -168,6 +169,8 @@ def test_the_proof_document_of_the_paper_s_hands(name, tmp_path):
     assert out.index("Theorem 1.") < out.index("Numeric certificate") < out.index("References")
     assert "(numeric)" not in out[:out.index("Numeric certificate")]  # the evidence stays in its section
     assert "Hervé" in out and "Rojas" in out
+    if name == "2F-2RR.hand":  # the paper's equation numbers beside the steps
+        assert re.search(r"by Lemma 3 \(the paper.s eq. \(7\) \[2\]\)", out.replace("\n", " ")), out
     for machine in ("/tmp", "/work", "/home", str(Path.cwd()), str(tmp_path)):
         assert machine not in out.replace("\n", "")
 

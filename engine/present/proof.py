@@ -206,12 +206,15 @@ def lemma(r) -> str:
 
 # -- the theorem --------------------------------------------------------------------------
 
-def _reason(a, s, lemmas: dict) -> str:
+def _reason(a, s, lemmas: dict, rules: dict) -> str:
     """Why step s holds, in the proof: the lemma it applies, the steps it comes from, the assumptions."""
     if s.rule == "contact":
         return tex_text(s.note)
     if s.rule in lemmas:
         out = rf"by Lemma~\ref{{{lemmas[s.rule]}}}"
+        paper = [n for k, n in refs_of(rules[s.rule]) if k == "rojas2016" and n]
+        if paper:  # the paper's equation this step stands beside
+            out += rf" (the paper's {tex_text(paper[0])}~\cite{{rojas2016}})"
     elif s.rule == "serial":
         out = r"the finger's joints and its contact in series: the product of their subgroups~\cite{herve1978}"
     else:
@@ -259,7 +262,8 @@ def theorem(a, c: Content, lemmas: dict) -> list[str]:
             r"Each line equals the one before it, or is built from the lines it names (the closed chains of "
             r"the fingers meet: their sets intersect~\cite{rojas2016}). In a term, $\cdot$ binds tighter "
             r"than $\cap$.", _equations(c), r"\begin{enumerate}"]
-    out += [rf"\item[\eqref{{eq:{s.number}}}] {_reason(a, s, lemmas)}." for s in a.derivation.steps]
+    rules = {r.id: r for r in c.rules}
+    out += [rf"\item[\eqref{{eq:{s.number}}}] {_reason(a, s, lemmas, rules)}." for s in a.derivation.steps]
     out += [r"\end{enumerate}"]
     if a.status not in ("proved", "contradicted"):
         out += [tex_text(f"The last line is {status_phrase(a)}.")]
