@@ -42,6 +42,7 @@ nav:
       - Importing URDF and MJCF: models.md
       - Reading an analysis: results.md
       - Actuation schemes: schemes.md
+      - Designing hands: design.md
       - Pictures: pictures.md
       - The rule language: rules.md
   - Reference:

@@ -5,8 +5,8 @@ compared with the quote.
 In a quote, a line that begins with `…` stands for any lines (none too), a `…` inside a line for
 any text, and the numbers the witness decides are masked on both sides as the golden files'
 comparison masks them (`test_derive.masked`). Commands are `dexgroup …` (run in-process) and
-`cat FILE`, in a scratch folder; `catalogs/hands/` and `tests/models/` are the catalog and the
-test models of the repository. Lines of the README's Python API block show what they return, in
+`cat FILE`, in a scratch folder; `catalogs/hands/`, `catalogs/families/` and `tests/models/` are the
+catalog, the design families and the test models of the repository. Lines of the README's Python API block show what they return, in
 the comment after them."""
 
 from __future__ import annotations
@@ -73,6 +73,8 @@ def matches(quoted: list[str], actual: list[str]) -> bool:
 def _arg(word: str) -> str:
     if word.startswith("catalogs/hands/"):
         return str(HANDS_DIR / word.removeprefix("catalogs/hands/"))
+    if word.startswith("catalogs/families/"):
+        return str(REPO / word)
     if word.startswith("tests/models/"):
         return str(MODELS / word.removeprefix("tests/models/"))
     return word
@@ -97,7 +99,7 @@ def _name(path: Path) -> str:
 
 FILES = [README, *PAGES]
 BLOCKS = {_name(p): checked_blocks(p.read_text(encoding="utf-8"), _name(p)) for p in FILES}
-SLOW_FILES = {"README.md", "docs/tutorial.md"}  # their sessions take half a second or more
+SLOW_FILES = {"README.md", "docs/tutorial.md", "docs/design.md"}  # their sessions take half a second or more
 
 
 def test_the_readme_and_the_docs_have_checked_sessions():
