@@ -6,6 +6,7 @@ computation: MuJoCo's own kinematics of the file at random postures within the j
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -130,3 +131,66 @@ def test_a_tendon_actuator_is_one_actuator_driving_its_joints(tmp_path):
                            held=[{"a_prox": 1.0, "a_dist": 1.0}, {"b_prox": 1.0}])
     assert x.analysis.certificate.finite_dim == expected == 2
     assert "uncontrolled" in analyze(imp.hand).text()
+
+
+# -- (b) contacts where fingertips are -------------------------------------------------------
+
+
+def _off_axes(text: str, tip: str, point, joints: list[str], samples: int = 5) -> float:
+    """The least distance of the contact point from the joints' axes at random postures, by
+    MuJoCo's own forward kinematics of the file."""
+    import mujoco
+
+    from model_kinematics import load, random_posture
+
+    _, m = load(text)
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(1)
+    least = np.inf
+    for _ in range(samples):
+        for n, v in random_posture(m, rng, joints).items():
+            d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]] = v
+        mujoco.mj_kinematics(m, d)
+        b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, tip)
+        c = d.xpos[b] + d.xmat[b].reshape(3, 3) @ point
+        for n in joints:
+            j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+            least = min(least, float(np.linalg.norm(np.cross(c - d.xanchor[j], d.xaxis[j]))))
+    return least
+
+
+def test_a_fingertip_geom_keeps_the_contact_off_the_joint_axes():
+    path = CLASSES / "bare_tips.xml"
+    imp = import_model(path)
+    points = contact_points(imp)
+    # a_tip's mesh geom sits at its origin, on a_dist's axis: the pad geom is taken instead
+    assert "geom 'a_pad' of a_tip: (0.006, 0, 0.02)" in imp.text
+    assert _off_axes(plain(path.read_text()), "a_tip", points["a_tip"], ["a_prox", "a_mid", "a_dist"]) > 5e-3
+    assert not any("C_a_tip" in w for w in imp.warnings)
+    # the plugin hand's fingertip meshes keep their positions (files missing), off every axis
+    plugin = import_model(CLASSES / "plugin_hand.xml")
+    assert all("mesh geom" in f["contact_point"] for f in plugin.report["fingers"]) and not plugin.warnings
+
+
+def test_a_tip_without_geoms_is_warned_about_by_every_later_command(tmp_path, capsys):
+    from dexgroup.cli import main
+
+    imp = import_model(CLASSES / "bare_tips.xml")
+    assert any("C_b_tip" in w and "lies on the axis u_b_dist" in w for w in imp.warnings)
+    assert _off_axes(plain((CLASSES / "bare_tips.xml").read_text()), "b_tip", np.zeros(3), ["b_dist"]) < 1e-9
+    assert "parallel line(b_dist, C_b_tip) u_b_mid" in imp.text  # the degenerate contact is data in the file
+    out = tmp_path / "bare.hand"
+    out.write_text(imp.text)
+    said = "contact C_b_tip of finger b_tip lies on the axis u_b_dist of its own joint b_dist"
+
+    def run(*args):
+        try:
+            main([*args])
+        except SystemExit as exc:
+            assert not exc.code, args
+        return capsys.readouterr().out
+
+    for args in (["analyze", str(out)], ["analyze", str(out), "--format", "markdown"], ["check", str(out)]):
+        assert said in run(*args).replace("\\_", "_"), args  # (markdown escapes the names' _)
+    for args in (["analyze", str(out), "--format", "json"], ["check", str(out), "--format", "json"]):
+        assert [w for w in json.loads(run(*args))["warnings"] if said in w], args

@@ -123,6 +123,16 @@ def _urdf(robot, lines, text: str, path: str) -> Tree:
             raise fail(f"link '{name}' is declared twice", path, text, lines[el], label="duplicate-link")
         links[name] = lines[el]
     bodies = {n: Body(n, None, np.eye(4), line=ln) for n, ln in links.items()}
+    for el in robot.findall("link"):  # candidate contact points: collision, then visual origins; the inertial
+        b = bodies[el.get("name")]
+        for tag in ("collision", "visual"):
+            for k, sub in enumerate(el.findall(tag)):
+                o = sub.find("origin")
+                xyz = _floats(o.get("xyz") if o is not None else None, 3, [0, 0, 0], path, text, lines[sub])
+                b.sites.append((sub.get("name") or f"{tag} {k}", xyz, f"{tag} geometry"))
+        o = el.find("inertial/origin")
+        if o is not None:
+            b.inertial = _floats(o.get("xyz"), 3, [0, 0, 0], path, text, lines[o])
     parent_joint: dict[str, str] = {}
     mimics = []
     for el in robot.findall("joint"):

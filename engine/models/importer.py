@@ -79,7 +79,7 @@ class Finger:
     tip: str
     bodies: list[str]  # palm side first, tip last
     joints: list[FingerJoint]
-    contact_point: np.ndarray  # in the tip's frame
+    contact_point: np.ndarray | None  # in the tip's frame (None: the default, chosen off the joint axes)
     contact_how: str
     contact: str = ""
 
@@ -172,14 +172,8 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             raise DexgroupError(f"tip '{tip}' has no moving joint between it and the palm '{palm}'"
                                 f"{_candidates(tree, palm)}", path=tree.path,
                                 label="bad-tip")
-        tb = tree.bodies[tip]
-        if point is not None:
-            cp, how = point, f"given in {tip}'s frame"
-        elif tb.sites:
-            cp, how = tb.sites[0][1], f"{tb.sites[0][2]} '{tb.sites[0][0]}' of {tip}"
-        else:
-            cp, how = np.zeros(3), f"the origin of {tip}"
-        fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], cp, how))
+        fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], point,
+                              f"given in {tip}'s frame"))
 
     finger_joints = [j for f in fingers for fj in f.joints for j in fj.sources]
     rng = np.random.default_rng(opts.seed)
@@ -203,6 +197,10 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         posture, posture_how = configs[0], "given by --at"
     else:
         posture, posture_how = posture_values(tree, finger_joints, opts.posture)
+
+    for f in fingers:
+        if f.contact_point is None:
+            f.contact_point, f.contact_how = _contact_point(tree, order, f, configs, opts)
 
     def frames(q):
         """Joint lines and contact points in the palm's frame at q."""
@@ -306,6 +304,24 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     report["relations"] = [{"text": r[0], "residual": r[1]} for r in relations]
     report["reference_only"] = [{"text": r[0], "residual": r[1]} for r in comments]
     return Imported(text, hand, witness, report, warnings)
+
+
+def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options):
+    """The default contact point of finger f, in its tip's frame: the first of the tip body's
+    sites and geoms (a mesh geom where its frame is), then its centre of mass, that lies off
+    every axis of the finger's revolute joints at every configuration (a rotation about an
+    axis through the contact cannot move it); else the tip's origin."""
+    kin = [kinematics(tree, order, q) for q in configs]
+    axes = [j.name for b in f.bodies for j in tree.bodies[b].joints if j.kind == "revolute"]
+    tb = tree.bodies[f.tip]
+    candidates = [(p, f"{kind} '{name}' of {f.tip}") for name, p, kind in tb.sites]
+    if tb.inertial is not None:
+        candidates.append((tb.inertial, f"the centre of mass of {f.tip}"))
+    for p, how in candidates:
+        if all(np.linalg.norm(np.cross(T[f.tip][:3, :3] @ p + T[f.tip][:3, 3] - lines[n][0], lines[n][1])) > opts.tol_m
+               for T, lines in kin for n in axes):
+            return np.asarray(p, float), how
+    return np.zeros(3), f"the origin of {f.tip}"  # (on an axis, the relations warn and say so in the file)
 
 
 def axis_ref(fingers: list[Finger], joint: str) -> str:

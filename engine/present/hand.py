@@ -7,6 +7,7 @@ from ..derivation.hand_terms import contact_equivalent, joint_subgroup
 from ..hand.bodies import PALM
 from ..hand.mobility import mobility
 from ..hand.model import Hand
+from ..language.degenerate import degenerate_contacts
 from ..language.validate import resolve_axis
 
 
@@ -41,6 +42,7 @@ def summary_text(hand: Hand) -> str:
     for a in hand.actuations:
         lines.append(f"  actuate {a.name + ': ' if a.name else ''}{' '.join(r.text for r in a.axes)}")
     lines += [f"  {c}" for c in hand.couplings]
+    lines += [f"  warning: {w}" for w in degenerate_contacts(hand)]
     return "\n".join(lines)
 
 
@@ -62,6 +64,7 @@ def summary_json(hand: Hand) -> dict:
         **({"bodies": [b.name for b in hand.bodies], "joints": [_joint_json(j) for j in hand.joints]}
            if not hand.serial else {}),
         "mobility": mobility(hand).model_dump(),
+        "warnings": degenerate_contacts(hand),
         "actuations": [
             {"name": a.name, "axes": [resolve_axis(hand, r)[0].name for r in a.single],
              **({"combined": [[{"ratio": k, "axis": ref.text} for k, ref in c.terms] for c in a.combined]}

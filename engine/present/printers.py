@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from ..algebra import latex as latex_terms, terms
 from ..algebra.latex import TEX_SYMBOL, tex_text
 from ..algebra.terms import Code, Meet, Phrase, Product
+from ..language.degenerate import degenerate_contacts
 
 # -- statuses ------------------------------------------------------------------------------
 # How a status reads, by status: a phrase, or a function giving one of what has the status
@@ -212,8 +213,9 @@ def content(a) -> Content:
         from ..naming.identify import status_text
 
         ident = tuple(Phrase(x) for x in status_text(a.identification))
-    return Content(a.hand.name, a.hand.path, tuple(lines), _headline(a), _mobility(a), _actuation(a), rules_used(a),
-                   ident)
+    warned = tuple(Phrase(f"warning: {w}") for w in degenerate_contacts(a.hand))  # the file's own, every time
+    return Content(a.hand.name, a.hand.path, tuple(lines), _headline(a), warned + _mobility(a), _actuation(a),
+                   rules_used(a), ident)
 
 
 # -- printers ------------------------------------------------------------------------------
@@ -441,6 +443,7 @@ def to_json(a, ascii: bool = False) -> dict:
         ],
         "mobility": {**a.mobility.model_dump(), **({"chain": c.chain_mobility, "object": c.finite_dim} if c else {})},
         "displacement": a.displacement(ascii),
+        "warnings": degenerate_contacts(a.hand),
     }
     if a.identification is not None:
         data["identification"] = a.identification.to_json()
