@@ -10,7 +10,7 @@ import pytest
 
 import dexgroup
 from dexgroup.algebra.terms import Dir
-from dexgroup.certificate.certify import certify
+from dexgroup.certificate.certify import certify, closed_chain
 from dexgroup.certificate.witness import make_witness
 from dexgroup.hand.bodies import bodies, links
 from dexgroup.hand.mobility import mobility
@@ -208,3 +208,33 @@ def test_a_graph_that_is_not_series_parallel_is_left_unreduced_inside_an_outer_b
     assert dim == 2 and a.certificate.finite_dim == dim < a.dim and a.agrees
     code, _, err = run(capsys, "verify", GRAPHS / "bridge.hand", "--claim", "{D}")
     assert code == 2 and "error[not-series-parallel]" in err
+
+
+@pytest.mark.parametrize("name, axis, dim", [("spread", "S:z", 4), ("four-bar", "A:u", 2)])
+def test_a_graph_hand_drawn_away_from_the_grasp_keeps_its_contacts_on_the_object(name, axis, dim):
+    from dexgroup.render.pose import Pose, object_twists
+
+    h = hand(name)
+    w = make_witness(h, 0)
+    cc = closed_chain(h, w)
+    Theta = cc.sample(np.random.default_rng(1), 0.2)
+    assert Theta is not None and np.linalg.norm(Theta) > 0.05
+    pose, g = Pose(h, w, Theta), cc.displacement(Theta)
+    for f in h.fingers:  # each finger carried from its own base reaches the point the object carries
+        c = w.point(f.contact.name)
+        assert np.allclose(pose.point(f.contact.name), g[:3, :3] @ c + g[:3, 3], atol=1e-9)
+    # holding one axis still: the spread joint stills one twist of five, the crank the four-bar's loop
+    assert object_twists(h, w, Theta, frozenset({axis})).shape[1] == dim
+
+
+@SLOW
+def test_the_drawing_shows_a_loop_s_joints_and_links():
+    pytest.importorskip("matplotlib")
+    from dexgroup.render.drawing import drawing
+
+    d = drawing(hand("four-bar"))
+    joints = {e.name for e in d.elements if e.kind == "joint"}
+    assert {"A:u", "B:u", "D:u", "E:u", "A2:u2", "B2:v2"} <= joints
+    (e,) = [e for e in d.elements if e.kind == "link" and e.name == "joint E"]
+    b = next(x for x in d.elements if x.kind == "joint" and x.name == "B:u")
+    assert np.allclose(e.point(-1), (b.point(0) + b.point(1)) / 2)  # E's link ends at the coupler, where B is

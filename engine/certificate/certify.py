@@ -199,6 +199,20 @@ def graph_chain(hand: Hand, w: Witness, locked: frozenset[str] = frozenset()) ->
     return ClosedChain(chains, P if M is None else P @ M)
 
 
+def link_rows(hand: Hand, w: Witness) -> list[tuple[int, int, bool]]:
+    """Where each link of links(hand) first stands among `graph_chain`'s rows (no axis locked):
+    (its first row in the chains' rows taken one after another, its number of rows, whether it
+    is walked forward there; walked back, its rows stand in reverse order)."""
+    sizes = [chain(part_term(x.part, finite=True), w).shape[0] for x in links(hand)]
+    out: dict[int, tuple[int, int, bool]] = {}
+    k = 0
+    for walk in walks(hand):
+        for i, forward in walk:
+            out.setdefault(i, (k, sizes[i], forward))
+            k += sizes[i]
+    return [out[i] for i in range(len(sizes))]
+
+
 def _link_rows(part, locked: frozenset[str], total: int) -> list[str | None]:
     """The axis of each generator row of a link's term (None: a contact's, a spherical joint's)."""
     if isinstance(part, Contact):

@@ -35,7 +35,8 @@ from ..certificate import lie
 from ..certificate.chains import generators
 from ..certificate.witness import make_witness
 from ..derivation.hand_terms import joint_term
-from ..hand.model import Hand
+from ..hand.bodies import links
+from ..hand.model import Hand, Joint
 from . import figure as backend
 from .pose import Pose, configuration, object_twists
 
@@ -276,9 +277,10 @@ def hand_elements(pose: Pose, L: float) -> list[Element]:
         elements.append(Element("frame", name, (_t(np.zeros(3)), _t(L * e)), name, direction=_t(e)))
     elements.append(Element("palm", "palm", (_t(np.zeros(3)),), "palm"))
 
+    start = _anchors(pose)  # where a named body is drawn from: the point of the first joint into it
     for f, joints in pose.joints:
         anchors = []
-        previous = np.zeros(3)
+        previous = start.get(f.base, np.zeros(3))
         for m, (j, axes) in enumerate(joints):
             if j.point is not None:
                 p = pose.point(j.point)
@@ -304,7 +306,7 @@ def hand_elements(pose: Pose, L: float) -> list[Element]:
                 elements.append(Element("joint", j.label, (_t(p),), j.label, j.kind,
                                         term=str(joint_term(j)), finger=f.name))
         c = pose.point(f.contact.name)
-        chain_pts = [np.zeros(3), *anchors, c]
+        chain_pts = [start.get(f.base, np.zeros(3)), *anchors, c]
         elements.append(Element("link", f"finger {f.name}", tuple(_t(q) for q in chain_pts), "", finger=f.name))
         elements.append(Element("contact", f.contact.name, (_t(c),), f.contact.name, term=f.contact.type,
                                 finger=f.name))
@@ -312,8 +314,25 @@ def hand_elements(pose: Pose, L: float) -> list[Element]:
         named = f.contact.normal.name if f.contact.normal is not None else ""
         elements.append(Element("normal", named or f"normal at {f.contact.name}", (_t(c), _t(c + 0.6 * L * n)),
                                 named, direction=_t(n), finger=f.name))
+    for j, axes in pose.hand_joints:  # a graph's own joints: the axis, and the link between its bodies
+        p = pose.point(j.point) if j.point is not None else start.get(j.source or "palm", np.zeros(3))
+        for a, u in zip(j.axes(), axes if j.kind != "spherical" else ()):
+            pts = (_t(p), _t(p + L * u)) if a.motion == "T" else (_t(p - 0.5 * L * u), _t(p + 0.5 * L * u))
+            elements.append(Element("joint", a.name, pts, j.label, {"R": "rotation", "T": "translation"}.get(
+                a.motion, "helical"), _t(u), term=str(joint_term(j))))
+        ends = [start.get(j.source or "palm", np.zeros(3)), p, start.get(j.target or "palm", p)]
+        elements.append(Element("link", f"joint {j.label}", tuple(_t(q) for q in ends), ""))
     elements.append(Element("object", "object", tuple(_t(q) for q in contacts), "object"))
     return elements
+
+
+def _anchors(pose: Pose) -> dict[str, np.ndarray]:
+    """Each named body's drawn place: the point of the first joint (in the file's order) into it."""
+    out: dict[str, np.ndarray] = {}
+    for x in links(pose.hand):
+        if isinstance(x.part, Joint) and x.part.point is not None and x.target not in out:
+            out[x.target] = pose.point(x.part.point)
+    return out
 
 
 def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: dict[str, float] | None = None,

@@ -8,11 +8,12 @@ import numpy as np
 
 from ..algebra.terms import Dir, LineDir
 from ..certificate import lie
-from ..certificate.certify import closed_chain
+from ..certificate.certify import closed_chain, link_rows
 from ..certificate.chains import chain
-from ..derivation.hand_terms import contact_term, joint_term
+from ..derivation.hand_terms import contact_term, joint_term, part_term
 from ..errors import DexgroupError
-from ..hand.model import AxisRef, Hand
+from ..hand.bodies import links
+from ..hand.model import AxisRef, Hand, Joint
 from ..language.validate import no_axis, resolve_axis
 
 
@@ -32,8 +33,8 @@ class Pose:
         self.joints = []  # per finger: (finger, [(joint, the directions of its generators here)])
         self.tangents, self.normals = {}, {}
         self.pitches = getattr(w, "pitches", {})
-        for f, theta in zip(hand.fingers, self.cc.split(self.Theta)):
-            g, k, joints = np.eye(4), 0, []
+        for f, theta, g in self._fingers(hand, w):
+            k, joints = 0, []
             for j in f.joints:
                 C = chain(joint_term(j), w)
                 if j.point is not None:
@@ -59,6 +60,37 @@ class Pose:
                 if d is not None and d.name not in ("x", "y", "z"):
                     self.directions.setdefault(d.name, R @ w.direction(Dir(d.name)))
             self.joints.append((f, joints))
+        # a graph's own joints (`from B to B'`), each at its point as the body it comes from carries it
+        self.hand_joints = [(j, self._axes(j, self.at[j.source or "palm"], w)) for j in hand.joints]
+
+    def _axes(self, j, g: np.ndarray, w) -> list[np.ndarray]:
+        if j.point is not None:
+            self.points.setdefault(j.point, _apply(g, w.point(j.point)))
+        return [g[:3, :3] @ _twist_direction(xi) for xi in chain(joint_term(j), w)]
+
+    def _fingers(self, hand: Hand, w):
+        """Each finger with its joints' angles and the pose of the body it starts from: the palm,
+        or, in a graph of bodies, the body the links before it carry (`link_rows`)."""
+        self.at = {"palm": np.eye(4)}  # the pose of each body (of a graph's; the palm's alone for fingers)
+        if hand.serial:
+            yield from ((f, theta, np.eye(4)) for f, theta in zip(hand.fingers, self.cc.split(self.Theta)))
+            return
+        rows = self.cc.params @ self.Theta if self.cc.params is not None else self.Theta
+        angles = []
+        for first, n, forward in link_rows(hand, w):
+            a = rows[first : first + n]
+            angles.append(a if forward else a[::-1])
+        ls = links(hand)
+        at = self.at
+        for _ in ls:  # each body's pose, from the palm out along the links (a tree of them)
+            for x, a in zip(ls, angles):
+                if x.source in at and x.target not in at:
+                    at[x.target] = at[x.source] @ lie.product(chain(part_term(x.part, finite=True), w), a)
+                elif x.target in at and x.source not in at:
+                    at[x.source] = at[x.target] @ lie.inverse(lie.product(chain(part_term(x.part, finite=True), w), a))
+        of = {id(x.part): a for x, a in zip(ls, angles)}
+        for f in hand.fingers:
+            yield f, np.concatenate([of[id(j)] for j in f.joints] + [of[id(f.contact)]]), at[f.base]
 
     def point(self, p) -> np.ndarray:
         name = getattr(p, "name", p)
@@ -86,6 +118,11 @@ def axis_index(hand: Hand, w) -> dict[str, int]:
     """Where each named axis's parameter sits in the closed chain's Θ (fingers in order,
     each joint's generators in its axes' order, then the contact's)."""
     index, k = {}, 0
+    if not hand.serial:  # a graph of bodies: where each joint's rows first stand in its walks
+        for x, (first, n, forward) in zip(links(hand), link_rows(hand, w)):
+            for i, a in enumerate(x.part.axes() if isinstance(x.part, Joint) else ()):
+                index[a.name] = first + i if forward else first + n - 1 - i
+        return index
     for f in hand.fingers:
         for j in f.joints:
             for i, a in enumerate(j.axes()):
