@@ -56,11 +56,12 @@ def _best(run, clear, clock=time.process_time) -> tuple[float, object]:
 
 
 def _clear() -> None:
-    """Forget every per-hand result the survey memoises, but not the witness or the rules."""
+    """Forget every per-hand result the survey memoises, but not the witness or the rules
+    (what each survey's own run keeps, its `_Rules`, goes with it)."""
     from dexgroup.derivation import hand_terms
-    from dexgroup.actuation import schemes
+    from dexgroup.actuation import programme
 
-    for f in (schemes._options, schemes._complement, hand_terms.joint_term, hand_terms.contact_term):
+    for f in (programme._options, hand_terms.joint_term, hand_terms.contact_term):
         f.cache_clear()
 
 

@@ -26,7 +26,7 @@ A finger's constraint depends only on which of its own axes are locked
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cache, lru_cache
+from functools import lru_cache
 from itertools import product as cartesian
 from math import comb, prod
 
@@ -157,6 +157,7 @@ class _Rules:
         self.groups = lru_cache(maxsize=None)(self._groups)
         self.reduce = lru_cache(maxsize=None)(self._reduce)
         self.outcome = lru_cache(maxsize=None)(self._outcome)
+        self.complement = lru_cache(maxsize=None)(_complement)  # the run's, not the module's: it keys on the hand
 
     def _finger(self, i: int, mask: int) -> Term:
         locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
@@ -185,7 +186,7 @@ class _Rules:
         t = self.engine.present(t)[1]
         if not has_meet(t):
             return Outcome(t, _proved_dim(t, self.engine), "proved")
-        return Outcome(t, tangent_dim(self.hand, t), "unresolved")
+        return Outcome(t, tangent_dim(self.hand, t, self.complement), "unresolved")
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
         """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
@@ -317,7 +318,6 @@ def _proved_dim(t: Term, engine: Engine) -> int:
     return term_dim(t, engine.hand, engine)[0]
 
 
-@cache
 def _complement(hand: Hand, part: Term) -> np.ndarray:
     """Rows spanning the twists that a part's tangent space at the grasp excludes
     (none claimed where the part is singular at the grasp, or is a product with
@@ -327,11 +327,12 @@ def _complement(hand: Hand, part: Term) -> np.ndarray:
     return _excluded(chain(part, make_witness(hand, 0)), np.random.default_rng(0))
 
 
-def tangent_dim(hand: Hand, t: Term) -> int:
+def tangent_dim(hand: Hand, t: Term, complement=_complement) -> int:
     """Dimension of an unreduced intersection's tangent space at the grasp, at the
     witness: 6 minus the rank of the parts' excluded twists. Zero means first-order
     rigid, hence rigid: the scheme controls the object although no rule reduced the
     intersection to {I}. A positive value is an upper bound at a branch point; the
-    finite survey (`verify`) says what the set does nearby."""
+    finite survey (`verify`) says what the set does nearby. `complement`: `_complement`,
+    or a run's memo of it (`_Rules.complement`)."""
     parts = t.parts if isinstance(t, Meet) else (t,)
-    return 6 - lie.rank(np.vstack([_complement(hand, p) for p in parts]))
+    return 6 - lie.rank(np.vstack([complement(hand, p) for p in parts]))

@@ -3,8 +3,6 @@ two subgroups whose intersection a rule reduces), or numerically at the hand's w
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
 from ..algebra.terms import Product, Sub, Term, factors
@@ -25,9 +23,14 @@ def term_dim(t: Term, hand: Hand, engine: Engine) -> tuple[int, str]:
         if hit is not None and isinstance(hit[1], Sub):
             d = a.dim + b.dim - hit[1].dim
             return d, f"dim A·B = dim A + dim B − dim(A ∩ B), A ∩ B = {hit[1]} by {hit[0].id}"
-    return _numeric_dim(t, hand), "numeric (certificate)"
+    return _numeric_dim(t, hand, engine), "numeric (certificate)"
 
 
-@lru_cache(maxsize=4096)
-def _numeric_dim(t: Term, hand: Hand) -> int:
-    return generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))
+def _numeric_dim(t: Term, hand: Hand, engine: Engine) -> int:
+    """At the hand's witness; memoised in the run's engine (a module's cache would keep every
+    hand analysed)."""
+    key = ("numeric dim", t, hand)
+    d = engine.memo.get(key)
+    if d is None:
+        d = engine.memo[key] = generic_dim(t, make_witness(hand, 0), np.random.default_rng(7))
+    return d
