@@ -114,3 +114,17 @@ def test_design_writes_each_design_as_a_hand_that_analyses_to_the_target(tmp_pat
 def test_a_target_names_the_palm_only(target):
     with pytest.raises(DexgroupError, match="palm's directions"):
         design(Problem(target, (3, 3), SMALL))
+
+
+@pytest.mark.slow
+def test_the_whole_vocabulary_gives_g_z_hands_of_at_most_six_joints_each_proved(tmp_path):
+    """The issue's problem, `design --target 'G(z)' --fingers 3 --max-joints 2` (22,068 fingers):
+    designs cheapest first, the cheapest of at most 6 joints (three planar 2R fingers are 6), each
+    written .hand analysing to {G(z)}, proved, the certificate agreeing, nothing left uncontrolled."""
+    result = design(Problem("G(z)", (3, 3), Vocabulary(max_joints=2), limit=3))
+    assert len(result.designs) == 3 and result.designs[0].joints <= 6
+    assert [d.key for d in result.designs] == sorted(d.key for d in result.designs)
+    for d in result.designs:
+        a = dexgroup.analyze(dexgroup.loads(d.check["hand"]), suggest=False)
+        assert a.status == "proved" and str(a.result) == "{G(z)}" and a.ok
+        assert a.certificate.finite_dim == 3 and [x.dim for x in a.actuation] == [0]
