@@ -190,7 +190,10 @@ def test_a_tip_without_geoms_is_warned_about_by_every_later_command(tmp_path, ca
             assert not exc.code, args
         return capsys.readouterr().out
 
-    for args in (["analyze", str(out)], ["analyze", str(out), "--format", "markdown"], ["check", str(out)]):
+    for args in (["analyze", str(out)], ["analyze", str(out), "--format", "markdown"], ["check", str(out)],
+                 ["schemes", str(out), "--limit", "1"], ["schemes", str(out), "--minimal"], ["verify", str(out)]):
         assert said in run(*args).replace("\\_", "_"), args  # (markdown escapes the names' _)
-    for args in (["analyze", str(out), "--format", "json"], ["check", str(out), "--format", "json"]):
+    for args in (["analyze", str(out), "--format", "json"], ["check", str(out), "--format", "json"],
+                 ["schemes", str(out), "--format", "json"], ["schemes", str(out), "--minimal", "--format", "json"],
+                 ["verify", str(out), "--format", "json"]):
         assert [w for w in json.loads(run(*args))["warnings"] if said in w], args

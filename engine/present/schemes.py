@@ -11,6 +11,7 @@ import json
 
 from ..errors import require
 from ..hand.model import Hand
+from .caveats import warned_json, warned_text
 
 LIMIT = 20  # classes printed by default (`--limit N`)
 
@@ -89,6 +90,7 @@ def _header(hand: Hand, s, m, obj) -> list[str]:
     return out
 
 
+@warned_text
 def schemes_text(hand: Hand, s, m, obj: int | None = None, ascii: bool = False, limit: int = LIMIT) -> str:
     out = _header(hand, s, m, obj)
     failing = s.failing()
@@ -147,6 +149,7 @@ def _mobility(m, obj) -> dict:
     return {**m.model_dump(), **({"object": obj} if obj is not None else {})}
 
 
+@warned_json
 def schemes_json(hand: Hand, s, m, obj: int | None = None, ascii: bool = False) -> dict:
     failing = [{"count": sum(c.count for c in classes),
                 "uncontrollable": _unc(classes[0].outcome, ascii),
@@ -184,6 +187,7 @@ def stream_failing(s, write, ascii: bool = False) -> int:
 # -- the fewest actuators, and every size --------------------------------------------
 
 
+@warned_text
 def minimal_text(hand: Hand, s, m, obj, limit: int = LIMIT) -> str:
     if s is None:
         return (f'hand "{hand.name}": no choice of actuated axes controls the object, not even all '
@@ -205,6 +209,7 @@ def minimal_text(hand: Hand, s, m, obj, limit: int = LIMIT) -> str:
     return "\n".join(out)
 
 
+@warned_json
 def minimal_json(hand: Hand, s, m, obj) -> dict:
     data = None
     if s is not None:
@@ -215,6 +220,7 @@ def minimal_json(hand: Hand, s, m, obj) -> dict:
     return {"hand": hand.name, "mobility": _mobility(m, obj), "schemes": {"minimal": data}}
 
 
+@warned_text
 def sizes_text(hand: Hand, surveys, m) -> str:
     J = len(hand.axes())
     out = [f'hand "{hand.name}": how many schemes of K actuated axes control the object, K = 0 … {J} (M = {m.M})',
@@ -228,6 +234,7 @@ def sizes_text(hand: Hand, surveys, m) -> str:
     return "\n".join(out)
 
 
+@warned_json
 def sizes_json(hand: Hand, surveys, m, obj) -> dict:
     return {"hand": hand.name, "mobility": _mobility(m, obj),
             "schemes": {"sizes": [{"size": s.size, "total": s.total, "controlling": s.controlling} for s in surveys]}}

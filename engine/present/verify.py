@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..hand.mobility import mobility
 from ..hand.model import Hand
+from .caveats import warned_json, warned_text
 
 if TYPE_CHECKING:  # annotations only: the certificate's modules need numpy, which `check` does not load
     from ..certificate.certify import Certificate
@@ -35,6 +36,7 @@ def _claim_verdict(c: Comparison) -> list[str]:
     return out
 
 
+@warned_text
 def verify_text(hand: Hand, cert: Certificate, term, comparison: Comparison | None) -> str:
     m = mobility(hand)
     s = cert.summary()
@@ -64,6 +66,7 @@ def verify_text(hand: Hand, cert: Certificate, term, comparison: Comparison | No
     return "\n".join(out)
 
 
+@warned_json
 def verify_json(hand: Hand, cert: Certificate, term, comparison: Comparison | None) -> dict:
     data = {"hand": hand.name, "mobility": mobility(hand).model_dump(), "certificate": cert.summary()}
     if comparison is not None:
