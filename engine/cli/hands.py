@@ -7,7 +7,9 @@ import textwrap
 
 import click
 
-from .. import api
+from ..hand.mobility import mobility
+from ..present.hand import summary_json, summary_text
+from ..sources import catalog as hands, load
 from .common import FORMATS, _emit
 
 
@@ -16,10 +18,10 @@ from .common import FORMATS, _emit
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 def check(file: str, fmt: str) -> None:
     """Parse and validate FILE; one line per finger, and the structural mobility."""
-    hand = api.load(file)
+    hand = load(file)
     # Only the format asked for: on a 1 MB file each costs a fifth of a second or more.
-    click.echo(json.dumps(api.summary_json(hand), indent=2, ensure_ascii=False) if fmt == "json"
-               else api.summary_text(hand))
+    click.echo(json.dumps(summary_json(hand), indent=2, ensure_ascii=False) if fmt == "json"
+               else summary_text(hand))
 
 
 @click.command()
@@ -27,10 +29,10 @@ def check(file: str, fmt: str) -> None:
 def catalog(fmt: str) -> None:
     """The catalog's hands: each name, which any command takes in place of a FILE."""
     rows: list[dict] = []
-    for name, path in api.catalog().items():
-        hand = api.load(path)
+    for name, path in hands().items():
+        hand = load(path)
         rows.append({"name": name, "file": str(path), "fingers": len(hand.fingers), "axes": len(hand.axes()),
-                     "M": api.mobility(hand).M, "description": _leading_comment(path)})
+                     "M": mobility(hand).M, "description": _leading_comment(path)})
     width = max(len(str(r["name"])) for r in rows)
     text = "\n".join(f"{r['name']:<{width}}  {r['fingers']} fingers, {r['axes']:>2} axes, M = {r['M']:<2}  {r['description']}"
                      for r in rows)
