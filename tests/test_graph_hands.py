@@ -46,6 +46,15 @@ def test_a_loop_inside_a_finger_adds_to_the_graph_s_cycle_rank(name, loops, F):
     assert sum("coupler" in (x.source, x.target) for x in links(h)) == 3
 
 
+def test_check_prints_the_bodies_and_the_hand_s_own_joints(capsys):
+    code, out, _ = run(capsys, "check", GRAPHS / "four-bar.hand")
+    lines = out.splitlines()
+    assert code == 0 and lines[1] == "  bodies: coupler rocker"
+    assert "  finger 1: 2 joints (2 dof), contact C1 point-with-friction: R(A, u) · R(B, u) (to coupler) · S(C1)" in lines
+    assert lines[-3:-1] == ["  joint D from palm to rocker: R(D, u) (1 dof)", "  joint E from rocker to coupler: R(E, u) (1 dof)"]
+    assert lines[-1] == "  structural mobility, eq. (2): L = 7, J = 8, F = 12, λ = 2, M = 0"
+
+
 def test_a_serial_hand_has_no_bodies_and_its_graph_is_as_before():
     h = dexgroup.load("2F-2RR")
     assert h.serial and h.bodies == () and h.joints == ()
@@ -118,33 +127,40 @@ def first_order_dim(h: dexgroup.Hand, seed: int) -> int:
     """The object's twists at the grasp, computed here from the model alone: every body but the
     palm has an unknown twist, every joint and contact an unknown rate per generator, and each
     edge from body a to body b says V_b − V_a = Σ ξ θ̇. The hands here have revolute joints and
-    point contacts with friction (three rotations about the contact point) only."""
+    point contacts with friction (three rotations about the contact point) only; a coupling ties
+    its axes' rates."""
     w = make_witness(h, seed)
-    edges = []  # (a, b, generators as columns)
+    edges = []  # (a, b, generators as columns, the axis of a joint's)
     for f in h.fingers:
         a = f.base
         for k, j in enumerate(f.joints, 1):
             assert j.kind == "revolute"
             b = j.target or f"{f.name}.{k}"
-            edges.append((a, b, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))]))
+            edges.append((a, b, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))], j))
             a = b
         assert f.contact.type == "point-with-friction"
-        edges.append((a, "object", [_rotation(w.point(f.contact.name), e) for e in np.eye(3)]))
+        edges.append((a, "object", [_rotation(w.point(f.contact.name), e) for e in np.eye(3)], None))
     for j in h.joints:
-        edges.append((j.source, j.target, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))]))
-    bodies = sorted({b for a, b, _ in edges} | {a for a, _, _ in edges} - {"palm"})
+        edges.append((j.source, j.target, [_rotation(w.point(j.point), w.direction(Dir(j.directions[0].name)))], j))
+    bodies = sorted({b for _, b, _, _ in edges} | {a for a, _, _, _ in edges} - {"palm"})
     where = {b: 6 * i for i, b in enumerate(bodies)}
-    rates = sum(len(g) for *_, g in edges)
-    A = np.zeros((6 * len(edges), 6 * len(bodies) + rates))
-    col = 6 * len(bodies)
-    for r, (a, b, gens) in enumerate(edges):
+    rates = sum(len(g) for _, _, g, _ in edges)
+    A = np.zeros((6 * len(edges) + len(h.couplings), 6 * len(bodies) + rates))
+    col, rate = 6 * len(bodies), {}
+    for r, (a, b, gens, j) in enumerate(edges):
         rows = slice(6 * r, 6 * r + 6)
         A[rows, where[b] : where[b] + 6] += np.eye(6)
         if a != "palm":
             A[rows, where[a] : where[a] + 6] -= np.eye(6)
+        if j is not None:
+            rate[j.axes()[0].name] = col
         for g in gens:
             A[rows, col] = -g
             col += 1
+    for r, c in enumerate(h.couplings, 6 * len(edges)):  # θ̇ of the follower = Σ ratio · θ̇ of a leader
+        A[r, rate[c.axis.text]] = 1.0
+        for ratio, ref in c.terms:
+            A[r, rate[ref.text]] -= ratio
     _, s, Vt = np.linalg.svd(A)
     N = Vt[int(np.sum(s > 1e-9 * s[0])) :].T  # the solutions
     return int(np.linalg.matrix_rank(N[where["object"] : where["object"] + 6], tol=1e-9))
@@ -238,3 +254,14 @@ def test_the_drawing_shows_a_loop_s_joints_and_links():
     (e,) = [e for e in d.elements if e.kind == "link" and e.name == "joint E"]
     b = next(x for x in d.elements if x.kind == "joint" and x.name == "B:u")
     assert np.allclose(e.point(-1), (b.point(0) + b.point(1)) / 2)  # E's link ends at the coupler, where B is
+
+
+@SLOW
+@pytest.mark.parametrize("name, coupling, dim", [("spread", "couple A2:u2 = 1.0 * A1:u1", 4),
+                                                 ("four-bar", "couple E = -1.0 * A", 2)])
+def test_a_coupled_graph_hand_is_an_outer_bound_its_certificate_counts(name, coupling, dim):
+    text = (GRAPHS / f"{name}.hand").read_text(encoding="utf-8").rstrip().removesuffix("}") + f"    {coupling}\n}}\n"
+    h = dexgroup.loads(text, f"{name}-coupled.hand")
+    a = dexgroup.analyze(h)
+    assert a.derivation.relation == "⊆" and a.agrees
+    assert a.certificate.finite_dim == first_order_dim(h, 0) == dim < a.dim
