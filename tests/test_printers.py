@@ -70,6 +70,9 @@ def test_rules_used_footer():
                  {"key": "lee2013", "locator": ""}]}
     # a local rule makes the result local: equal near the grasp, which every format says
     assert a.to_json()["displacement"]["scope"] == "local" and "proved; near the grasp)" in a.text()
+    # its actuate line is proved by global facts alone (S(C1) ∩ S(C2)): a set, not a germ
+    assert a.to_json()["actuation"][0]["uncontrollable"]["scope"] == "global"
+    assert "uncontrolled (dim 1, proved)\n" in a.text()
     # only rules of the rule set: the serial, relations and contact steps are not listed
     assert {s.rule for s in a.derivation.steps} - {r.id for r in rules_used(a)} == {"contact", "serial", "relations"}
 

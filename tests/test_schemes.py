@@ -334,7 +334,7 @@ def test_analyze_reports_the_files_actuation_lines():
     a = analyze(catalog_hand("2F-2RR"), certificate=False)
     assert a.to_json()["actuation"] == [{
         "name": None, "actuated": ["A1:u1", "A2:u2", "B1:v1", "B2:v2"],
-        "uncontrollable": {"expression": "{R(C1, line(C1,C2))}", "dim": 1, "status": "proved"},
+        "uncontrollable": {"expression": "{R(C1, line(C1,C2))}", "dim": 1, "status": "proved", "scope": "global"},
     }]
 
 

@@ -168,7 +168,9 @@ def _actuation(a) -> tuple[Phrase, ...]:
             tail = [": leaves at most ", x.result, f" uncontrolled (an outer bound, dim {x.dim},"
                     f" {status_phrase(x)})"]
         else:
-            tail = [": leaves ", x.result, f" uncontrolled (dim {x.dim}, {status_phrase(x)})"]
+            near = SCOPE["local"] if x.analysis is not None and x.analysis.scope == "local" and \
+                x.status != "contradicted" else ""
+            tail = [": leaves ", x.result, f" uncontrolled (dim {x.dim}, {status_phrase(x)}{near})"]
         out.append(Phrase(*head, *tail))
         if x.analysis is not None and x.analysis.model is not None:
             out += [Phrase("  " + line) for line in x.analysis.model.lines("uncontrolled")]
@@ -473,6 +475,7 @@ def to_json(a, ascii: bool = False) -> dict:
     data["actuation"] = [
         {"name": x.name, "actuated": list(x.actuated),
          "uncontrollable": {"expression": p.doprint(x.result), "dim": x.dim, "status": x.status,
+                            **({"scope": x.analysis.scope} if x.analysis is not None else {}),
                             **({"named": p.doprint(x.identification.name)} if x.identification is not None
                                and x.identification.name is not None else {}),
                             **({"relation": x.relation} if x.relation != "=" else {}),
