@@ -221,3 +221,19 @@ def test_the_api_loads_a_model_at_a_posture():
     assert a.model is not None and a.model.report.finite_dim == 3
     with pytest.raises(DexgroupError):
         dexgroup.analyze(hand, posture="reference")  # a Hand is not re-read at another posture
+
+
+def test_schemes_at_a_posture_count_the_degenerate_ones(capsys):
+    """2F-2RR's architecture with finger a coupled: 3 actuable axes (a_prox drives a_dist), M = 3,
+    one scheme, which fails generically (the rotation about the contacts' line escapes), and at
+    a generic posture of the model too. The allegro-like MJCF at its reference posture (straight
+    fingers) has fewer schemes rigid at first order than its architecture generically."""
+    tips = [a for t in TIPS["mimic_2f.urdf"] for a in ("--tip", t)]
+    data = run_json(capsys, "schemes", str(MODELS / "mimic_2f.urdf"), "--posture", "random:1", *tips)
+    m = data["model"]
+    assert (m["posture"]["how"], m["size"], m["rigid_generic"], m["rigid"]) == ("random:1", 3, 0, 0)
+    assert m["degenerate_at_least"] == 0
+    data = run_json(capsys, "schemes", str(MODELS / "allegro_like.xml"))
+    m = data["model"]
+    assert m["posture"]["how"] == "reference" and m["rigid_generic"] > 0
+    assert m["rigid"] < m["rigid_generic"] and m["degenerate_at_least"] == m["rigid_generic"] - m["rigid"]

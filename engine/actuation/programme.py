@@ -17,7 +17,7 @@ import numpy as np
 from ..certificate import lie
 from ..certificate.chains import chain
 from ..certificate.coupling import excluded_twists
-from ..certificate.witness import make_witness
+from ..certificate.witness import make_witness, model_witness
 from ..derivation.hand_terms import finger_term
 from ..hand.couplings import actuable
 from ..hand.model import Hand
@@ -65,7 +65,10 @@ class _Option:
 
 @lru_cache(maxsize=64)
 def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option]]:
-    w = make_witness(hand, seed)
+    """Finger i's options at the witness of `seed`, or (seed −1) at the hand's own coordinates."""
+    w = make_witness(hand, seed) if seed >= 0 else model_witness(hand)
+    assert w is not None  # (seed −1 only for a hand with coordinates)
+    seed = max(seed, 0)
     rng = np.random.default_rng(seed)
     f = hand.fingers[i]
 
@@ -267,7 +270,7 @@ def _weights(size: int, L: int, rem: int) -> np.ndarray:
     return np.array([comb(rem, size - j) for j in range(L)], dtype=np.int64)
 
 
-def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None):
+def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None, seed: int = 0):
     """The layers over the fingers in `order`, how many schemes are rigid at first order,
     and (with `keep_rigid`) the final state that stands for all of them, else None.
 
@@ -279,9 +282,9 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
     schemes are counted as all schemes less those in the states that are not. `settled(n)`
     is told, batch by batch, how many schemes are known rigid so far: all of them, less
     those that still pass through a mobile state (each with all its completions by the
-    fingers to come)."""
-    options = [_options(hand, i)[1] for i in order]
-    caps = [len(_options(hand, i)[0]) for i in order]
+    fingers to come). `seed` −1: at the hand's own coordinates (a model's posture) instead."""
+    options = [_options(hand, i, seed)[1] for i in order]
+    caps = [len(_options(hand, i, seed)[0]) for i in order]
     L = size + 1
     front = _Front.initial(L)
     layers: list[_Layer] = []

@@ -248,6 +248,16 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
     return result
 
 
+def rigid_at_model(hand: Hand, size: int) -> int | None:
+    """How many schemes of `size` axes are rigid at first order at the hand's own coordinates (a
+    model's geometry in its posture), counted as the survey counts them at its witness; None for
+    a hand without coordinates. The survey's count less this one is the schemes that control
+    the object generically and are degenerate at the model's posture."""
+    if hand.coordinates is None or size > len(actuable_axes(hand)):
+        return None
+    return _programme(hand, size, _order(hand), seed=-1)[2]
+
+
 def sizes(hand: Hand, rules=None, progress=None) -> list[Survey]:
     """The survey for every K from 0 to J (`schemes --size all`)."""
     out, memo = [], _Rules(hand, rules)

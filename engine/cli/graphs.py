@@ -9,13 +9,13 @@ from pathlib import Path
 
 import click
 
-from .. import api
 from ..derivation.engine import derive
 from ..derivation.graph import constraint_graph
 from ..derivation.stages import stages as reductions
 from ..errors import DexgroupError, require
 from ..present import graph as gr, stages as st
-from .common import FORCE, FORMATS, MODEL_SUFFIXES, Choice, _axes, _emit, _plain, _write_new
+from .common import FORCE, FORMATS, Choice, _axes, _emit, _plain, _write_new
+from .models import load_file, model_options
 
 
 @click.command()
@@ -25,10 +25,12 @@ from .common import FORCE, FORMATS, MODEL_SUFFIXES, Choice, _axes, _emit, _plain
 @click.option("--stages", is_flag=True, help="The graph as written, after serial reduction and after each parallel reduction.")
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation in the text output.")
 @click.option("-o", "--output", type=click.Path(), help="Write to OUT; .svg, .png or .pdf are drawn by Graphviz's dot.")
+@model_options
 @FORCE
-def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | None, force: bool) -> None:
-    """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4)."""
-    hand = api.load(file)
+def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | None, force: bool, **model) -> None:
+    """The graph of kinematic constraints of FILE (step 3), or with --stages its reductions (step 4);
+    FILE may be a URDF or MJCF model, read as `import` reads it."""
+    hand = load_file(file, **model)
     if stages:
         staged = reductions(hand, derive(hand))
         dot, data, text = st.to_dot(hand, staged), st.to_json(hand, staged, ascii), st.text(hand, staged, ascii)
@@ -62,8 +64,9 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
 @click.option("-o", "--output", required=True, type=click.Path(), help="OUT.svg, OUT.png or OUT.pdf.")
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True,
               help="What to print besides the file: a summary, or the drawing's data (coordinates of every element).")
+@model_options(at=False)
 @FORCE
-def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: str, force: bool) -> None:
+def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: str, force: bool, **model) -> None:
     """A 3-D drawing of FILE's hand at its witness geometry (a URDF or MJCF model: at its real
     geometry, imported with the defaults of `import`): links, joint axes, contacts with their
     normals, and the object's free motions as screw axes."""
@@ -75,13 +78,12 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
                             label="bad-output")
     require("matplotlib", "dexgroup draw", output)
     geometry = where = None
-    if Path(file).suffix.lower() in MODEL_SUFFIXES:  # a URDF or MJCF model: drawn at its real geometry
-        from ..models.importer import Options, import_model  # numpy
+    hand = load_file(file, **model)
+    if hand.coordinates is not None:  # a URDF or MJCF model: drawn at its own geometry in its posture
+        from ..certificate.witness import model_witness  # numpy
 
-        imp = import_model(file, Options())
-        hand, geometry, where = imp.hand, imp.witness, f"real geometry of {file} at its grasp configuration"
-    else:
-        hand = api.load(file)
+        geometry = model_witness(hand)
+        where = f"real geometry of {file} in its {hand.coordinates.how} posture"
     values = {}
     for item in at:
         name, _, value = item.partition("=")

@@ -11,6 +11,7 @@ from ..errors import DexgroupError, require
 from ..present import schemes as rep
 from .analyze import RULES, user_rules
 from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new
+from .models import load_file, model_options
 
 
 class _Size(click.ParamType):
@@ -40,13 +41,15 @@ class _Size(click.ParamType):
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
 @RULES
+@model_options
 @FORCE
 def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: int | None, plot: str | None,
-            fmt: str, ascii: bool, rule_files: tuple[str, ...], force: bool) -> None:
-    """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others."""
+            fmt: str, ascii: bool, rule_files: tuple[str, ...], force: bool, **model) -> None:
+    """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others.
+    FILE may be a URDF or MJCF model, read as `import` reads it."""
     from ..actuation.schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey  # numpy
 
-    hand = api.load(file)
+    hand = load_file(file, **model)
     m = api.mobility(hand)
     n_axes = len(actuable_axes(hand))  # a coupled follower is driven by its leaders' actuator
     if plot and size != "all":
@@ -80,7 +83,10 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
                 s = fewest(hand, rules, progress=progress)
                 done = s is None or s.complete
                 obj = object_dim()
-                _emit(fmt, _plain(rep.minimal_text(hand, s, m, obj, limit), ascii), rep.minimal_json(hand, s, m, obj))
+                text, data = rep.minimal_text(hand, s, m, obj, limit), rep.minimal_json(hand, s, m, obj)
+                if s is not None:
+                    text, data = _at_model(hand, s, text, data)
+                _emit(fmt, _plain(text, ascii), data)
             else:
                 table = sizes(hand, rules, progress=progress)
                 done = table[-1].complete
@@ -110,8 +116,28 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
         rep.stream_failing(result, sys.stdout.write, ascii)
     else:
         obj = object_dim()
-        _emit(fmt, _plain(rep.schemes_text(hand, result, m, obj, ascii, limit), ascii),
-              rep.schemes_json(hand, result, m, obj, ascii))
+        text, data = _at_model(hand, result, rep.schemes_text(hand, result, m, obj, ascii, limit),
+                               rep.schemes_json(hand, result, m, obj, ascii))
+        _emit(fmt, _plain(text, ascii), data)
     if not result.complete:
         click.echo("interrupted: the summary above covers the schemes classified so far", err=True)
         sys.exit(130)
+
+
+def _at_model(hand, s, text: str, data: dict) -> tuple[str, dict]:
+    """For a model's hand: the schemes rigid at first order at the model's own geometry in its
+    posture, against those at the generic witness; those rigid generically and not there are
+    degenerate at the posture, at least as many as the difference (more where some scheme is
+    rigid there and not generically)."""
+    from ..actuation.schemes import rigid_at_model
+
+    there = rigid_at_model(hand, s.size) if s.complete else None
+    if there is None or hand.coordinates is None:
+        return text, data
+    c = hand.coordinates
+    degenerate = max(s.rigid - there, 0)
+    text += (f"\n  at the model's own geometry ({c.how} posture): {there:,} of the {s.size}-axis schemes are rigid at"
+             f" first order there, against {s.rigid:,} generically; at least {degenerate:,} degenerate at this posture")
+    data["model"] = {"posture": {"how": c.how, "values": dict(c.posture)}, "size": s.size, "rigid": there,
+                     "rigid_generic": s.rigid, "degenerate_at_least": degenerate}
+    return text, data
