@@ -136,8 +136,8 @@ def _at_model(hand, s, text: str, data: dict) -> tuple[str, dict]:
         return text, data
     c = hand.coordinates
     degenerate = max(s.rigid - there, 0)
-    text += (f"\n  at the model's own geometry ({c.how} posture): {there:,} of the {s.size}-axis schemes are rigid at"
-             f" first order there, against {s.rigid:,} generically; at least {degenerate:,} degenerate at this posture")
+    text += (f"\n  at the model's own geometry ({c.how} posture): {rep.plural(there, 'scheme')} of {s.size} axes rigid"
+             f" at first order there, {s.rigid:,} generically; at least {degenerate:,} degenerate at this posture")
     data["model"] = {"posture": {"how": c.how, "values": dict(c.posture)}, "size": s.size, "rigid": there,
                      "rigid_generic": s.rigid, "degenerate_at_least": degenerate}
     return text, data
