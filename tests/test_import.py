@@ -219,7 +219,7 @@ def test_coupled_model(model):
     real = certify(imp.hand, witness=imp.witness)
     assert (real.tangent_dim, real.finite_dim, real.chain_mobility) == (3, 3, 3)
     assert "⊆" in a.text() and "outer bound" in a.text()
-    assert import_model(MODELS / model).text == imp.text  # stable
+    assert import_model(MODELS / model, Options(posture="random:0")).text == imp.text  # stable
 
 
 def test_mimic_model_reports_what_it_skipped():

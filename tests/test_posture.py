@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 import dexgroup
+import dexgroup.models.importer
 from dexgroup.cli.main import main
 from dexgroup.errors import DexgroupError
 
@@ -237,3 +238,38 @@ def test_schemes_at_a_posture_count_the_degenerate_ones(capsys):
     m = data["model"]
     assert m["posture"]["how"] == "reference" and m["rigid_generic"] > 0
     assert m["rigid"] < m["rigid_generic"] and m["degenerate_at_least"] == m["rigid_generic"] - m["rigid"]
+
+
+def test_a_hand_file_from_import_keeps_the_models_geometry(tmp_path, capsys):
+    """`import` writes the model's coordinates at the posture into the .hand file; `analyze` of
+    that file evaluates the certificate there as `analyze` of the model does."""
+    out = tmp_path / "tendon.hand"
+    main(["import", str(MODELS / "tendon_2f.xml"), "--posture", "random:1", "-o", str(out)])
+    capsys.readouterr()
+    text = out.read_text()
+    assert 'coordinates "random:1" from "tendon_2f.xml" {' in text and 'joint "a_prox" = ' in text
+    from_file = run_json(capsys, "analyze", str(out))["certificate"]["model"]
+    from_model = run_json(capsys, "analyze", str(MODELS / "tendon_2f.xml"), "--posture", "random:1")["certificate"]["model"]
+    keys = ("tangent_dim", "finite_dim", "verdict", "generic")
+    assert [from_file[k] for k in keys] == [from_model[k] for k in keys] == [3, 3, "finite", True]
+    assert from_file["posture"]["values"] == pytest.approx(from_model["posture"]["values"])
+    assert _same_span(np.array([_screw_twist(s) for s in from_file["free"]]).T,
+                      np.array([_screw_twist(s) for s in from_model["free"]]).T)
+
+
+COORDINATE_ERRORS = [
+    (lambda t: t.replace("u_a_dist = (0, 1, 0)", "u_a_dist = (0, 1, 0.2)"), "u_a_dist is 11° from", "u_a_dist ="),
+    (lambda t: t.replace("        b_prox = ", "        q_prox = "), "q_prox is not a point nor a direction", "q_prox ="),
+    (lambda t: t.replace("        u_b_dist = (-3.58979303e-09, -1, 0)\n", ""), "no vector for u_b_dist", "coordinates"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(COORDINATE_ERRORS)))
+def test_coordinates_that_break_the_relations_are_located_errors(k, tmp_path):
+    edit, words, at = COORDINATE_ERRORS[k]
+    text = edit(dexgroup.models.importer.import_model(MODELS / "tendon_2f.xml").text)
+    with pytest.raises(DexgroupError) as exc:
+        dexgroup.loads(text, "t.hand")
+    err = exc.value
+    assert err.label == "bad-coordinates" and words in err.message, err.message
+    assert text.splitlines()[err.span.line - 1].strip().startswith(at)

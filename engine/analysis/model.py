@@ -45,7 +45,8 @@ class AtModel:
     def lines(self, what: str = "free") -> list[str]:
         """The text's lines: the posture, the dimensions and verdict, then each screw."""
         r, c = self.report, self.coordinates
-        head = (f"at the model's own geometry ({c.how} posture of {len(c.posture)} joints; palm frame, metres):"
+        joints = f" of {len(c.posture)} joint{'s' * (len(c.posture) != 1)}" if c.posture else ""
+        head = (f"at the model's own geometry ({c.how} posture{joints}; palm frame, metres):"
                 f" object dim {r.finite_dim} (tangent space {r.tangent_dim}), {self.verdict}"
                 + ("" if not r.sampled else ", by the survey nearby")
                 + ("; as the architecture generically" if self.generic else

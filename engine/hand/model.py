@@ -329,6 +329,18 @@ class RawBodies:
 
 
 @dataclass
+class RawCoordinates:
+    """A `coordinates` block as written: the posture, the model, each name's vector with where
+    it stands, and the posture's joint values."""
+
+    how: str
+    source: str
+    vectors: list[tuple[str, tuple[float, float, float], Span]]
+    joints: list[tuple[str, float]]
+    span: Span
+
+
+@dataclass
 class RawHand:
     """A hand as written: its statements in order, before validate.py checks them."""
 

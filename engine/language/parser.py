@@ -30,6 +30,7 @@ from ..hand.model import (
     Joint,
     Line,
     RawBodies,
+    RawCoordinates,
     RawFinger,
     RawHand,
     Relation,
@@ -189,6 +190,19 @@ class _ToModel:
 
     def axis_point(self, c):
         return AxisRef(text=str(c[0]), span=_span(c[0]))
+
+    # a model's coordinates
+    def coordinates(self, c):  # "coordinates" STRING ("from" STRING)? "{" coordinate* "}"
+        source = str(c[3])[1:-1] if str(c[2]) == "from" else ""
+        items = c[5:-1] if source or str(c[2]) == "from" else c[3:-1]
+        return RawCoordinates(str(c[1])[1:-1], source, [i for i in items if len(i) == 3],
+                              [i for i in items if len(i) == 2], _span(c[0], c[-1]))
+
+    def coordinate_vector(self, c):  # NAME "=" "(" x "," y "," z ")"
+        return (str(c[0]), (float(c[3]), float(c[5]), float(c[7])), _span(c[0], c[-1]))
+
+    def coordinate_joint(self, c):  # "joint" STRING "=" SIGNED_NUMBER
+        return (str(c[1])[1:-1], float(c[3]))
 
     axis_qualified = axis_point
 

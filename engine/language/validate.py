@@ -26,10 +26,12 @@ from ..hand.model import (
     Hand,
     Joint,
     RawBodies,
+    RawCoordinates,
     RawFinger,
     Relation,
 )
 from .bodies import PALM_BODY, check_graph, declared_bodies
+from .coordinates import coordinates
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
 # screw's translation part |p| times its rotation part; a coupling ratio r makes one axis turn |r|
@@ -141,6 +143,14 @@ def validate(raw, text: str, path: str) -> Hand:
         with check.unit():
             _check_geometry(check, hand)
     check.stop()
+    blocks = [s for s in raw.statements if isinstance(s, RawCoordinates)]
+    if blocks:  # a model's own geometry, checked against the relations
+        try:
+            hand = hand.model_copy(update={"coordinates": coordinates(hand, blocks, *declared_names(hand),
+                                                                      geometry(hand))})
+        except DexgroupError as err:
+            err.text = text  # the line and its caret
+            raise
     return hand
 
 

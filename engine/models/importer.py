@@ -20,10 +20,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..certificate.witness import Witness, admits_witness, given_witness
+from ..certificate.witness import Witness, admits_witness, given_witness, model_witness
 from ..errors import DexgroupError, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
-from ..hand.model import Coordinates, Hand
+from ..hand.model import Hand
 from ..language.parser import parse_text
 from .actuators import actuation
 from .files import JointSpec, Tree, fail, read
@@ -290,13 +290,11 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     hand = parse_text(text, f"<import of {tree.path}>")
     hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm)
     pts, dirs = geometry_at(frames(posture))
-    hand = hand.model_copy(update={"coordinates": Coordinates(
-        points=tuple((p, _xyz(v)) for p, v in pts.items()),
-        directions=tuple((d, _xyz(v / np.linalg.norm(v))) for d, v in dirs.items() if d not in PALM_AXES),
-        posture=tuple((k, float(v) if np.ndim(v) == 0 else tuple(float(x) for x in np.ravel(v)))
-                      for k, v in posture.items()),
-        how=posture_how, source=tree.path)})
-    witness = real_witness(hand, (pts, dirs), opts.seed)
+    text = _with_coordinates(text, tree, posture_how, posture, pts, dirs)
+    hand = parse_text(text, f"<import of {tree.path}>")  # with its coordinates, as a later run on the file reads them
+    assert hand.coordinates is not None
+    witness = model_witness(hand)
+    assert witness is not None
     report["posture"] = {"how": posture_how, "values": dict(hand.coordinates.posture)}
     report["fingers"] = [{"name": f.name, "tip": f.tip, "contact": f.contact, "contact_point": f.contact_how,
                           "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
@@ -432,6 +430,26 @@ def real_witness(hand, geo, seed: int = 0):
     return given_witness(hand, pts, dirs, seed)
 
 
-def _xyz(v) -> tuple[float, float, float]:
-    x, y, z = (float(c) for c in v)
-    return x, y, z
+def _with_coordinates(text: str, tree: Tree, how: str, posture: dict, pts: dict, dirs: dict) -> str:
+    """The .hand text with its `coordinates` block: the model's geometry in the posture, palm frame,
+    metres, every point and direction to nine digits, and the posture's joint values."""
+    import os
+
+    def vec(v) -> str:
+        return "(" + ", ".join(f"{float(x):.9g}" for x in v) + ")"
+
+    def string(s: str) -> str:  # a source name, inert (as the .hand names are: nothing a shell or LaTeX reads)
+        return '"' + re.sub(r"[^A-Za-z0-9_.:=,+ -]", "_", s) + '"'
+
+    out = [f"    coordinates {string(how)} from {string(os.path.basename(tree.path))} {{"
+           "    # the model's own geometry in that posture: palm frame, metres"]
+    out += [f"        {p} = {vec(v)}" for p, v in pts.items()]
+    out += [f"        {d} = {vec(v / np.linalg.norm(v))}" for d, v in dirs.items() if d not in PALM_AXES]
+    for j, v in posture.items():
+        if np.ndim(v) == 0:
+            out.append(f"        joint {string(j)} = {float(v):.9g}")
+        else:  # a ball joint's rotation vector: not a value the block holds
+            out.append(f"        # joint {comment_text(j)} = {vec(np.ravel(v))} (a ball joint's rotation vector)")
+    out.append("    }")
+    body, end = text.rstrip("\n").rsplit("\n", 1)  # the hand's closing brace last
+    return "\n".join([body, *out, end]) + "\n"
