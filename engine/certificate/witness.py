@@ -370,14 +370,18 @@ def given_witness(hand: Hand, points: dict, directions: dict, seed: int = 0) -> 
     classes: dict[tuple, list[tuple]] = {}
     for k in g.order:
         classes.setdefault(g.find(k), []).append(k)
+    rng = np.random.default_rng(seed)
+
+    def vector(m) -> np.ndarray:
+        return np.asarray(directions[m[1]] if m[0] == "name" else
+                          np.asarray(points[m[2]], float) - np.asarray(points[m[1]], float), float)
+
     vectors = {}
     for r, members in classes.items():
-        pick = next((m for m in members if m[0] == "name" and m[1] in PALM), None) \
-            or next((m for m in members if m[0] == "name"), None) or members[0]
-        v = np.asarray(directions[pick[1]] if pick[0] == "name" else
-                       np.asarray(points[pick[2]], float) - np.asarray(points[pick[1]], float), float)
-        vectors[r] = _unit(v)
-    rng = np.random.default_rng(seed)
+        ordered = sorted(members, key=lambda m: (m[0] != "name" or m[1] not in PALM, m[0] != "name"))
+        # a line(P, Q) whose points are at one place (a contact on a joint's point) has no direction
+        v = next((x for x in map(vector, ordered) if np.linalg.norm(x) > 1e-12), None)
+        vectors[r] = _unit(v if v is not None else rng.normal(size=3))
     names, _ = declared_names(hand)
     normals, tangents = {}, {}
     for f in hand.fingers:

@@ -81,13 +81,13 @@ def _check_relations(hand: Hand, block: RawCoordinates, given: dict, g: Geometry
     first: dict = {}
     for k in g.order:
         v = vector(k)
-        if v is None:
-            raise fail(f"{g.term(k)} joins two points at the same place", k)
+        if v is None:  # two points at one place (a contact on a joint's point): no direction to check
+            continue
         r = g.find(k)
         if r in first and _angle(first[r][1], v) > TOL_DEG:
             raise fail(f"{g.term(k)} is {_angle(first[r][1], v):.2g}° from {g.term(first[r][0])}, parallel to it", k)
         first.setdefault(r, (k, v))
     for a, b in g.perpendicular_pairs():
-        if 90 - _angle(first[a][1], first[b][1]) > TOL_DEG:
+        if a in first and b in first and 90 - _angle(first[a][1], first[b][1]) > TOL_DEG:
             raise fail(f"{g.term(first[a][0])} and {g.term(first[b][0])} are "
                        f"{_angle(first[a][1], first[b][1]):.3g}° apart, perpendicular by the relations", first[b][0])
