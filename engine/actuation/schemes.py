@@ -41,7 +41,7 @@ from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.witness import make_witness
 from ..derivation.engine import Engine
-from ..derivation.steps import Scratch
+from ..derivation.steps import Scratch, Status
 from ..hand.couplings import active_couplings, actuable, check_within_fingers
 from ..hand.model import Hand
 from ..naming.identify import identify
@@ -61,7 +61,7 @@ class Outcome:
     # `--certify` (`certify_failing`): "certified" (dim 0 or a coupled outer bound's dim, from the
     # local analysis at the grasp), or for a failing unreduced class what the identification
     # found: "identified" (`identification.name`), "unnamed" or "unresolved".
-    status: str
+    status: Status
     tangent: int | None = None  # where the local analysis gave dim: the tangent dimension it replaced
     bound: bool = False  # the term is an outer bound (coupled fingers' uncoupled chains), ⊆
     verdict: str | None = None  # with --certify: what the local analysis showed; else why it could not
@@ -74,7 +74,7 @@ class Outcome:
 
 # Schemes rigid at first order at the grasp: the fingers' excluded twists span all
 # six directions, and each finger's set is a manifold there, so nothing escapes.
-RIGID = Outcome(IDENTITY, 0, "rigid")
+RIGID = Outcome(IDENTITY, 0, Status.RIGID)
 
 
 @dataclass
@@ -185,8 +185,8 @@ class _Rules:
         shared by the classes whose constraints reduce to it)."""
         t = self.engine.present(t)[1]
         if not has_meet(t):
-            return Outcome(t, _proved_dim(t, self.engine), "proved")
-        return Outcome(t, tangent_dim(self.hand, t, self.complement), "unresolved")
+            return Outcome(t, _proved_dim(t, self.engine), Status.PROVED)
+        return Outcome(t, tangent_dim(self.hand, t, self.complement), Status.UNRESOLVED)
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
         """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
@@ -235,9 +235,9 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
                         continue
                     constraints, per_finger = zip(*choice)
                     o = memo.reduce(constraints)
-                    if o.status == "proved" and hand.couplings and any(
+                    if o.status == Status.PROVED and hand.couplings and any(
                             memo.bound(i, subsets[0]) for i, subsets in enumerate(per_finger)):
-                        o = Outcome(o.term, o.dim, "bound", bound=True)  # derived from uncoupled chains: ⊆
+                        o = Outcome(o.term, o.dim, Status.BOUND, bound=True)  # derived from uncoupled chains: ⊆
                     cls = SchemeClass(o, per_finger)
                     result.classes.append(cls)
                     derived += cls.count
@@ -290,7 +290,7 @@ def certify_failing(s: Survey, progress=None) -> None:
     "unresolved", as `analyze` reports a set no rule reduces. A coupled class (an outer bound,
     ⊆) is not named, as in `analyze`: it is "certified" where the analysis decides. Classes
     with the same parts have the same set: one certificate and one identification for them."""
-    todo = [c for c in s.classes if c.outcome.status in ("unresolved", "bound") and not c.outcome.controls]
+    todo = [c for c in s.classes if c.outcome.status in (Status.UNRESOLVED, Status.BOUND) and not c.outcome.controls]
     done: dict[int, Outcome] = {}  # by the unreduced outcome, shared by classes with the same parts
     for n, c in enumerate(todo):
         o = c.outcome
@@ -302,12 +302,12 @@ def certify_failing(s: Survey, progress=None) -> None:
         decided = not cert.unstable and all(r.local.decided for r in cert.seeds)
         why = cert.local.describe() if decided else ("; ".join(cert.explain().values()) or cert.local.describe())
         if decided and (cert.finite_dim == 0 or o.bound):
-            new = Outcome(o.term, cert.finite_dim, "certified", tangent=o.dim, bound=o.bound, verdict=why)
+            new = Outcome(o.term, cert.finite_dim, Status.CERTIFIED, tangent=o.dim, bound=o.bound, verdict=why)
         elif o.bound:
             new = Outcome(o.term, o.dim, o.status, bound=True, verdict=why)
         else:
             ident = identify(s.hand, cert, locked)
-            known = decided or ident.status != "unresolved"  # a name, or the search, rests on the finite dim
+            known = decided or ident.status != Status.UNRESOLVED  # a name, or the search, rests on the finite dim
             new = Outcome(o.term, cert.finite_dim if known else o.dim, ident.status,
                           tangent=o.dim if known and cert.finite_dim != o.dim else None, verdict=why,
                           identification=ident)

@@ -13,7 +13,9 @@ from ..certificate.conditions import general_position
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.rulecheck import shown_at
+from ..certificate.verdicts import Verdict
 from ..derivation.engine import Engine
+from ..derivation.steps import Status
 from ..errors import DexgroupError
 from ..hand.couplings import hold
 from ..hand.mobility import mobility
@@ -97,9 +99,9 @@ def analyze(
 
             progress("the model's own geometry")
             a.model = at_model(hand, locked, a.certificate)
-        if d.status != "proved" and d.relation == "=":  # (coupled joints: an outer bound, not named)
+        if d.status != Status.PROVED and d.relation == "=":  # (coupled joints: an outer bound, not named)
             _identify(a, suggest)
-        elif d.status == "proved" and a.agrees and d.relation == "=" and not hand.couplings:
+        elif d.status == Status.PROVED and a.agrees and d.relation == "=" and not hand.couplings:
             progress("membership")
             a.membership = check_membership(a.result, hand, locked)
     # A step by a rule of the user's or a learned one is certified by default: its rule was checked
@@ -125,20 +127,20 @@ def _guard(a: Analysis, certify_steps: bool, progress) -> None:
     if certify_steps:
         a.step_certificates = certify_derivation(d, progress=progress)
         refuted = a.agrees is False or (a.membership is not None and a.membership[0] != "holds")
-        a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == "fails"),
-                                 next((n for n, v in a.step_certificates.items() if v != "holds"), None)
+        a.contradicted_at = next((n for n, v in a.step_certificates.items() if v == Verdict.FAILS),
+                                 next((n for n, v in a.step_certificates.items() if v != Verdict.HOLDS), None)
                                  if refuted else None)
     elif a.agrees is False:
         # The guard: the first step whose two sides the certificate tells apart. A step
         # fails on dimensions or tangent spaces alone (SVD ranks), so no sampling is needed.
         verdicts = step_verdicts(d, samples=0, progress=progress)
-        a.contradicted_at = next((n for n, v in verdicts if v == "fails"), None)
+        a.contradicted_at = next((n for n, v in verdicts if v == Verdict.FAILS), None)
     else:
         # The set has the right dimension but is not the hand's: the first step whose two sides
         # differ, by ranks or (as the membership did) by sampled elements.
         verdicts = list(step_verdicts(d, progress=progress))
-        a.contradicted_at = next((n for n, v in verdicts if v == "fails"),
-                                 next((n for n, v in verdicts if v != "holds"), None))
+        a.contradicted_at = next((n for n, v in verdicts if v == Verdict.FAILS),
+                                 next((n for n, v in verdicts if v != Verdict.HOLDS), None))
 
 
 def _identify(a: Analysis, suggest: bool = True) -> None:
@@ -150,7 +152,7 @@ def _identify(a: Analysis, suggest: bool = True) -> None:
     if a.certificate is None:
         a.certificate = certify(a.hand, locked=frozenset(a.actuated))
     a.identification = identify(a.hand, a.certificate, frozenset(a.actuated))
-    if suggest and a.identification.status == "identified":
+    if suggest and a.identification.status == Status.IDENTIFIED:
         from ..naming.learn import suggest as propose
 
         a.identification.suggestion = propose(a)  # the rule that would prove it, property-checked

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from ..algebra.terms import Term
-from ..derivation.steps import Derivation
+from ..derivation.steps import Derivation, Status
 from ..hand.mobility import Mobility
 from ..hand.model import Hand
 
@@ -41,7 +41,7 @@ class Actuation:
     @property
     def ok(self) -> bool:
         """Nothing contradicts this outcome (as `Analysis.ok`)."""
-        return self.status != "contradicted" and self.agrees is not False
+        return self.status != Status.CONTRADICTED and self.agrees is not False
 
     def suggestion(self):
         """The rule that would prove an identified outcome (dexgroup.learn, property-checked),
@@ -97,7 +97,7 @@ class Analysis:
         certificate contradicts a result the rules proved. A contradicted result is never
         reported as proved. Where no rule proved the set, what the identification found:
         'identified', 'unnamed' or 'unresolved' (see dexgroup.identify)."""
-        if self.contradicted_at is not None or (self.agrees is False and self.derivation.status == "proved"):
+        if self.contradicted_at is not None or (self.agrees is False and self.derivation.status == Status.PROVED):
             return "contradicted"
         if self.membership is not None and self.membership[0] != "holds":
             return "contradicted"
@@ -109,7 +109,7 @@ class Analysis:
     def ok(self) -> bool:
         """Nothing contradicts the analysis, nor any of its `actuate` lines: what the CLI's
         exit code 0 means."""
-        return self.status != "contradicted" and self.agrees is not False and all(x.ok for x in self.actuation)
+        return self.status != Status.CONTRADICTED and self.agrees is not False and all(x.ok for x in self.actuation)
 
     @property
     def scope(self) -> str:
@@ -125,6 +125,6 @@ class Analysis:
             out["relation"] = self.derivation.relation
         if self.identification is not None and self.identification.name is not None:
             out["named"] = self.identification.name.render(ascii)
-        if self.status == "contradicted":
+        if self.status == Status.CONTRADICTED:
             out["contradicted_at"] = self.contradicted_at  # the step the certificate refutes, or None
         return out

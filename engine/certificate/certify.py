@@ -30,6 +30,7 @@ from .chains import ClosedChain, chain
 from .coupling import finger_rows, fixed_axes, parameter_map
 from .higher_order import Local, analyze_chains, describe_span
 from .numeric import SURVEY_SCALE
+from .verdicts import LocalVerdict
 from .witness import Witness, make_witness
 
 SEEDS = (0, 1, 2)
@@ -85,24 +86,24 @@ class Certificate:
         """Several branches meet at the grasp (or one conical one), as the local analysis shows;
         where it did not decide, the survey's test (a larger tangent space at the grasp)."""
         if self.local is not None and self.local.decided:
-            return self.local.verdict in ("branch-point", "cone")
+            return self.local.verdict in (LocalVerdict.BRANCH_POINT, LocalVerdict.CONE)
         return self.singular
 
     def local_lines(self) -> list[str]:
         """The local analysis in words, tangents named by the hand's geometry (at the first
         seed's witness), and why any quantity is unstable. Empty where the grasp is regular."""
         L = self.local
-        regular = L is not None and L.verdict in ("finite", "rigid-first-order") and L.order == 1
+        regular = L is not None and L.verdict in (LocalVerdict.FINITE, LocalVerdict.RIGID_FIRST_ORDER) and L.order == 1
         if L is None or (regular and not self.singular and not self.unstable):
             return []
         w = make_witness(self.hand, self.seeds[0].seed)
         out = [f"at the grasp: {L.describe()}"]
-        if L.verdict in ("branch-point", "cone"):
+        if L.verdict in (LocalVerdict.BRANCH_POINT, LocalVerdict.CONE):
             named = sorted((b.dim, describe_span(b.tangent, w)) for b in L.branches)  # an order the seeds share
             out += [f"  branch {i}: dimension {d}, tangent to {names}" for i, (d, names) in enumerate(named, 1)]
-        elif L.verdict == "finite" and L.order > 1:
+        elif L.verdict == LocalVerdict.FINITE and L.order > 1:
             out.append(f"  tangent to {describe_span(L.branches[0].tangent, w)}")
-        elif L.verdict == "rigid" and L.tangent_dim:
+        elif L.verdict == LocalVerdict.RIGID and L.tangent_dim:
             cc = closed_chain(self.hand, w, self.locked)
             T = cc.object_tangent(np.zeros(cc.n))
             out.append(f"  first-order object twists {describe_span(T, w)}, finite to first order only")

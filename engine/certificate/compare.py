@@ -14,6 +14,7 @@ from . import lie
 from .certify import SEEDS, Certificate, certify, object_term
 from .chains import chain
 from .numeric import generic_dim, locate, sample_path, tangent_at_identity
+from .verdicts import Verdict
 from .witness import make_witness
 
 
@@ -45,10 +46,10 @@ class Comparison:
         solve settled at a local minimum away from it (`definite`: numeric.locate).
         """
         if self.equal:
-            return "holds"
+            return Verdict.HOLDS
         if self.lhs_dim != self.rhs_dim or not self.same_tangent or self.definite:
-            return "fails"
-        return "inconclusive"
+            return Verdict.FAILS
+        return Verdict.INCONCLUSIVE
 
 
 def germ(t: Term, w) -> Term:

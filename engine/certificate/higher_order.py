@@ -66,6 +66,7 @@ from ..language.validate import declared_names
 from . import lie
 from .chains import ClosedChain
 from .solve import nelder_mead
+from .verdicts import LocalVerdict
 
 MAX_ORDER = 6
 ZERO_TOL = 1e-10  # relative size below which an obstruction is zero at order 2
@@ -108,7 +109,7 @@ class Branch:
 class Local:
     """What the local analysis decided at the grasp, and the numbers it rests on."""
 
-    verdict: str  # rigid-first-order, rigid, finite, finite-image, branch-point, cone, undecided
+    verdict: LocalVerdict
     order: int  # the order reached (1: first order; 2: brackets; p: the obstruction's order)
     dim: int | None  # dimension of the object's set near the grasp (None: undecided)
     tangent_dim: int  # object twists at the grasp, to first order
@@ -131,23 +132,23 @@ class Local:
 
     def describe(self) -> str:
         n = self.numbers
-        if self.verdict == "rigid-first-order":
+        if self.verdict == LocalVerdict.RIGID_FIRST_ORDER:
             return "rigid at first order (no joint motion keeps the loops closed)"
-        if self.verdict == "rigid":
+        if self.verdict == LocalVerdict.RIGID:
             size = n.get("obstruction")
             return (f"rigid at order {self.order}: {self.kernel} first-order motion{'s' if self.kernel > 1 else ''}"
                     f" (object twists {self.tangent_dim}), none extends to order {self.order}"
                     + (f" (obstruction {size:.2g})" if size is not None else ""))
-        if self.verdict == "finite":
+        if self.verdict == LocalVerdict.FINITE:
             return f"a finite motion of dimension {self.dim}, a smooth branch ({self.reason})"
-        if self.verdict == "branch-point":
+        if self.verdict == LocalVerdict.BRANCH_POINT:
             dims = ", ".join(str(b.dim) for b in self.branches)
             return (f"a branch point: {len(self.branches)} branches of dimension {dims} (order 2; tangent space"
                     f" {self.tangent_dim}, the branches' tangent spaces are the zeros of the loops' second-order form)")
-        if self.verdict == "finite-image":
+        if self.verdict == LocalVerdict.FINITE_IMAGE:
             return (f"a finite motion of dimension {self.dim}, the image of the closed chain's smooth set of dimension"
                     f" {self.kernel} ({self.reason})")
-        if self.verdict == "cone":
+        if self.verdict == LocalVerdict.CONE:
             return f"a finite motion of dimension {self.dim} through a conical singular point (order 2)"
         return f"undecided at order {self.order}: {self.reason}"
 
@@ -307,11 +308,12 @@ def _chain_verdict(loops: _Loops, singular: list[int]) -> Local:
     T = _object_span(loops, np.eye(m))
     base = dict(tangent_dim=T.shape[1], kernel=m, cokernel=c, singular_fingers=singular)
     if m == 0:
-        return Local("rigid-first-order", 1, 0, **base)
+        return Local(LocalVerdict.RIGID_FIRST_ORDER, 1, 0, **base)
     if T.shape[1] < m and not singular:
         base["singular_fingers"] = [-1]  # coupled joints that move no contact: idle, not object motion
     if c == 0:
-        return Local("finite", 1, m, branches=[Branch(m, T)], reason="order 1: the loop closure is a submersion", **base)
+        return Local(LocalVerdict.FINITE, 1, m, branches=[Branch(m, T)], reason="order 1: the loop closure is a submersion",
+                     **base)
     A = loops.forms()
     scale = max(1.0, float(np.max(np.abs(A))) if A.size else 0.0)
     _, least = _stress(A)
@@ -319,7 +321,8 @@ def _chain_verdict(loops: _Loops, singular: list[int]) -> Local:
     if least > ZERO_TOL * scale * (1 + loops.kappa):  # rounding in K and U grows with the conditioning
         if m == 1:
             numbers["obstruction"] = float(np.linalg.norm(A[:, 0, 0]))
-        return Local("rigid", 2, 0, numbers=numbers, reason="a self-stress makes the second-order form definite", **base)
+        return Local(LocalVerdict.RIGID, 2, 0, numbers=numbers, reason="a self-stress makes the second-order form definite",
+                     **base)
     zero = float(np.max(np.abs(A))) < ZERO_TOL * (1 + loops.kappa) if A.size else True
     if m == 1 and zero:
         return _along_one(loops, T, numbers, base)
@@ -327,7 +330,7 @@ def _chain_verdict(loops: _Loops, singular: list[int]) -> Local:
         return _all_extend(loops, T, numbers, base)
     if c == 1:
         return _one_form(loops, A[0], numbers, base)
-    return Local("undecided", 2, None, numbers=numbers,
+    return Local(LocalVerdict.UNDECIDED, 2, None, numbers=numbers,
                  reason=f"{c} second-order forms on {m} first-order motions, no definite combination; their"
                         f" common real zeros are not classified", **base)
 
@@ -347,7 +350,7 @@ def _object_image(loops: _Loops, local: Local, dropped: int) -> Local:
     where = ("its coupled joints have idle motions" if local.singular_fingers == [-1] else
              f"finger(s) {', '.join(str(i + 1) for i in local.singular_fingers)} are singular at the grasp")
     m = loops.K.shape[1]
-    ranks, worst, regular = [], 0.0, local.verdict == "finite"
+    ranks, worst, regular = [], 0.0, local.verdict == LocalVerdict.FINITE
     if regular:
         rng = np.random.default_rng(0)
         for rho in IMAGE_RADIUS:
@@ -359,16 +362,16 @@ def _object_image(loops: _Loops, local: Local, dropped: int) -> Local:
                 ranks.append(loops.cc.object_tangent(Theta).shape[1])
     if regular and worst < REDUCED_TOL and len(set(ranks)) == 1:
         numbers = {**local.numbers, "image_residual": worst}
-        return Local("finite-image", local.order, ranks[0], local.tangent_dim, local.kernel, local.cokernel,
+        return Local(LocalVerdict.FINITE_IMAGE, local.order, ranks[0], local.tangent_dim, local.kernel, local.cokernel,
                      numbers=numbers, singular_fingers=local.singular_fingers, chain_dim=m + dropped,
                      reason=f"{local.reason}; {where}, and the object's displacement has rank {ranks[0]} on the"
                             f" chain's set near the grasp ({len(ranks)} points, |s| ≤ {max(IMAGE_RADIUS)}),"
                             f" {local.tangent_dim} at it")
     why = ("the ranks of the object's displacement differ between points nearby " + str(sorted(set(ranks)))
            if regular and worst < REDUCED_TOL else
-           "the chain's set is not a manifold there" if local.verdict != "finite" else
+           "the chain's set is not a manifold there" if local.verdict != LocalVerdict.FINITE else
            f"the points reached nearby are not regular points of it (residual {worst:.2g})")
-    return Local("undecided", local.order, None, local.tangent_dim, local.kernel, local.cokernel,
+    return Local(LocalVerdict.UNDECIDED, local.order, None, local.tangent_dim, local.kernel, local.cokernel,
                  numbers=local.numbers, singular_fingers=local.singular_fingers,
                  reason=f"the closed chain has {local.describe()}, but {where}, so the object's motions are not in"
                         f" one-to-one correspondence with it, and {why}")
@@ -386,7 +389,7 @@ def _along_one(loops: _Loops, T: np.ndarray, numbers: dict, base: dict) -> Local
         obstruction = float(np.linalg.norm(loops.U.T @ Rp))
         if obstruction > tol * (1 + np.linalg.norm(Rp)):
             numbers["obstruction"] = obstruction
-            return Local("rigid", p, 0, numbers=numbers,
+            return Local(LocalVerdict.RIGID, p, 0, numbers=numbers,
                          reason=f"the first-order motion extends to order {p - 1}, not to order {p}", **base)
         q[p - 1] = -(loops.pinv @ Rp) / p
     reached = p - 1 if tol > RESOLVABLE else MAX_ORDER
@@ -410,10 +413,10 @@ def _reduced_check(loops: _Loops, T, S, numbers, base, what: str, order: int) ->
                 worst, solved = max(worst, phi), max(solved, rng_part)
     numbers.update(reduced_residual=worst, reduced_solve=solved)
     if worst < REDUCED_TOL and solved < REDUCED_TOL:
-        return Local("finite", order, loops.K.shape[1], branches=[Branch(loops.K.shape[1], T)], numbers=numbers,
+        return Local(LocalVerdict.FINITE, order, loops.K.shape[1], branches=[Branch(loops.K.shape[1], T)], numbers=numbers,
                      reason=f"{what}, and the reduced closure equation holds to {worst:.1g} at |s| ≤ "
                             f"{max(REDUCED_RADIUS)} along the kernel", **base)
-    return Local("undecided", order, None, numbers=numbers,
+    return Local(LocalVerdict.UNDECIDED, order, None, numbers=numbers,
                  reason=f"{what}, but the reduced closure equation leaves {worst:.2g} at |s| ≤ {max(REDUCED_RADIUS)}:"
                         f" an obstruction beyond the orders the numbers resolve", **base)
 
@@ -427,7 +430,7 @@ def _one_form(loops: _Loops, A: np.ndarray, numbers: dict, base: dict) -> Local:
     for i, e in enumerate(ev):
         numbers[f"form_eigenvalue_{i + 1}"] = float(e)
     if not (pos.any() and neg.any()):
-        return Local("undecided", 2, None, numbers=numbers,
+        return Local(LocalVerdict.UNDECIDED, 2, None, numbers=numbers,
                      reason="the second-order form is semidefinite and singular: its zeros are degenerate,"
                             " a third-order analysis would be needed", **base)
     if pos.sum() + neg.sum() == 2:
@@ -438,10 +441,10 @@ def _one_form(loops: _Loops, A: np.ndarray, numbers: dict, base: dict) -> Local:
             normal = np.sqrt(ev[ip]) * E[:, ip] + sgn * np.sqrt(-ev[ineg]) * E[:, ineg]
             S = lie.null_space(normal[None, :])
             branches.append(Branch(m - 1, _object_span(loops, S)))
-        return Local("branch-point", 2, m - 1, branches=branches, numbers=numbers,
+        return Local(LocalVerdict.BRANCH_POINT, 2, m - 1, branches=branches, numbers=numbers,
                      reason="the second-order form is a product of two linear forms", **base)
     T = _object_span(loops, np.eye(m))
-    return Local("cone", 2, m - 1, branches=[Branch(m - 1, T, smooth=False)], numbers=numbers,
+    return Local(LocalVerdict.CONE, 2, m - 1, branches=[Branch(m - 1, T, smooth=False)], numbers=numbers,
                  reason="an indefinite second-order form of rank ≥ 3: one branch, its tangent cone a quadric", **base)
 
 

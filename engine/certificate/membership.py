@@ -10,6 +10,7 @@ from . import lie
 from .certify import object_tangent, object_term
 from .compare import germ
 from .numeric import PATH_STEPS, NumericLimit, follows_path, locate, sample_path, tangent_at_identity
+from .verdicts import Verdict
 from .witness import make_witness
 
 MEMBERSHIP_SEEDS = (0, 1, 2)  # a witness, and the next ones where least squares lost their way
@@ -32,7 +33,7 @@ def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) 
     try:
         w = make_witness(hand, MEMBERSHIP_SEEDS[0])
         if not lie.same_space(object_tangent(hand, w, locked), tangent_at_identity(t, w)):
-            return "fails", f"another tangent space at the identity than the hand's, at seed {MEMBERSHIP_SEEDS[0]}"
+            return Verdict.FAILS, f"another tangent space at the identity than the hand's, at seed {MEMBERSHIP_SEEDS[0]}"
         for seed in MEMBERSHIP_SEEDS:
             w = make_witness(hand, seed)
             rng = np.random.default_rng(seed + 2000)
@@ -50,9 +51,9 @@ def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) 
                     why = f"a finite motion of the hand is not in it at seed {seed}"
                     break
             if why is None:
-                return "holds", f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
+                return Verdict.HOLDS, f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
             if verdict == "out":  # every solve settled away from it: no other seed can undo it
-                return "fails", why + " (every solve settled away from it)"
+                return Verdict.FAILS, why + " (every solve settled away from it)"
     except (NumericLimit, np.linalg.LinAlgError) as exc:
-        return "inconclusive", f"the numbers cannot decide: {exc}"
-    return "inconclusive", f"{why} (and at the seeds before it)"
+        return Verdict.INCONCLUSIVE, f"the numbers cannot decide: {exc}"
+    return Verdict.INCONCLUSIVE, f"{why} (and at the seeds before it)"

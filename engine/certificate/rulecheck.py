@@ -33,6 +33,7 @@ from . import lie
 from .compare import Comparison, compare_at
 from .conditions import EXACT, Instance, Uninstantiable, holds, instance, valuation
 from .numeric import NumericLimit, contains, far_element, tangent_at_identity
+from .verdicts import Verdict
 from .witness import Valuation
 
 VALUATIONS = 2  # random geometries per rule
@@ -101,7 +102,7 @@ class RuleCheck:
     """The verdict on one rule: 'holds', 'fails' or 'cannot-check', with the evidence."""
 
     rule: Rule
-    verdict: str
+    verdict: Verdict
     evidence: str
     seconds: float
     condition: str | None = None  # for cannot-check: the condition the instantiator does not know
@@ -111,7 +112,7 @@ class RuleCheck:
 
     @property
     def holds(self) -> bool:
-        return self.verdict == "holds"
+        return self.verdict == Verdict.HOLDS
 
     def to_json(self) -> dict:
         return {"id": self.rule.id, "file": self.rule.path, "line": self.rule.line, "verdict": self.verdict,
@@ -224,33 +225,33 @@ def check_rule(rule: Rule) -> RuleCheck:
     try:
         done = trials(rule)
     except Uninstantiable as exc:
-        return RuleCheck(rule, "cannot-check", str(exc), time.perf_counter() - start, exc.condition)
+        return RuleCheck(rule, Verdict.CANNOT_CHECK, str(exc), time.perf_counter() - start, exc.condition)
     except (NumericLimit, np.linalg.LinAlgError) as exc:
-        return RuleCheck(rule, "cannot-check", f"the numbers cannot decide: {exc}", time.perf_counter() - start)
+        return RuleCheck(rule, Verdict.CANNOT_CHECK, f"the numbers cannot decide: {exc}", time.perf_counter() - start)
     for k, t in enumerate(done):
         if not sound(rule, t.comparison):
-            return RuleCheck(rule, "fails", _evidence(rule, t, k), time.perf_counter() - start, trials=done)
+            return RuleCheck(rule, Verdict.FAILS, _evidence(rule, t, k), time.perf_counter() - start, trials=done)
     special_positions = 0
     for p, t in positions(rule, done):
         special_positions += 1
         if t is None:
-            return RuleCheck(rule, "cannot-check", f"at {p}, the numbers cannot decide", time.perf_counter() - start,
+            return RuleCheck(rule, Verdict.CANNOT_CHECK, f"at {p}, the numbers cannot decide", time.perf_counter() - start,
                              trials=done, failed_at=str(p))
         if not sound(rule, t.comparison):
-            return RuleCheck(rule, "fails", _evidence(rule, t, 0, f"{p} (a random geometry"),
+            return RuleCheck(rule, Verdict.FAILS, _evidence(rule, t, 0, f"{p} (a random geometry"),
                              time.perf_counter() - start, trials=done, failed_at=str(p), position=p)
     if rule.scope == "global":
         for k, t in enumerate(done):
             far = far_evidence(rule, t, k)
             if far is not None:
-                return RuleCheck(rule, "fails", far, time.perf_counter() - start, trials=done, failed_at="scope")
+                return RuleCheck(rule, Verdict.FAILS, far, time.perf_counter() - start, trials=done, failed_at="scope")
     c = done[0].comparison
     how = f"dimension {c.lhs_dim}" + (f" ⊆ {c.rhs_dim}" if rule.relation == "⊆" and c.rhs_dim != c.lhs_dim else "")
     far = ", and far from the identity (global)" if rule.scope == "global" else ""
     special_text = (f", and at each of the {special_positions} special positions its conditions allow"
                     if special_positions > 1 else ", and at the special position its conditions allow"
                     if special_positions else "")
-    return RuleCheck(rule, "holds", f"{how}, at {VALUATIONS} random geometries{special_text}{far}",
+    return RuleCheck(rule, Verdict.HOLDS, f"{how}, at {VALUATIONS} random geometries{special_text}{far}",
                      time.perf_counter() - start,
                      trials=done)
 
@@ -262,17 +263,17 @@ def refusal(check: RuleCheck, text: str | None = None) -> DexgroupError:
     if text is None and rule.path and Path(rule.path).is_file():
         text = Path(rule.path).read_text(encoding="utf-8")
     notes = []
-    if check.verdict == "fails" and check.failed_at == "scope":
+    if check.verdict == Verdict.FAILS and check.failed_at == "scope":
         message = f"rule {rule.id} does not hold as an identity of sets, so it is not used: {check.evidence}"
         notes.append(Note("the rule claims the two sides are equal as sets, far from the identity too",
                           rule.span("scope")))
         label = "rule-fails"
-    elif check.verdict == "fails" and check.position is not None:
+    elif check.verdict == Verdict.FAILS and check.position is not None:
         message = f"rule {rule.id} does not hold at a special position, so it is not used: {check.evidence}"
         notes.append(Note(f"the rule's conditions do not exclude {check.position}, where a match may bind it; "
                           f"`{check.position.excluded_by}` would", rule.span("when" if rule.conditions else "match")))
         label = "rule-fails"
-    elif check.verdict == "fails":
+    elif check.verdict == Verdict.FAILS:
         result = "gives" if rule.relation == "=" else "within"
         message = f"rule {rule.id} does not hold, so it is not used: {check.evidence}"
         notes.append(Note(f"the rule claims {rule.lhs} {rule.relation} {rule.rhs}"

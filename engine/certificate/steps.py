@@ -11,6 +11,7 @@ from ..hand.model import Hand
 from .chains import chain
 from .compare import compare
 from .numeric import NumericLimit
+from .verdicts import Verdict
 from .witness import make_witness
 
 RETRIES = 2  # further witnesses for a step whose membership solve was inconclusive
@@ -40,25 +41,25 @@ def step_verdicts(d: Derivation, seeds=(0,), samples: int = 2, progress=None):
         if progress is not None:
             progress(f"checking step {s.number} of {len(d.steps)}")
         if s.lhs == s.rhs:
-            yield s.number, "holds"
+            yield s.number, Verdict.HOLDS
             continue
         # A rewrite inside a product holds where its window does: compare the few factors
         # the rule replaced, not the whole word (the same statement, far fewer parameters).
         lhs, rhs = s.local() or (s.lhs, s.rhs)
         if _same_chain(lhs, rhs, d.hand, seeds):
-            yield s.number, "holds"  # the very same one-parameter subgroups, in the same order
+            yield s.number, Verdict.HOLDS  # the very same one-parameter subgroups, in the same order
             continue
         try:
             verdict = compare(lhs, rhs, d.hand, seeds, samples).verdict
             # Where only a membership solve lost its way (same dimension and tangent space),
             # ask again at the next witnesses: another generic geometry, not a looser test.
             for retry in range(1, RETRIES + 1):
-                if verdict != "inconclusive":
+                if verdict != Verdict.INCONCLUSIVE:
                     break
                 verdict = compare(lhs, rhs, d.hand, tuple(x + retry for x in seeds), samples).verdict
             yield s.number, verdict
         except NumericLimit:
-            yield s.number, "inconclusive"
+            yield s.number, Verdict.INCONCLUSIVE
 
 
 def certify_derivation(d: Derivation, seeds=(0,), samples: int = 2, progress=None) -> dict[int, str]:

@@ -9,6 +9,8 @@ from pathlib import Path
 import click
 
 from .. import api
+from ..certificate.verdicts import Verdict
+from ..derivation.steps import Status
 from ..errors import DexgroupError, Note, unreadable
 from ..rulebook.files import load_rules, rule_set
 from .common import DISAGREES, FORMATS, Choice, _axes, _output_target, _stages
@@ -78,8 +80,8 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
         written = write_suggestions(suggest_file, found)
         click.echo(f"{suggest_file}: " + (f"appended {', '.join(written)} (checked, not proved)" if written else
                                           "no new rule that holds to append"), err=True)
-    if a.step_certificates and any(v != "holds" for v in a.step_certificates.values()):
-        bad = [str(n) for n, v in a.step_certificates.items() if v != "holds"]
+    if a.step_certificates and any(v != Verdict.HOLDS for v in a.step_certificates.values()):
+        bad = [str(n) for n, v in a.step_certificates.items() if v != Verdict.HOLDS]
         click.echo(f"warning: steps {', '.join(bad)} are NOT certified by the numeric certificate", err=True)
     if not a.ok:
         for why in _contradictions(a):
@@ -90,7 +92,7 @@ def analyze(file: str, fmt: str, ascii: bool, actuate: str | None, certify_steps
 def _contradictions(a) -> list[str]:
     """Why `a` is not ok: the derivation, then each `actuate` line that its certificate refutes."""
     out = []
-    if a.status == "contradicted" or a.agrees is False:
+    if a.status == Status.CONTRADICTED or a.agrees is False:
         out.append(f"step ({a.contradicted_at}) fails its own certificate" if a.contradicted_at is not None else
                    f"the derived set fails the two-way membership check ({a.membership[1]})" if a.agrees else
                    f"the certificate finds dimension {a.certificate.finite_dim} near the grasp, the derivation {a.dim}")

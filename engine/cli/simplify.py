@@ -8,6 +8,7 @@ import sys
 import click
 
 from .. import api
+from ..certificate.verdicts import Verdict
 from .common import DISAGREES, Choice
 
 
@@ -33,5 +34,5 @@ def simplify(expression: str, relations: tuple[str, ...], fmt: str, ascii: bool,
         click.echo(s.latex())
     else:
         click.echo(s.text(ascii))
-    if s.certificate is not None and s.certificate.verdict != "holds":
+    if s.certificate is not None and s.certificate.verdict != Verdict.HOLDS:
         sys.exit(DISAGREES)

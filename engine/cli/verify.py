@@ -7,6 +7,7 @@ import sys
 import click
 
 from .. import api
+from ..certificate.verdicts import Verdict
 from ..present.verify import verify_json, verify_text
 from .common import DISAGREES, FORMATS, _emit, _stages
 from .models import load_file, model_options
@@ -41,5 +42,5 @@ def verify(file: str, claim: str | None, seed: int, fmt: str, **model) -> None:
         data["certificate"]["model"] = {**{k: v for k, v in m.items() if k != "screws"}, "free": m["screws"]}
     _emit(fmt, text, data)
     comparison = result[2]
-    if comparison is not None and (comparison.verdict != "holds" or comparison.unstable):
+    if comparison is not None and (comparison.verdict != Verdict.HOLDS or comparison.unstable):
         sys.exit(DISAGREES)

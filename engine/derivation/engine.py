@@ -39,7 +39,7 @@ from .matching import (
 )
 from .reduction import graph_reduce
 from .schedule import SCHEDULE, Schedule
-from .steps import Derivation, RuleCount, Steps, Unkept
+from .steps import Derivation, RuleCount, Status, Steps, Unkept
 
 
 @dataclass(frozen=True)
@@ -365,10 +365,10 @@ class Engine:
         if len(reduced) == 1:
             d.result = reduced[0][1]
             if has_meet(d.result):
-                d.status = "unresolved"  # an intersection inside the product that no rule reduces
+                d.status = Status.UNRESOLVED  # an intersection inside the product that no rule reduces
             return reduced[0][2]
         d.result = meet(*(r[1] for r in reduced))
-        d.status = "unresolved"
+        d.status = Status.UNRESOLVED
         label = "P" if (source, target) == (PALM, OBJECT) else f"P{count + 1}"  # inside a graph: one more
         self.parallels += label != "P"
         s = d.add(label=label, lhs=d.result, rhs=d.result, relation="=", rule="unreduced",

@@ -22,7 +22,7 @@ from ..hand.bodies import OBJECT, PALM, Arc, links, series_parallel
 from ..hand.couplings import active_couplings
 from ..hand.model import Contact
 from .hand_terms import inverse, part_term
-from .steps import Derivation
+from .steps import Derivation, Status
 
 
 class Engine(Protocol):
@@ -103,7 +103,7 @@ def graph_reduce(engine: Engine, d: Derivation, locked: frozenset[str]) -> int |
         return _unreduced(d, left, oriented)
     (arc,) = left
     d.result = arc.value.term if arc.source == PALM else inverse(arc.value.term)
-    d.status = "unresolved" if has_meet(d.result) else "proved"
+    d.status = Status.UNRESOLVED if has_meet(d.result) else Status.PROVED
     return arc.value.last
 
 
@@ -114,7 +114,7 @@ def _unreduced(d: Derivation, left: list[Arc[_Edge]], oriented) -> int:
     dimension the certificate's, which follows the graph itself."""
     assert d.graph is not None
     paths = [product(*oriented(p)) for p in _walks(left, PALM, OBJECT, [])]
-    d.result, d.status, d.relation = meet(*paths), "unresolved", "⊆"
+    d.result, d.status, d.relation = meet(*paths), Status.UNRESOLVED, "⊆"
     bodies = sorted({b for a in left for b in (a.source, a.target)} - {PALM, OBJECT})
     edges = [a.value for a in left]
     s = d.add(label="P", lhs=d.result, rhs=d.result, relation="⊆", rule="unreduced",

@@ -22,7 +22,7 @@ from ..language.given import Given
 from ..rulebook.conditions import Context
 from ..rulebook.files import rule_set
 from .engine import Engine, _cite
-from .steps import Derivation
+from .steps import Derivation, Status
 
 
 @dataclass
@@ -89,7 +89,7 @@ def simplify(given: Given, rules=None, into=Simplification) -> Simplification:
         engine.parallel_reduce(d, reduced)
     else:
         d.result = reduced[0][1]
-        d.status = "unresolved" if has_meet(d.result) else "proved"
+        d.status = Status.UNRESOLVED if has_meet(d.result) else Status.PROVED
     out = into(given, d, engine.rules)
     r = d.result
     if isinstance(r, Sub) and r.is_subgroup:

@@ -4,6 +4,7 @@ what each rule was tried on."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import TYPE_CHECKING, Protocol
 
 from ..algebra.terms import Term, factors, product
@@ -59,13 +60,32 @@ class RuleCount:
                 "failed_on": dict(sorted(self.failed_on.items()))}
 
 
+class Status(StrEnum):
+    """How a result is known (JSON `status`): by the rules (`proved`; `bound`, an outer bound
+    from coupled fingers' uncoupled chains; `unresolved`, an intersection no rule reduces), or
+    where they stop, what the certificate finds (`rigid` at first order, `certified` by the local
+    analysis, `identified` or `unnamed` by the identification, `contradicted` by the numbers)."""
+
+    PROVED = "proved"
+    BOUND = "bound"
+    UNRESOLVED = "unresolved"
+    RIGID = "rigid"
+    CERTIFIED = "certified"
+    IDENTIFIED = "identified"
+    UNNAMED = "unnamed"
+    CONTRADICTED = "contradicted"
+
+    def __repr__(self) -> str:  # at the REPL, the word the JSON and the text print
+        return repr(self.value)
+
+
 @dataclass
 class Derivation:
     hand: Hand
     steps: list[Step] = field(default_factory=list)
     fingers: dict[str, Term] = field(default_factory=dict)  # finger -> its reduced constraint
     result: Term | None = None
-    status: str = "proved"  # or "unresolved"
+    status: Status = Status.PROVED  # or UNRESOLVED
     locked: frozenset[str] = frozenset()
     # "⊆" when a finger has coupled joints: its uncoupled chain, derived here, is only an
     # outer bound of its set (a coupled pair of rotations is not a subgroup)

@@ -20,6 +20,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Literal
 
+from ..derivation.steps import Status
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Actuation, AxisRef, DirectionName, Hand, Joint, Line, Relation
 from .cluster import Executor
@@ -232,7 +233,7 @@ def _passes(hand: Hand, target: str | None) -> bool:
 
         engine = Engine(hand, None, general=general_position)
         d = engine.derive()
-        return d.status == "proved" and d.result == engine.normalize(target_term(target))
+        return d.status == Status.PROVED and d.result == engine.normalize(target_term(target))
     from ..certificate import lie
     from ..certificate.certify import object_tangent
     from ..certificate.witness import make_witness
@@ -256,7 +257,7 @@ def verify(text: str, target: str | None, describe=None) -> dict:
     acts = [{"axes": list(x.actuated), "set": str(x.result), "dim": x.dim, "status": x.status, "ok": x.ok}
             for x in a.actuation]
     if target is not None:
-        met = a.status == "proved" and a.result == Engine(hand, None).normalize(target_term(target))
+        met = a.status == Status.PROVED and a.result == Engine(hand, None).normalize(target_term(target))
     else:
         met = bool(acts) and all(x["dim"] == 0 and x["ok"] for x in acts)
     return {"set": str(a.result), "dim": a.dim, "status": a.status, "actuations": acts, "repaired": met and a.ok,

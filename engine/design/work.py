@@ -26,7 +26,7 @@ from functools import lru_cache
 from ..algebra.terms import Cross, Dir, LineDir, Pt, Sub, Term, Var, factors
 from ..certificate.conditions import general_position
 from ..derivation.engine import Engine
-from ..derivation.steps import Derivation, Step
+from ..derivation.steps import Derivation, Status, Step
 from ..hand.model import Hand
 from ..language.expressions import parse_term
 from ..rulebook.files import default_rules
@@ -157,7 +157,7 @@ def evaluate(texts: list[str], target: str, controllable: bool) -> list[tuple]:
 
         hand = parse_text(hand_text(design.hand()), path=f"<design {design.hash}>")
         result, status, engine = design_set(design, hand)
-        if status != "proved" or result != engine.normalize(goal):
+        if status != Status.PROVED or result != engine.normalize(goal):
             out.append(("other", str(result), status))
             continue
         survey = minimal(hand)

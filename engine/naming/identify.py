@@ -51,7 +51,9 @@ from ..certificate.numeric import (
     sample_path,
     tangent_at_identity,
 )
+from ..certificate.verdicts import Verdict
 from ..certificate.witness import Witness, make_witness
+from ..derivation.steps import Status
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Hand
 from ..language.validate import geometry
@@ -81,7 +83,7 @@ DRIFT_SCALE = 0.15  # size of the finite motions along which the drift is measur
 class Identification:
     """What the search found for a set that no rule reduces."""
 
-    status: str  # "identified", "unnamed" or "unresolved"
+    status: Status  # IDENTIFIED, UNNAMED or UNRESOLVED
     name: Term | None
     picture: list[Screw]
     searched: str  # how far the search went
@@ -153,11 +155,11 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
         for seed in seeds:
             w = make_witness(hand, seed)
             if not lie.same_space(object_tangent(hand, w, locked), tangent_at_identity(t, w)):
-                return "fails", f"another tangent space at seed {seed}"
+                return Verdict.FAILS, f"another tangent space at seed {seed}"
             want = object_tangent(hand, w, locked).shape[1]
             got = generic_dim(t, w, np.random.default_rng(seed + 2000))
             if got != want:
-                return "fails", f"dimension {got}, not {want}, at seed {seed}"
+                return Verdict.FAILS, f"dimension {got}, not {want}, at seed {seed}"
         for seed in seeds:
             w = make_witness(hand, seed)
             rng = np.random.default_rng(seed + 2000)
@@ -165,14 +167,14 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
             for _ in range(samples):
                 path = sample_path(mine, w, rng)
                 if path is not None and not contains(hands, path, w, rng):
-                    return "inconclusive", f"a sampled element breaks a contact at seed {seed}"
+                    return Verdict.INCONCLUSIVE, f"a sampled element breaks a contact at seed {seed}"
                 # a path's end is its sampled element: the steps before it only guide solves
                 path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
                 if path is not None and not contains(mine, path, w, rng):
-                    return "inconclusive", f"a finite motion of the hand is not in it at seed {seed}"
+                    return Verdict.INCONCLUSIVE, f"a finite motion of the hand is not in it at seed {seed}"
     except (NumericLimit, np.linalg.LinAlgError) as exc:
-        return "inconclusive", f"the numbers cannot decide: {exc}"
-    return "holds", f"two-way membership at seeds {', '.join(map(str, seeds))}, {samples} samples each way"
+        return Verdict.INCONCLUSIVE, f"the numbers cannot decide: {exc}"
+    return Verdict.HOLDS, f"two-way membership at seeds {', '.join(map(str, seeds))}, {samples} samples each way"
 
 
 @lru_cache(maxsize=32)
@@ -245,28 +247,28 @@ def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budg
     dim, tangent = c.finite_dim, c.tangent_dim
     singular = singular_contact(hand, locked)
     if singular is not None:
-        return Identification("unresolved", None, picture, "no search", singular)
+        return Identification(Status.UNRESOLVED, None, picture, "no search", singular)
     if c.unstable:
-        return Identification("unresolved", None, picture, "no search",
+        return Identification(Status.UNRESOLVED, None, picture, "no search",
                               f"the certificate's seeds disagree ({', '.join(c.unstable)})")
     if dim == 6 and tangent == 6:
         # Every finger's span is all six directions at the grasp, so each finger's set, and their
         # intersection, contain a neighbourhood of the identity (each chain is a submersion there).
-        return Identification("identified", sub("D"), picture, "none needed: the set is 6-dimensional near the grasp",
+        return Identification(Status.IDENTIFIED, sub("D"), picture, "none needed: the set is 6-dimensional near the grasp",
                               "locally {D}: the object's tangent space at the grasp is all six directions at every seed, "
                               "so every finger reaches a neighbourhood of the grasp (numeric ranks, not a proof)")
     if dim in (0, 6):
         t = sub("I") if dim == 0 else sub("D")
         verdict, detail = _membership(t, hand, locked)
-        if verdict == "holds":
-            return Identification("identified", t, picture, f"none needed: the set is {dim}-dimensional near the grasp",
+        if verdict == Verdict.HOLDS:
+            return Identification(Status.IDENTIFIED, t, picture, f"none needed: the set is {dim}-dimensional near the grasp",
                                   f"locally {t}: its dimension near the grasp is {dim} at every seed; {detail} "
                                   "(numeric evidence, not a proof)", tried=[f"{t}: {detail}"])
-        return Identification("unresolved", None, picture, "none needed", f"{t} does not pass the finite check: {detail}")
+        return Identification(Status.UNRESOLVED, None, picture, "none needed", f"{t} does not pass the finite check: {detail}")
     if tangent != dim:
         why = ("the grasp is a branch point" if tangent > dim else
                "the set is singular at the grasp (as where a frictionless fingertip slides in its tangent plane)")
-        return Identification("unresolved", None, picture, "no search",
+        return Identification(Status.UNRESOLVED, None, picture, "no search",
                               f"{why}: tangent space {tangent}-dimensional, the set {dim}-dimensional nearby, so the "
                               "tangent space at the grasp does not name the set")
     rng = np.random.default_rng(11)
@@ -275,28 +277,28 @@ def identify(hand: Hand, certificate, locked: frozenset[str] = frozenset(), budg
     looked, decided = 0, 0
     for t, looked in candidates(T, dim, hand, w, rng):
         if decided >= budget:
-            return Identification("unresolved", None, picture,
+            return Identification(Status.UNRESOLVED, None, picture,
                                   f"budget spent: {decided} candidates decided by finite membership (budget {budget})",
                                   "the search ran out of budget before it finished", tried=tried)
         decided += 1
         verdict, detail = _membership(t, hand, locked)
         tried.append(f"{t}: {verdict}" + (f" ({detail})" if detail else ""))
-        if verdict == "holds":
-            return Identification("identified", t, picture, _how_far(looked, decided),
+        if verdict == Verdict.HOLDS:
+            return Identification(Status.IDENTIFIED, t, picture, _how_far(looked, decided),
                                   f"{t} has the set's tangent space and dimension, and passes {detail} "
                                   "(numeric evidence, not a proof)", tried=tried)
-        if verdict == "inconclusive":
+        if verdict == Verdict.INCONCLUSIVE:
             inconclusive.append(str(t))
     searched = _how_far(None, decided)
     if inconclusive:
-        return Identification("unresolved", None, picture, searched,
+        return Identification(Status.UNRESOLVED, None, picture, searched,
                               f"{', '.join(inconclusive)} agree{'s' if len(inconclusive) == 1 else ''} with the set to first "
                               "order, but finite membership did not settle it", tried=tried)
     d = drift(hand, locked)
     moved = moved_picture(hand, locked) if d else None
     reason = ("no product of Hervé's subgroups over the hand's named geometry, up to "
               f"{MAX_FACTORS} factors, has the set's tangent space and finite membership")
-    return Identification("unnamed", None, picture, searched, reason + (f"; {d}" if d else ""), drift=d, tried=tried,
+    return Identification(Status.UNNAMED, None, picture, searched, reason + (f"; {d}" if d else ""), drift=d, tried=tried,
                           moved=moved)
 
 
@@ -333,9 +335,9 @@ def _how_far(looked, decided: int) -> str:
 def status_text(ident: Identification) -> list[str]:
     """Lines for the text printer: status, reason, first-order picture."""
     out = []
-    if ident.status == "identified":
+    if ident.status == Status.IDENTIFIED:
         out.append(f"identified: {ident.name} ({ident.reason})")
-    elif ident.status == "unnamed":
+    elif ident.status == Status.UNNAMED:
         out.append(f"unnamed: {ident.reason}")
         out.append(f"  searched: {ident.searched}")
     else:

@@ -27,7 +27,9 @@ import numpy as np
 from ..algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
 from ..certificate.conditions import Instance, Uninstantiable, general_position, holds, valuation
 from ..certificate.rulecheck import check_rule
+from ..certificate.verdicts import Verdict
 from ..derivation.matching import conditions_hold, hand_context as context
+from ..derivation.steps import Status
 from ..errors import DexgroupError
 from ..rulebook.files import parse_rules
 from ..rulebook.ruleset import Condition
@@ -44,7 +46,7 @@ class Suggestion:
 
     @property
     def holds(self) -> bool:
-        return self.verdict == "holds"
+        return self.verdict == Verdict.HOLDS
 
 
 def _names(t: Term, points: list, dirs: list) -> None:
@@ -203,7 +205,7 @@ def suggest(analysis) -> Suggestion | None:
     """Propose and property-check the rule for an identified set whose last step is an
     unreduced intersection (of two parts or more); None where there is nothing to propose."""
     ident = analysis.identification
-    if ident is None or ident.status != "identified" or ident.name is None:
+    if ident is None or ident.status != Status.IDENTIFIED or ident.name is None:
         return None
     pair = _last_pair(analysis.derivation)
     text = propose(pair, ident.name, analysis.hand, f"hand {analysis.hand.name}") if isinstance(pair, Meet) else None

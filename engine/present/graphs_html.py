@@ -10,6 +10,7 @@ escaped text: an SVG holds no markup from the hand.
 from __future__ import annotations
 
 from ..derivation.stages import Stage, stages
+from ..derivation.steps import Status
 from .html import MATHML, esc, math
 from .stages import layout
 
@@ -28,7 +29,7 @@ def svg(stage: Stage) -> str:
     n = len(stage.edges)
     for k, e in enumerate(stage.edges):
         (x1, y1), (x2, y2) = px[e.source], px[e.target]
-        color = "#c0392b" if e.status == "unresolved" else "#333"
+        color = "#c0392b" if e.status == Status.UNRESOLVED else "#333"
         if stage.letter == "a":
             dash = ' stroke-dasharray="5 4"' if e.kind == "contact" else ""
             out.append(f'<line x1="{x1:.1f}" y1="{y1:.1f}" x2="{x2:.1f}" y2="{y2:.1f}" stroke="{color}"{dash}/>')
@@ -72,7 +73,7 @@ def figures(hand, derivation) -> str:
             lis = []
             for e in st.edges:
                 rel = "⊆" if e.relation == "⊆" else "="
-                what = " (no rule reduces it)" if e.status == "unresolved" else ""
+                what = " (no rule reduces it)" if e.status == Status.UNRESOLVED else ""
                 what += f" (an outer bound: {e.bound})" if e.relation == "⊆" else ""
                 equation = MATHML.label(e.name) + MATHML.mo(rel) + MATHML.doprint(e.subgroup)
                 lis.append(f"<li>{math(equation)}{esc(what)}</li>")

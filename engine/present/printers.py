@@ -18,6 +18,8 @@ from dataclasses import dataclass
 from ..algebra import latex as latex_terms, terms
 from ..algebra.latex import TEX_SYMBOL, tex_text
 from ..algebra.terms import Code, Meet, Phrase, Product
+from ..certificate.verdicts import Verdict
+from ..derivation.steps import Status
 from ..language.degenerate import degenerate_contacts
 
 # -- statuses ------------------------------------------------------------------------------
@@ -98,14 +100,14 @@ def _why(a, s) -> Phrase:
     parts += [f"; dim {d}" + (" (numeric)" if how.startswith("numeric") else "")]
     if a.step_certificates:
         v = a.step_certificates.get(s.number)
-        parts += ["; certified" if v == "holds" else f"; NOT CERTIFIED ({v})"]
+        parts += ["; certified" if v == Verdict.HOLDS else f"; NOT CERTIFIED ({v})"]
     return Phrase(*parts)
 
 
 def _headline(a) -> Phrase:
     what = ("uncontrollable displacement set with " + ", ".join(a.actuated) + " actuated"
             if a.actuated else "displacement set of the object")
-    verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != "contradicted" else "")
+    verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != Status.CONTRADICTED else "")
     if a.derivation.relation == "⊆":  # coupled joints, or a graph that is not series-parallel
         why = ("the derivation is of the uncoupled chains, and coupled joints move less" if a.hand.couplings else
                "the graph is not series-parallel, and each of its paths from the palm to the object carries it")
@@ -134,7 +136,7 @@ def _mobility(a) -> tuple[Phrase, ...]:
             out += [Phrase(line) for line in a.model.lines("uncontrolled" if a.actuated else "free")]
         if a.membership is not None:  # a proved set: is it the hand's, beyond its dimension?
             verdict, detail = a.membership
-            out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == "holds" else
+            out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == Verdict.HOLDS else
                               f"membership: the derived set FAILS ({detail})"))
     return tuple(out)
 
@@ -154,10 +156,10 @@ def _actuation(a) -> tuple[Phrase, ...]:
         head = ["actuate "] + ([f"{x.name}: "] if x.name else [])
         for k, axis in enumerate(x.actuated):
             head += [" "] * (k > 0) + [Code(axis)]
-        if x.dim == 0 and x.status != "contradicted":  # a refuted {I} claims no control
-            tail = ([": controls the object"] if x.status == "proved" else
+        if x.dim == 0 and x.status != Status.CONTRADICTED:  # a refuted {I} claims no control
+            tail = ([": controls the object"] if x.status == Status.PROVED else
                     [": controls the object (", status_phrase(x), "; no rule reduces ", x.result, ")"]
-                    if x.status == "identified" else
+                    if x.status == Status.IDENTIFIED else
                     [": controls the object by the certificate only (no rule reduces ", x.result,
                      "; its dimension near the grasp is 0)"])
         elif x.relation == "⊆" and getattr(x.analysis, "certificate", None) is not None:  # coupled joints
@@ -450,7 +452,7 @@ def to_json(a, ascii: bool = False) -> dict:
     if a.identification is not None:
         data["identification"] = a.identification.to_json()
     if c is not None:
-        certified = sum(1 for v in a.step_certificates.values() if v == "holds")
+        certified = sum(1 for v in a.step_certificates.values() if v == Verdict.HOLDS)
         data["certificate"] = {
             "tangent_dim": c.tangent_dim,
             "finite_dim": c.finite_dim,
@@ -479,7 +481,7 @@ def to_json(a, ascii: bool = False) -> dict:
                             **({"named": p.doprint(x.identification.name)} if x.identification is not None
                                and x.identification.name is not None else {}),
                             **({"relation": x.relation} if x.relation != "=" else {}),
-                            **({"contradicted_at": x.contradicted_at} if x.status == "contradicted" else {})}}
+                            **({"contradicted_at": x.contradicted_at} if x.status == Status.CONTRADICTED else {})}}
         for x in a.actuation
     ]
     data["rules_used"] = [rule_json(r) for r in rules_used(a)]

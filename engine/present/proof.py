@@ -18,6 +18,7 @@ from pathlib import Path
 from ..algebra.latex import TEX_SYMBOL, _greek, _kind, _tex_char, tex_code, tex_name, tex_text
 from ..algebra.subgroups import KINDS
 from ..algebra.terms import Code, Meet, Phrase, Product, Sub
+from ..derivation.steps import Status
 from ..language.expressions import parse_term
 from ..rulebook.bibliography import entries, refs_of
 from ..rulebook.ruleset import _variables
@@ -250,7 +251,7 @@ def theorem(a, c: Content, lemmas: dict) -> list[str]:
             if t not in assumptions:
                 assumptions.append(t)
     out = []
-    if a.status == "contradicted":
+    if a.status == Status.CONTRADICTED:
         out += [r"\paragraph{This derivation is not a proof.} The numeric certificate contradicts it: "
                 + tex_text(status_phrase(a)) + "."]
     out += [r"\begin{theorem}\label{thm:result}",
@@ -265,7 +266,7 @@ def theorem(a, c: Content, lemmas: dict) -> list[str]:
     rules = {r.id: r for r in c.rules}
     out += [rf"\item[\eqref{{eq:{s.number}}}] {_reason(a, s, lemmas, rules)}." for s in a.derivation.steps]
     out += [r"\end{enumerate}"]
-    if a.status not in ("proved", "contradicted"):
+    if a.status not in (Status.PROVED, Status.CONTRADICTED):
         out += [tex_text(f"The last line is {status_phrase(a)}.")]
     out += [r"\end{proof}"]
     return out

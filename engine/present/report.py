@@ -4,6 +4,7 @@ for `render.page`."""
 
 from __future__ import annotations
 
+from ..derivation.steps import Status
 from .graphs_html import figures
 from .html import HTML, MATHML, esc, math
 from .printers import content
@@ -12,7 +13,7 @@ from .printers import content
 def _result_line(x, what: str) -> str:
     """'<status> what: set (dim d)': one status word, then the set in MathML."""
     rel = x.derivation.relation if hasattr(x, "derivation") else getattr(x, "relation", "=")
-    near = " near the grasp" if getattr(x, "scope", "local") == "local" and x.status != "contradicted" else ""
+    near = " near the grasp" if getattr(x, "scope", "local") == "local" and x.status != Status.CONTRADICTED else ""
     return (f'<p class="result"><span class="status {esc(x.status)}">{esc(x.status)}</span> {esc(what + near)} '
             f'{math(MATHML.mo(rel if rel != "=" else ":") + MATHML.doprint(x.result))} (dim {x.dim})</p>')
 

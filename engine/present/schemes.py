@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 
+from ..derivation.steps import Status
 from ..errors import require
 from ..hand.model import Hand
 from .caveats import warned_json, warned_text
@@ -22,23 +23,23 @@ def plural(n: int, word: str, many: str | None = None) -> str:
 
 
 def _how(o) -> str:
-    if o.status == "proved":
+    if o.status == Status.PROVED:
         return "proved"
-    if o.status == "bound":
+    if o.status == Status.BOUND:
         return "an outer bound (⊆): derived from the coupled fingers' uncoupled chains"
-    if o.status == "certified" and o.bound:
+    if o.status == Status.CERTIFIED and o.bound:
         return (f"the certificate's, by the finite survey near the grasp, inside the outer bound of dim {o.tangent} (⊆)"
                 " derived from the coupled fingers' uncoupled chains")
-    if o.status == "certified":
+    if o.status == Status.CERTIFIED:
         return f"{o.verdict}; tangent space {o.tangent}-dimensional"
-    if o.status == "rigid":
+    if o.status == Status.RIGID:
         return "rigid at first order at the grasp"
     ident = o.identification
     if ident is not None:  # --certify: what the identification found for a failing unreduced class
         dim = f"{o.verdict}; tangent space {o.tangent}-dimensional; " if o.tangent is not None else ""
-        if ident.status == "identified":
+        if ident.status == Status.IDENTIFIED:
             return f"{dim}identified as {ident.name} by the certificate: numeric evidence, not a proof"
-        if ident.status == "unnamed":
+        if ident.status == Status.UNNAMED:
             return f"{dim}unnamed: {ident.reason}"
         if o.tangent is None:
             dim = "the dimension of its tangent space at the grasp, an upper bound; "
@@ -104,7 +105,7 @@ def schemes_text(hand: Hand, s, m, obj: int | None = None, ascii: bool = False, 
                    + (f", {derived_ok:,} more by the rules or the local analysis at the grasp" if derived_ok else ""))
     settled: dict[str, int] = {}
     for c in s.classes:
-        if c.outcome.controls and c.outcome.status == "certified":
+        if c.outcome.controls and c.outcome.status == Status.CERTIFIED:
             why = c.outcome.verdict.split(" (obstruction")[0]  # the numbers differ from class to class
             settled[why] = settled.get(why, 0) + c.count
     out += [f"    {n:,} by the local analysis at the grasp: {why}" for why, n in settled.items()]
@@ -168,7 +169,7 @@ def schemes_json(hand: Hand, s, m, obj: int | None = None, ascii: bool = False) 
             "failing": failing,
             "failing_total": s.failing_total,
             "settled": [{"actuated": list(c.example()), "count": c.count, "verdict": c.outcome.verdict}
-                        for c in s.classes if c.outcome.controls and c.outcome.status == "certified"],
+                        for c in s.classes if c.outcome.controls and c.outcome.status == Status.CERTIFIED],
         },
     }
 

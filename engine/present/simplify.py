@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from ..algebra.latex import TEX_SYMBOL, tex_text
 from ..algebra.terms import Code, Phrase
+from ..certificate.verdicts import Verdict
+from ..derivation.steps import Status
 from .printers import LATEX_PREAMBLE, TEXT, UNICODE, LatexPrinter, Line, rules_footer, rules_used
 
 
@@ -38,7 +40,7 @@ def lines(s) -> list[Line]:
 
 
 def status_phrase(s) -> Phrase:
-    if s.status == "proved" and s.subgroup is False:
+    if s.status == Status.PROVED and s.subgroup is False:
         gen = [", which generates ", s.generates, f" (dim {s.generates.dim})"] if s.generates is not None else []
         return Phrase("proved: a product, not a subgroup", *gen)
     return Phrase({"proved": "proved", "unreduced": "unreduced: no rule shortens the product, and whether it is "
@@ -50,7 +52,7 @@ def _certificate(s) -> str | None:
     if c is None:
         return None if s.checked is None else f"certificate: {s.checked}"
     seeds = ", ".join(map(str, c.seeds))
-    if c.verdict == "holds":
+    if c.verdict == Verdict.HOLDS:
         return (f"certificate (random geometry meeting the relations, seeds {seeds}): the result agrees with the "
                 f"expression, dim {c.lhs_dim}")
     return (f"certificate (seeds {seeds}): the result DISAGREES with the expression ({c.verdict}: dimensions "

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from ..algebra.terms import ASCII
 from ..derivation.stages import Edge, Stage
+from ..derivation.steps import Status
 from ..errors import DexgroupError
 from ..hand.model import Hand
 
@@ -66,7 +67,7 @@ def text(hand: Hand, staged: list[Stage], ascii: bool = False) -> str:
                    f"{len(st.edges)} edge{'s' * (len(st.edges) != 1)}")
         width = max(len(e.name) for e in st.edges)
         for e in st.edges:
-            status = ("  (unresolved)" if e.status == "unresolved" else "") + \
+            status = ("  (unresolved)" if e.status == Status.UNRESOLVED else "") + \
                 (f"  (an outer bound: {e.bound})" if e.relation == "⊆" else "")
             out.append(f"  {num[e.source]:>3} – {num[e.target]:<3} {e.name:<{width}}  {e.subgroup.render(ascii)}{status}")
     result = "\n".join(out)
@@ -118,7 +119,7 @@ def to_dot(hand: Hand, staged: list[Stage]) -> str:
             out.append(f"    {_q(st.letter + ':' + n.id)} [label=\"{label}\"{shape}];")
         for e in st.edges:
             style = (", style=dashed" if e.kind == "contact" else
-                     ", color=red3, fontcolor=red3" if e.status == "unresolved" else "")
+                     ", color=red3, fontcolor=red3" if e.status == Status.UNRESOLVED else "")
             out.append(f"    {_q(st.letter + ':' + e.source)} -- {_q(st.letter + ':' + e.target)} "
                        f"[label={_q(edge_label(e))}{style}];")
         out.append("  }")

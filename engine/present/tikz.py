@@ -12,6 +12,7 @@ from __future__ import annotations
 from ..algebra.latex import tex_text
 from ..algebra.terms import Term
 from ..derivation.stages import Stage, stages
+from ..derivation.steps import Status
 from ..hand.model import Hand
 from .printers import LatexPrinter
 from .stages import layout
@@ -65,7 +66,7 @@ def picture(stage: Stage) -> str:
         n = len(stage.edges)
         for k, e in enumerate(stage.edges):
             dx = (k - (n - 1) / 2) * 1.6
-            style = "[red]" if e.status == "unresolved" else ""
+            style = "[red]" if e.status == Status.UNRESOLVED else ""
             lines.append(rf"\draw{style} (n{num[e.source]}) .. controls ({dx:.2f},-1.0) and ({dx:.2f},-2.2) .. "
                          rf"node[lab] {{${_edge_name(e.name)}$}} (n{num[e.target]});")
     lines.append(r"\end{tikzpicture}")
@@ -90,7 +91,7 @@ def figures(hand: Hand, derivation) -> str:
         if st.letter != "a":
             out.append(r"{\raggedright\begin{itemize}")  # ragged: a long product breaks between factors
             for e in st.edges:
-                what = " (no rule reduces it)" if e.status == "unresolved" else ""
+                what = " (no rule reduces it)" if e.status == Status.UNRESOLVED else ""
                 rel = r"\subseteq" if e.relation == "⊆" else "="
                 what += f" (an outer bound: {e.bound})" if e.relation == "⊆" else ""
                 out.append(rf"\item ${_edge_name(e.name)} {rel} {_math(e.subgroup)}${what}")

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..certificate.verdicts import Verdict
 from ..hand.mobility import mobility
 from ..hand.model import Hand
 from .caveats import warned_json, warned_text
@@ -17,9 +18,9 @@ if TYPE_CHECKING:  # annotations only: the certificate's modules need numpy, whi
 
 
 def _claim_verdict(c: Comparison) -> list[str]:
-    if c.verdict == "holds":
+    if c.verdict == Verdict.HOLDS:
         return ["holds: same dimension, same tangent space at the grasp, sampled elements of each lie in the other"]
-    out = ["does not hold:" if c.verdict == "fails" else
+    out = ["does not hold:" if c.verdict == Verdict.FAILS else
            "inconclusive: same dimension and tangent space, but least squares did not find a sampled element, "
            "and did not settle (evidence, not a counterexample):"]
     if c.lhs_dim != c.rhs_dim:

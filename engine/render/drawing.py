@@ -35,6 +35,7 @@ from ..certificate import lie
 from ..certificate.chains import generators
 from ..certificate.witness import make_witness
 from ..derivation.hand_terms import joint_term
+from ..derivation.steps import Status
 from ..hand.bodies import links
 from ..hand.model import Hand, Joint
 from . import figure as backend
@@ -259,7 +260,7 @@ def _analysis(hand: Hand, actuate=None):
     """The analysis whose result is drawn, with the status `analyze` prints: where no rule proves
     the set, the certificate's identification says what it is (identified, unnamed or unresolved)."""
     a = analyze(hand, actuate=actuate, certificate=False)
-    return a if a.derivation.status == "proved" else analyze(hand, actuate=actuate)
+    return a if a.derivation.status == Status.PROVED else analyze(hand, actuate=actuate)
 
 
 def _exact(a) -> bool:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..certificate import lie
+from ..certificate.verdicts import LocalVerdict
 
 STEPS = 10  # frames on either side of the grasp
 ROTATION_RANGE = 0.5  # radians, either way, for rotations and screws
@@ -165,7 +166,7 @@ def screw_range(motion: str, L: float) -> tuple[float, str]:
 
 def finite_branch(local, tangent_dim: int) -> bool:
     """Does the local analysis show a smooth manifold near the grasp, tangent to all T?"""
-    return local.verdict in ("finite", "finite-image") and local.dim == tangent_dim
+    return local.verdict in (LocalVerdict.FINITE, LocalVerdict.FINITE_IMAGE) and local.dim == tangent_dim
 
 
 def path(follower: Follower, local, xi: np.ndarray, motion: str, L: float, checked: bool | None) -> Path:
