@@ -197,3 +197,17 @@ def test_a_tip_without_geoms_is_warned_about_by_every_later_command(tmp_path, ca
                  ["schemes", str(out), "--format", "json"], ["schemes", str(out), "--minimal", "--format", "json"],
                  ["verify", str(out), "--format", "json"]):
         assert [w for w in json.loads(run(*args))["warnings"] if said in w], args
+
+
+def test_urdf_transmissions_are_the_hand_s_actuators(tmp_path):
+    text = (MODELS / "mimic_2f.urdf").read_text()
+    trans = ('<transmission name="t_a"><type>transmission_interface/SimpleTransmission</type>'
+             '<joint name="a_prox"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>'
+             '<actuator name="m_a"><mechanicalReduction>50</mechanicalReduction></actuator></transmission>\n'
+             '<transmission name="diff"><joint name="b_prox"/><joint name="b_dist"/></transmission>\n')
+    p = tmp_path / "t.urdf"
+    p.write_text(text.replace("</robot>", trans + "</robot>"))
+    imp = import_model(p)
+    (act,) = imp.hand.actuations
+    assert [r.text for r in act.axes] == ["a_prox"] and imp.report["actuators"][0]["source"] == "transmission"
+    assert any("transmission diff over b_prox, b_dist" in n for n in imp.report["notes"])

@@ -17,9 +17,9 @@ import numpy as np
 
 from ..errors import DexgroupError, unreadable
 from .mjcf import read_mjcf
-from .tree import Body, CouplingSpec, JointSpec, Tree, fail
+from .tree import ActuatorSpec, Body, CouplingSpec, JointSpec, Tree, fail
 
-__all__ = ["Body", "CouplingSpec", "JointSpec", "Tree", "fail", "parse", "read"]
+__all__ = ["ActuatorSpec", "Body", "CouplingSpec", "JointSpec", "Tree", "fail", "parse", "read"]
 
 MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is refused
 
@@ -183,6 +183,16 @@ def _urdf(robot, lines, text: str, path: str) -> Tree:
                        label="missing-joint")
         ratio = float(m.get("multiplier", "1"))
         tree.couplings.append(CouplingSpec(name, [(ratio, leader)], "mimic", line, float(m.get("offset", "0"))))
+    for el in robot.iter("transmission"):  # ROS's actuators: one joint each (a differential is a note)
+        joints = [j.get("name") for j in el.findall("joint") if j.get("name")]
+        acts = [a.get("name") for a in el.findall("actuator") if a.get("name")]
+        tname = el.get("name") or (acts[0] if acts else "transmission")
+        if len(joints) == 1 and joints[0] in moving:
+            tree.actuators.append(ActuatorSpec(tname, "joint", joints[0], [(1.0, joints[0])], "transmission",
+                                               lines[el]))
+        else:
+            tree.notes.append(f"transmission {tname} over {', '.join(joints) or 'no moving joint'}: not one joint's"
+                              " actuator, left out")
     return tree
 
 
