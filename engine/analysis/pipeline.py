@@ -12,7 +12,6 @@ from __future__ import annotations
 from ..certificate.conditions import general_position
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
-from ..certificate.rulecheck import shown_at
 from ..certificate.verdicts import Verdict
 from ..derivation.engine import Engine
 from ..derivation.steps import Status
@@ -24,6 +23,15 @@ from ..language.validate import no_axis, resolve_axis
 from ..rulebook.files import default_rules
 from ..threads import single_threaded
 from .results import Actuation, Analysis
+
+
+def _shown_at(rule, *at) -> bool:
+    """A user's rule checked numerically where a binding puts its variables at several special
+    positions at once; only a user's rule is ever asked (a shipped one is a theorem), so the
+    rule check and its numerics load only for one: `analyze --no-certificate` needs neither."""
+    from ..certificate.rulecheck import shown_at
+
+    return shown_at(rule, *at)
 
 
 @single_threaded()
@@ -72,7 +80,7 @@ def analyze(
         locked = frozenset(names)
 
     progress("deriving")
-    engine = Engine(hand, rules, general=general_position, positions=shown_at)
+    engine = Engine(hand, rules, general=general_position, positions=_shown_at)
     d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
     dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
