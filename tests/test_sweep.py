@@ -119,3 +119,36 @@ def test_the_command_writes_its_table_and_summarises_by_slot_value(tmp_path, cap
     assert data["summary"]["contact"]["point-with-friction"]["uncontrollable"] == 2  # two planar fingers: an axle
     with sqlite3.connect(db) as con:
         assert con.execute("select count(*) from results").fetchone() == (8,)
+
+
+TWO = ('hand "{label: one | two}" {\n finger 1 {\n  {joint: revolute | prismatic} A along z\n'
+       '  contact C planar-without-friction normal z\n }\n}\n')
+
+
+@pytest.mark.parametrize("suffix", ["png", "svg"])
+def test_the_summary_is_plotted_per_slot_value(tmp_path, capsys, suffix):
+    pytest.importorskip("matplotlib")
+    spec, plot = tmp_path / "two.family", tmp_path / f"summary.{suffix}"
+    spec.write_text(TWO)
+    main(["sweep", str(spec), "--plot", str(plot), "--format", "json"])
+    out = capsys.readouterr()
+    assert out.err.strip() == f"wrote {plot}" and json.loads(out.out)["stats"]["members"] == 4
+    data = plot.read_bytes()
+    if suffix == "png":
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and data[12:16] == b"IHDR"
+    else:
+        from xml.etree import ElementTree
+
+        root = ElementTree.fromstring(data)
+        texts = {t.text.strip() for t in root.iter("{http://www.w3.org/2000/svg}text") if t.text}
+        assert root.tag == "{http://www.w3.org/2000/svg}svg" and {"label", "joint", "revolute", "prismatic"} <= texts
+        assert any(t.startswith("k = ") for t in texts)
+
+
+def test_a_plot_of_another_kind_is_refused_before_the_sweep(tmp_path, capsys):
+    spec = tmp_path / "two.family"
+    spec.write_text(TWO)
+    with pytest.raises(SystemExit) as exit:
+        main(["sweep", str(spec), "--plot", str(tmp_path / "summary.gif")])
+    assert exit.value.code == 2 and "use .svg, .png or .pdf" in capsys.readouterr().err
+    assert not (tmp_path / "two.sqlite").exists()

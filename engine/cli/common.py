@@ -60,6 +60,17 @@ def _output_target(path: str, wanted: str):
     return target
 
 
+def plot_target(plot: str | None) -> None:
+    """Check a `--plot FILE` before the work it draws: an SVG, PNG or PDF, and matplotlib there."""
+    if not plot:
+        return
+    from ..errors import require
+
+    if not plot.lower().endswith((".svg", ".png", ".pdf")):
+        raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
+    require("matplotlib", "--plot", plot)
+
+
 def _write_new(path: str, write, force: bool) -> None:
     """Write the output file `path` by `write(tmp)`, a path beside it with the same suffix, then move it
     into place. An existing file with other content is kept unless `force` (nothing the user wrote is

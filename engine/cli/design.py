@@ -11,7 +11,7 @@ from pathlib import Path
 import click
 
 from ..errors import DexgroupError, did_you_mean
-from .common import FORCE, Choice, _emit, _plain, _write_new
+from .common import FORCE, Choice, _emit, _plain, _write_new, plot_target
 
 FORMATS3 = Choice(["text", "json", "markdown"])
 WORKERS = click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
@@ -180,9 +180,12 @@ def repair(file, target, max_edits, limit, workers, scheduler, fmt, ascii) -> No
               "skips what it holds.")
 @WORKERS
 @SCHEDULER
+@click.option("--plot", type=click.Path(), metavar="FILE",
+              help="Draw the summary (object sets, fewest actuators per slot value) as SVG, PNG or PDF.")
 @click.option("--format", "fmt", type=FORMATS3, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
-def sweep(spec, db, workers, scheduler, fmt, ascii) -> None:
+@FORCE
+def sweep(spec, db, workers, scheduler, plot, fmt, ascii, force) -> None:
     """Every member of the family SPEC (a .hand template with slots {name: A | B}, a repeat block over the
     fingers) analysed: its set, status, certificate and fewest actuators, in a table keyed by each member's
     canonical hash; a rerun skips what is done, Ctrl-C keeps every finished result."""
@@ -190,6 +193,7 @@ def sweep(spec, db, workers, scheduler, fmt, ascii) -> None:
     from ..design.sweep import sweep as run
     from ..present import design as rep
 
+    plot_target(plot)  # before the sweep
     path = Path(spec)
     try:
         text = path.read_text(encoding="utf-8")
@@ -199,6 +203,9 @@ def sweep(spec, db, workers, scheduler, fmt, ascii) -> None:
     table = Path(db) if db else path.with_suffix(".sqlite")
     with executor(workers, scheduler) as ex, _reporter("sweep", fmt) as progress:
         result = run(family, table, ex, progress)
+    if plot:
+        _write_new(plot, lambda tmp: rep.sweep_plot(result, tmp), force)
+        click.echo(f"wrote {plot}", err=True)
     _show(fmt, ascii, result, rep.sweep_markdown, rep.sweep_text, rep.sweep_json, "results above are those finished")
 
 

@@ -7,10 +7,9 @@ import sys
 import click
 
 from .. import api
-from ..errors import DexgroupError, require
 from ..present import schemes as rep
 from .analyze import RULES, user_rules
-from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new
+from .common import FORCE, FORMATS, _emit, _plain, _progress, _write_new, plot_target
 from .models import load_file, model_options
 
 
@@ -63,10 +62,7 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     if limit is not None and (list_ or size == "all"):
         raise click.BadParameter(f"--limit counts the classes printed, which {'--list' if list_ else '--size all'}"
                                  " does not print", param_hint="--limit")
-    if plot and not plot.lower().endswith((".svg", ".png", ".pdf")):
-        raise DexgroupError(f"cannot plot as '{plot}': use .svg, .png or .pdf", path=plot, label="bad-output")
-    if plot:  # before the survey
-        require("matplotlib", "--plot", plot)
+    plot_target(plot)  # before the survey
     limit = rep.LIMIT if limit is None else limit
     rules = user_rules(rule_files)  # after the arguments' checks, before the survey
 

@@ -6,8 +6,10 @@ They only read a search's Result (`dexgroup.design.search`).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ..design.search import Design, Result
-from .schemes import plural
+from .schemes import plural, save_figure
 
 
 def _finger(f) -> str:
@@ -261,3 +263,50 @@ def sweep_markdown(result) -> str:
                    "—" if r.get("actuators") is None else str(r["actuators"]), r["hash"]])
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join([*lines, "", "By slot value:", "", *(x.strip() and f"- {x.strip()}" for x in _summary_lines(result))])
+
+
+def sweep_plot(result, path: str) -> None:
+    """The summary drawn (SVG, PNG or PDF): one panel per slot, a bar per value stacked by the
+    object's sets among its members (one colour per set throughout), the fewest actuators that
+    control the object written over each bar ('k = —' where no member is controlled)."""
+    from ..errors import require
+
+    require("matplotlib", "--plot", path)
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    summary = result.summary()
+    sets = list(dict.fromkeys(k for per in summary.values() for s in per.values() for k in s["sets"]))
+    colours = [colormaps["tab20"](i) for i in range(20)]
+    rows = max(1, len(sets))  # the legend, one set a line, below the panels
+    fig = Figure(figsize=(max(5.0, 2.6 * len(summary)), 3.4 + 0.2 * rows))
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(2, len(summary), height_ratios=[3.0, 0.2 * rows + 0.2])
+    axes = [fig.add_subplot(grid[0, i]) for i in range(len(summary))]
+    top = max((s["members"] for per in summary.values() for s in per.values()), default=1) or 1
+    for ax, (name, per) in zip(axes, summary.items()):
+        values = list(per)
+        xs = range(len(values))
+        bottom = [0] * len(values)
+        for i, key in enumerate(sets):
+            heights = [per[v]["sets"].get(key, 0) for v in values]
+            ax.bar(xs, heights, bottom=bottom, color=colours[i % len(colours)], label=key)
+            bottom = [b + h for b, h in zip(bottom, heights)]
+        for x, v in zip(xs, values):
+            k = per[v]["fewest_actuators"]
+            ax.annotate(f"k = {'—' if k is None else k}", (x, bottom[x]), xytext=(0, 2), textcoords="offset points",
+                        ha="center", va="bottom", fontsize=8)
+        ax.set_xticks(list(xs), [v or "(empty)" for v in values], fontsize=8)
+        ax.set_ylim(0, top * 1.25)
+        ax.set_title(name, fontsize=9)
+    axes[0].set_ylabel("members, by the object's set")
+    legend = fig.add_subplot(grid[1, :])
+    legend.axis("off")
+    if sets:
+        legend.legend(*axes[0].get_legend_handles_labels(), loc="upper left", fontsize=7, frameon=False,
+                      title="the object's set; k over a bar: the fewest actuators that control one of its members",
+                      title_fontsize=7.5)
+    fig.suptitle(f"sweep of {Path(result.family.path).name}: object sets and fewest actuators k by slot value",
+                 fontsize=10)
+    save_figure(fig, path)

@@ -247,7 +247,6 @@ def sizes_plot(hand: Hand, surveys, path: str, M: int | None = None) -> None:
     116,280 has no height on a linear one), each controlling count written over its bar, the
     structural mobility M and the fewest K that control marked."""
     require("matplotlib", "--plot", path)
-    from matplotlib import rc_context
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     ks = [s.size for s in surveys]
@@ -281,6 +280,14 @@ def sizes_plot(hand: Hand, surveys, path: str, M: int | None = None) -> None:
     ax.set_xticks(ks)
     ax.legend(loc="upper left", fontsize=7.5, framealpha=0.9)
     ax.set_title(f"{hand.name}: schemes that control the object, by K", fontsize=10)
+    save_figure(fig, path)
+
+
+def save_figure(fig, path: str) -> None:
+    """Write a figure of a `--plot` (SVG, PNG or PDF, by the suffix): laid out tight, SVG ids stable
+    from run to run and its text kept as text, no date in its metadata."""
+    from matplotlib import rc_context
+
     fig.tight_layout()
     with rc_context({"svg.hashsalt": "dexgroup", "svg.fonttype": "none"}):  # stable ids; text stays text
         fig.savefig(path, metadata={"Date": None} if path.endswith(".svg") else None)
