@@ -24,7 +24,7 @@ from .hand.model import DirectionName, Hand
 from .language.expressions import parse_term
 from .language.parser import parse_text
 from .language.validate import declared_names, geometry
-from .present import printers, proof, simplify as simplify_printers, tikz
+from .present import analysis_json, printers, proof, simplify as simplify_printers, tikz
 from .present.hand import summary_json, summary_text
 from .present.report import report_parts
 from .present.schemes import minimal_text, schemes_text
@@ -96,7 +96,7 @@ class Analysis(results.Analysis):
         return proof.latex(self, preamble=tikz.PREAMBLE, body=(tikz.figures(self.hand, self.derivation),))
 
     def to_json(self, ascii: bool = False) -> dict:
-        return printers.to_json(self, ascii)
+        return analysis_json.to_json(self, ascii)
 
     def draw(self, actuate: list[str] | None = None, at: dict[str, float] | None = None):
         """The 3-D drawing of the hand and its free motions (a `Drawing`: Jupyter shows it

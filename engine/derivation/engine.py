@@ -25,7 +25,7 @@ from ..hand.model import Hand
 from ..rulebook.conditions import Context, GeneralPosition, Positions
 from ..rulebook.files import rule_set
 from ..rulebook.ruleset import Rule
-from .graph import OBJECT, PALM, ConstraintGraph
+from .graph import OBJECT, PALM, ConstraintGraph, record_parallel, span
 from .hand_terms import contact_term, finger_term, finite_contact_term
 from .matching import (
     _NotApplicable,
@@ -39,7 +39,7 @@ from .matching import (
 )
 from .reduction import graph_reduce
 from .schedule import SCHEDULE, Schedule
-from .steps import Derivation, RuleCount, Status, Steps, Unkept
+from .steps import Derivation, RuleCount, Status, Steps, Unkept, cite
 
 
 @dataclass(frozen=True)
@@ -192,7 +192,7 @@ class Engine:
             if best is None:
                 return t, last
             for rw in best:
-                s = _cite(d, rw.rule).add(label=label, lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
+                s = cite(d, rw.rule).add(label=label, lhs=t, rhs=rw.result, relation="=", rule=rw.rule.id,
                           premises=tuple(p for p in (last,) if p), assumptions=rw.assumptions,
                           note=f"{rw.window} = {rw.replaced}", window=rw.window, replaced=rw.replaced)
                 last, t = s.number, rw.result
@@ -316,7 +316,7 @@ class Engine:
         first, t, last = self.in_series(d, label, raw, note, "⊆" if coupled else "=")
         d.fingers[f.name] = t
         if d.graph is not None:
-            d.graph.reduce("serial", label, PALM, OBJECT, t, _span(first, last), (f.name,),
+            d.graph.reduce("serial", label, PALM, OBJECT, t, span(first, last), (f.name,),
                            tuple(e.id for e in d.graph.of(f.name)), "⊆" if coupled else "=", f.name)
         return label, t, last
 
@@ -355,11 +355,11 @@ class Engine:
             first = len(d.steps) + 1
             for k, st in enumerate(steps):
                 note = " ∩ ".join(r[0] for r in taken) + (f"; {st.note}" if st.note else "") if k == 0 else st.note
-                s = _cite(d, st.rule).add(label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id,
+                s = cite(d, st.rule).add(label=label, lhs=lhs, rhs=st.result, relation="=", rule=st.rule.id,
                                           premises=premises, assumptions=st.assumptions, note=note)
                 lhs, premises = st.result, (s.number,)
             t, last = self.simplify(d, label, steps[-1].result, s.number)
-            _record(d, "parallel", label, t, first, last, tuple(r[0] for r in taken), source, target)
+            record_parallel(d, "parallel", label, t, first, last, tuple(r[0] for r in taken), source, target)
             reduced = [r for k, r in enumerate(reduced) if k not in members] + [(label, t, last)]
         self.parallels = count
         if len(reduced) == 1:
@@ -374,7 +374,7 @@ class Engine:
         s = d.add(label=label, lhs=d.result, rhs=d.result, relation="=", rule="unreduced",
                   premises=tuple(r[2] for r in reduced),
                   note="no rule reduces this intersection; it is kept as it is, with its dimension from the certificate")
-        _record(d, "unreduced", label, d.result, s.number, s.number, tuple(r[0] for r in reduced), source, target)
+        record_parallel(d, "unreduced", label, d.result, s.number, s.number, tuple(r[0] for r in reduced), source, target)
         return s.number
 
     def next_reduction(self, ts: tuple[Term, ...]) -> tuple[tuple[int, ...], tuple[PairStep, ...]] | None:
@@ -474,37 +474,12 @@ class Engine:
         # Presentation: the paper's minimal form of the final set, when a rule gives one.
         rw, t = self.present(d.result) if d.result is not None else (None, None)
         if rw is not None and t is not None:
-            s = _cite(d, rw.rule).add(label="result", lhs=d.result, rhs=t, relation="=", rule=rw.rule.id,
+            s = cite(d, rw.rule).add(label="result", lhs=d.result, rhs=t, relation="=", rule=rw.rule.id,
                       premises=(last,), assumptions=rw.assumptions, note=f"{rw.window} = {rw.replaced}",
                       window=rw.window, replaced=rw.replaced)
             d.result = t
             graph.present(t, s.number)
         return d
-
-
-def _span(first: int, last: int | None) -> tuple[int, ...]:
-    """The numbers of a reduction's steps, `first` to `last`."""
-    return tuple(range(first, (first if last is None else last) + 1))
-
-
-def _record(d: Derivation, kind: str, label: str, t: Term, first: int, last: int | None,
-            operands: tuple[str, ...], source: str = PALM, target: str = OBJECT) -> None:
-    """A parallel reduction of the edges `operands` into the edge `label`, between two bodies (the
-    palm and the object), in the derivation's graph, with its steps (`first` to `last`); an outer
-    bound if one of them is."""
-    if d.graph is None:
-        return
-    alive = {e.name: e for e in d.graph.alive()}
-    relation = "⊆" if any(alive[o].relation == "⊆" for o in operands) else "="
-    d.graph.reduce(kind, label, source, target, t, _span(first, last), operands, relation=relation)
-
-
-def _cite(d, rule):
-    """The derivation, with the lattice fact a step rests on kept beside the rules (printers list
-    both under "rules used")."""
-    if not isinstance(rule, Rule) and hasattr(d, "facts"):
-        d.facts.setdefault(rule.id, rule)
-    return d
 
 
 def _head_kind(t: Term) -> str | None:

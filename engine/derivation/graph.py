@@ -169,3 +169,20 @@ def constraint_graph(hand: Hand):
     """The graph of kinematic constraints as written, a networkx MultiGraph: bodies as nodes,
     joint and contact subgroups as edges. Its printers (DOT, text, JSON): dexgroup.present.graph."""
     return ConstraintGraph.written(hand).to_networkx()
+
+
+def span(first: int, last: int | None) -> tuple[int, ...]:
+    """The numbers of a reduction's steps, `first` to `last`."""
+    return tuple(range(first, (first if last is None else last) + 1))
+
+
+def record_parallel(d, kind: str, label: str, t: Term, first: int, last: int | None,
+                    operands: tuple[str, ...], source: str = PALM, target: str = OBJECT) -> None:
+    """A parallel reduction of the edges `operands` into the edge `label`, between two bodies (the
+    palm and the object), in the derivation's graph, with its steps (`first` to `last`); an outer
+    bound if one of them is."""
+    if d.graph is None:
+        return
+    alive = {e.name: e for e in d.graph.alive()}
+    relation = "⊆" if any(alive[o].relation == "⊆" for o in operands) else "="
+    d.graph.reduce(kind, label, source, target, t, span(first, last), operands, relation=relation)

@@ -21,8 +21,8 @@ from ..algebra.terms import Meet, Phrase, Product, Sub, Term, has_meet
 from ..language.given import Given
 from ..rulebook.conditions import Context
 from ..rulebook.files import rule_set
-from .engine import Engine, _cite
-from .steps import Derivation, Status
+from .engine import Engine
+from .steps import Derivation, Status, cite
 
 
 @dataclass
@@ -103,7 +103,7 @@ def simplify(given: Given, rules=None, into=Simplification) -> Simplification:
             gen = ans.generated if isinstance(ans.generated, Sub) else None
             why = Phrase(f"is not a subgroup: its dimension, {ans.dim}, is less than that of the subgroup it generates",
                          *((", ", gen, f" ({gen.dim})") if gen is not None else ()))
-            _cite(d, ans.fact).add(label="result", lhs=r, rhs=r, relation="=", rule=ans.fact.id, premises=(last,),
+            cite(d, ans.fact).add(label="result", lhs=r, rhs=r, relation="=", rule=ans.fact.id, premises=(last,),
                                    assumptions=ans.assumptions, note=why)
     out.dims = {s.number: _dim(s.rhs, engine) for s in d.steps}
     return out

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from ..algebra.terms import Term, factors, product
 from ..hand.model import Hand
+from ..rulebook.ruleset import Rule
 
 if TYPE_CHECKING:
     from .graph import ConstraintGraph
@@ -140,3 +141,11 @@ class Unkept:
 
 class Scratch(Unkept, Derivation):
     """A derivation whose steps are not kept."""
+
+
+def cite(d, rule):
+    """The derivation, with the lattice fact a step rests on kept beside the rules (printers list
+    both under "rules used")."""
+    if not isinstance(rule, Rule) and hasattr(d, "facts"):
+        d.facts.setdefault(rule.id, rule)
+    return d

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from ..algebra.geometry import PALM, Contradiction, Geometry
-from ..errors import ERROR_LIMIT, DexgroupError, Note, Span, did_you_mean
+from ..errors import DexgroupError, Note, Span, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import (
     Actuation,
@@ -31,6 +31,7 @@ from ..hand.model import (
     Relation,
 )
 from .bodies import PALM_BODY, check_graph, declared_bodies
+from .checker import Checker as _Checker
 from .coordinates import coordinates
 
 # The witness draws its points at scale 1 (and a named pitch in [0.2, 1]), and a pitch p makes a
@@ -41,56 +42,6 @@ from .coordinates import coordinates
 # warnings, and a traceback for a ratio. 1e6 keeps a decade spare. (Tiny values, down to 1e-300,
 # are analysed alike: nothing to refuse there.)
 MAX_NUMBER = 1e6
-
-
-class _Checker:
-    def __init__(self, text: str, path: str):
-        self.text, self.path = text, path
-        self.errors: list[DexgroupError] = []
-        self._unit = _Unit(self)
-
-    def fail(self, label: str, message: str, span: Span, notes=()) -> DexgroupError:
-        return DexgroupError(message, path=self.path, span=span, text=self.text, label=label, notes=list(notes))
-
-    def unit(self) -> _Unit:
-        """One independent check: the error that ends it is kept, and checking goes on."""
-        return self._unit
-
-
-    def once(self, seen: dict, key: str, item, label: str, message: str, span: Span, note: str, first_span) -> None:
-        """Record `item` under `key`, or fail where `key` is taken already (a name given twice),
-        with a note at the first one (`first_span` of the item kept)."""
-        if key in seen:
-            raise self.fail(label, message, span, [Note(note, first_span(seen[key]))])
-        seen[key] = item
-
-    def stop(self) -> None:
-        """Raise the errors kept so far, as one."""
-        if self.errors:
-            raise DexgroupError.several(self.errors)
-
-
-class _Unit:
-    """`with check.unit():` as a plain context manager (a long file runs tens of thousands of
-    units; contextlib's generator-based ones cost more than the checks). Nesting is fine: it
-    holds nothing but the checker."""
-
-    __slots__ = ("check",)
-
-    def __init__(self, check: _Checker):
-        self.check = check
-
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, kind, err, traceback) -> bool:
-        if not isinstance(err, DexgroupError):
-            return False
-        errors = self.check.errors
-        errors.append(err)
-        if len(errors) >= ERROR_LIMIT:
-            raise DexgroupError.several(errors, stopped=True) from None
-        return True
 
 
 def validate(raw, text: str, path: str) -> Hand:

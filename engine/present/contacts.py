@@ -5,7 +5,8 @@ from __future__ import annotations
 from ..algebra.terms import ASCII
 from ..derivation.contacts import FIRST_ORDER, ContactDerivation
 from ..derivation.steps import Step
-from .printers import TEXT, UNICODE, rule_json, rules_footer, rules_used
+from .analysis_json import rule_json
+from .printers import TEXT, UNICODE, rules_footer, rules_used
 
 
 def _why(s: Step) -> str:
