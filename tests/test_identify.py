@@ -318,7 +318,5 @@ def test_a_learned_rule_is_not_about_the_pitch_it_was_learned_at():
     for pat, part in zip(rule.lhs.parts, parse_term(meet % 0.7).parts):  # both in canonical order
         b = match_whole(pat, part, b, ctx) if b is not None else None
     assert b is not None and str(b["p1"]) == "0.7"
-    assert conditions_hold(rule, b, ctx) is None  # `general` needs the certificate's decision …
-    from dexgroup.certificate.conditions import general_position
-
-    assert conditions_hold(rule, b, hand_context(hand, general_position)) is not None  # … and holds with it
+    # `general` holds from the relations (none among its names), as an assumption the certificate checks
+    assert conditions_hold(rule, b, ctx) is not None

@@ -28,7 +28,7 @@ import dexgroup
 from dexgroup.api import analyze
 from dexgroup.certificate.steps import certify_derivation
 from dexgroup.rulebook.conditions import Context
-from dexgroup.certificate.conditions import general_position, incidences
+from dexgroup.certificate.conditions import incidences
 from dexgroup.derivation.matching import conditions_hold, hand_context
 from dexgroup.certificate.rulecheck import check_rule, compare_rule, sound
 from dexgroup.rulebook.ruleset import Condition
@@ -38,8 +38,12 @@ from dexgroup.certificate.witness import make_witness
 
 
 def hand(relation: str = "", names=("A1", "C1", "A2", "C2", "z", "y"), extra: str = "") -> dexgroup.Hand:
+    return dexgroup.loads(hand_text(relation, names, extra))
+
+
+def hand_text(relation: str = "", names=("A1", "C1", "A2", "C2", "z", "y"), extra: str = "") -> str:
     a1, c1, a2, c2, u, v = names
-    return dexgroup.loads(f'''hand "STS" {{
+    return f'''hand "STS" {{
     finger 1 {{
         spherical {a1}
         prismatic along {u}
@@ -52,7 +56,7 @@ def hand(relation: str = "", names=("A1", "C1", "A2", "C2", "z", "y"), extra: st
     {relation}
     {extra}
 }}
-''')
+'''
 
 
 X = hand()
@@ -199,6 +203,8 @@ BINDING = {"A": Pt("A1"), "B": Pt("C1"), "C": Pt("A2"), "E": Pt("C2"), "u": Dir(
     ("", "", True),
     ("perpendicular u1 u2", "", False),  # a special relation the rule does not state …
     ("perpendicular u1 u2", "perpendicular(u, v), ", True),  # … and one it does
+    ("parallel u1 u2", "", False),
+    ("parallel u1 u2", "parallel(u, v), ", True),
     ("parallel line(A1, C1) u1", "", False),  # the contact on the first axis
     ("parallel line(A1, A2) line(A1, C2)", "", False),  # three points on one line
     # the two axes meet at K1, a point the rule does not name: coplanar axes
@@ -209,7 +215,7 @@ BINDING = {"A": Pt("A1"), "B": Pt("C1"), "C": Pt("A2"), "E": Pt("C2"), "u": Dir(
 ])
 def test_general_fails_at_any_incidence_the_rule_does_not_state(relations, stated, holds):
     (rule,) = parse_rules(RULE % (stated + "general(A, B, C, E, u, v)"), "<test>")
-    got = conditions_hold(rule, BINDING, hand_context(dexgroup.loads(TWO % relations), general_position))
+    got = conditions_hold(rule, BINDING, hand_context(dexgroup.loads(TWO % relations)))
     assert (got is not None) == holds
 
 
@@ -230,21 +236,98 @@ SOFT = '''rule s "general position with a soft contact" {
 ])
 def test_general_sees_the_tangent_axes_of_a_soft_contact(contact, relation, holds):
     """S2(N) is two rotations about tangent axes at N: they are geometry the rule names too."""
-    ctx = hand_context(dexgroup.loads(TWO.replace("C1 point-with-friction", f"C1 {contact}") % relation),
-                       general_position)
+    ctx = hand_context(dexgroup.loads(TWO.replace("C1 point-with-friction", f"C1 {contact}") % relation))
     (soft,) = parse_rules(SOFT, "<test>")
     assert (conditions_hold(soft, BINDING, ctx) is not None) == holds
     (hard,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")  # S(B): no axes at B to be special
     assert conditions_hold(hard, BINDING, ctx) is not None
 
 
-def test_general_fails_without_a_hand_or_the_certificate_s_decision():
-    """The derivation does not decide general position itself: its caller gives the decision."""
+def test_general_is_decided_from_the_relations_without_a_hand():
+    """The derivation decides `general` itself, from the knowledge base, and records it."""
     (rule,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")
-    ctx = hand_context(dexgroup.loads(TWO % ""), general_position)
-    assert conditions_hold(rule, BINDING, ctx) is not None
-    assert conditions_hold(rule, BINDING, Context(ctx.geometry, ctx.normals, general=general_position)) is None
-    assert conditions_hold(rule, BINDING, hand_context(ctx.hand)) is None
+    ctx = hand_context(dexgroup.loads(TWO % ""))
+    (got,) = conditions_hold(rule, BINDING, Context(ctx.geometry, ctx.normals))
+    assert got == "A1, C1, A2, C2, u1, u2 in general position (no relation of the hand among them)"
+    assert (got.args, got.condition, got.rule) == (tuple(BINDING[v] for v in "ABCEuv"), rule.conditions[0], rule)
+
+
+PAIR = '''hand "pair" {
+    finger 1 { revolute A1 along u1  contact C1 point-with-friction }
+    finger 2 { revolute A2 along u2  contact C2 point-with-friction }
+    %s
+}
+'''
+
+
+@pytest.mark.parametrize("relation, applied", [("", True), ("parallel u1 u2", False)])
+def test_a_user_rule_with_general_is_not_applied_where_the_relations_make_its_axes_parallel(relation, applied):
+    from dexgroup.derivation.engine import Engine
+
+    (rule,) = parse_rules(RULE % "general(A, B, C, E, u, v)", "<test>")
+    d = Engine(dexgroup.loads(PAIR % relation), default_rules() + (rule,)).derive()
+    assert (rule.id in {s.rule for s in d.steps}) == applied
+
+
+CHILD = '''
+import json, sys
+import dexgroup
+from dexgroup.derivation.engine import Engine
+from dexgroup.rulebook.files import default_rules, parse_rules
+hand = dexgroup.loads(sys.argv[1])
+rules = tuple(r for r in default_rules() if not r.id.startswith("gen-D-")) + tuple(parse_rules(sys.argv[2], "l.rules"))
+d = Engine(hand, rules).derive()
+print(json.dumps([[s.rule, str(s.lhs), str(s.rhs), list(s.assumptions)] for s in d.steps]))
+print(json.dumps(sorted(m for m in sys.modules if m.startswith("dexgroup.certificate"))))
+'''
+
+
+def test_the_derivation_with_a_learned_rule_needs_no_certificate(learned):
+    """The rules-only derivation does not depend on the numerics that check it: the same steps,
+    in a fresh interpreter that never imports the certificate."""
+    import json
+    import subprocess
+    import sys
+
+    from dexgroup.derivation.engine import Engine
+
+    text = hand_text()
+    run = subprocess.run([sys.executable, "-c", CHILD, text, learned.text], capture_output=True, text=True,
+                         timeout=120, check=True)
+    steps, modules = map(json.loads, run.stdout.splitlines())
+    # (the verdicts, plain enums the package's types use, are all it holds of the certificate)
+    assert set(modules) <= {"dexgroup.certificate", "dexgroup.certificate.verdicts"}, modules
+    d = Engine(dexgroup.loads(text), BASE + tuple(parse_rules(learned.text, "l.rules"))).derive()
+    assert steps == [[s.rule, str(s.lhs), str(s.rhs), list(s.assumptions)] for s in d.steps]
+    assert learned.rule_id in {s[0] for s in steps}
+
+
+def test_the_certificate_refutes_a_general_position_the_witness_breaks(learned, monkeypatch):
+    """No relation of X puts z ⊥ line(A1, C1), so the derivation assumes general position; a
+    witness that puts C1 there (a coincidence no .hand can state) makes the guard refute the step."""
+    import dataclasses
+
+    from dexgroup.certificate import conditions
+    from dexgroup.present.printers import status_phrase
+
+    rules = BASE + tuple(parse_rules(learned.text, "learned.rules"))
+    assert analyze(X, rules=rules).status == "proved"
+    real = conditions.make_witness
+
+    def special(h, seed):
+        w = real(h, seed)
+        z = w.direction(Dir("z"))
+        a1 = w.point(Pt("A1"))
+        off = w.point(Pt("C1")) - a1
+        return dataclasses.replace(w, points={**w.points, "C1": a1 + off - np.dot(off, z) * z})
+
+    monkeypatch.setattr(conditions, "make_witness", special)
+    a = analyze(X, rules=rules)
+    (step,) = [s for s in a.derivation.steps if s.rule == learned.rule_id]
+    assert (a.status, a.contradicted_at, a.step_certificates[step.number]) == ("contradicted", step.number, "fails")
+    assert a.failed_assumptions[step.number] in step.assumptions
+    assert status_phrase(a).endswith(f"'s assumption: {a.failed_assumptions[step.number]}")
+    assert "general position" in status_phrase(a) and not a.ok
 
 
 def test_incidences_are_zero_exactly_where_they_hold():

@@ -36,7 +36,6 @@ from ..algebra.terms import IDENTITY, Meet, Term, has_meet, order
 from ..certificate import lie
 from ..certificate.certify import certify
 from ..certificate.chains import chain
-from ..certificate.conditions import general_position
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.witness import make_witness
@@ -151,7 +150,7 @@ class _Rules:
 
     def __init__(self, hand: Hand, rules=None):
         self.hand = hand
-        self.engine = Engine(hand, rules, general=general_position)
+        self.engine = Engine(hand, rules)
         self.finger = lru_cache(maxsize=None)(self._finger)
         self.bound = lru_cache(maxsize=None)(self._bound)
         self.groups = lru_cache(maxsize=None)(self._groups)

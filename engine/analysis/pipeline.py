@@ -9,7 +9,6 @@ rule are imported where they are used: `analyze --no-certificate` needs none of 
 
 from __future__ import annotations
 
-from ..certificate.conditions import general_position
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.verdicts import Verdict
@@ -38,7 +37,7 @@ def _shown_at(rule, *at) -> bool:
 def derived_dim(hand: Hand, rules=None) -> int:
     """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
     without the other steps' dimensions and the analyses of the file's `actuate` lines."""
-    engine = Engine(hand, rules if rules is not None else default_rules(), general=general_position)
+    engine = Engine(hand, rules if rules is not None else default_rules())
     d = engine.derive(fixed_axes(hand, frozenset()))
     return term_dim(d.steps[-1].rhs, hand, engine)[0]
 
@@ -80,7 +79,7 @@ def analyze(
         locked = frozenset(names)
 
     progress("deriving")
-    engine = Engine(hand, rules, general=general_position, positions=_shown_at)
+    engine = Engine(hand, rules, positions=_shown_at)
     d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
     dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
@@ -117,7 +116,25 @@ def analyze(
     certify_steps = certify_steps or (certificate and _uses_own_rules(d, rules))
     if certify_steps or a.agrees is False or (a.membership is not None and a.membership[0] != "holds"):
         _guard(a, certify_steps, progress)
+    if certificate:
+        _check_general(a)
     return a
+
+
+def _check_general(a: Analysis) -> None:
+    """The guard over the `general(…)` assumptions the derivation recorded: each is checked at
+    the hand's witness; a step whose assumption fails there is not certified, and refutes."""
+    from ..certificate.conditions import general_position
+    from ..rulebook.conditions import GeneralAssumption
+
+    for s in a.derivation.steps:
+        for x in s.assumptions:
+            if isinstance(x, GeneralAssumption) and not general_position(a.hand, x.args, x.condition, x.rule)[0]:
+                a.failed_assumptions.setdefault(s.number, x)
+                a.step_certificates[s.number] = Verdict.FAILS
+    if a.failed_assumptions:
+        first = min(a.failed_assumptions)
+        a.contradicted_at = first if a.contradicted_at is None else min(first, a.contradicted_at)
 
 
 def _uses_own_rules(d, rules) -> bool:

@@ -63,6 +63,7 @@ class Analysis:
     actuation: list[Actuation] = field(default_factory=list)  # step 5 for the file's `actuate` lines
     rules: RuleSet | tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
     contradicted_at: int | None = None  # the first step its own certificate refutes, where one does
+    failed_assumptions: dict[int, str] = field(default_factory=dict)  # step -> its general(…) the witness refutes
     identification: Identification | None = None  # where no rule proved the set
     membership: tuple[str, str] | None = None  # (verdict, detail) of a proved set's two-way membership check
     model: AtModel | None = None  # the certificate at the model's own geometry, where the hand has it

@@ -14,8 +14,9 @@ rule's conditions, and general position.
   hand was property-checked at random geometry meeting its conditions, so it is trusted only
   where the geometry is that generic. `general_position` decides it at the hand's witness, a
   random solution of its relations: an incidence zero there holds for the hand (declared,
-  implied, or an accident of the draw), and then the condition fails. The analysis gives this
-  decision to the derivation (`Context.general`), which does not compute it itself.
+  implied, or an accident of the draw), and then the condition fails. The derivation decides
+  `general` from the relations alone and records it as an assumption of its step; the analysis's
+  guard checks each recorded one here, and a step whose assumption fails is refuted.
 """
 
 from __future__ import annotations
@@ -208,8 +209,8 @@ def _forced(this, others: tuple, s2: frozenset) -> tuple:
 
 
 def general_position(hand, args, condition, rule):
-    """`general(args)` for the hand (a `rulebook.conditions.GeneralPosition`), decided at its
-    witness (seed 0): every incidence the rule does not force is clear of zero there. Fails where
+    """`general(args)` for the hand (the check of a `rulebook.conditions.GeneralAssumption`), at
+    its witness (seed 0): every incidence the rule does not force is clear of zero there. Fails where
     that cannot be decided: the hand has no witness, or an incidence is zero at it."""
     s2 = _s2_points(rule)
     try:

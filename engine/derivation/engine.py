@@ -22,7 +22,7 @@ from ..algebra.terms import IDENTITY, Meet, Sub, Term, factors, has_meet, meet, 
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.couplings import active_couplings
 from ..hand.model import Hand
-from ..rulebook.conditions import Context, GeneralPosition, Positions
+from ..rulebook.conditions import Context, Positions
 from ..rulebook.files import rule_set
 from ..rulebook.ruleset import Rule
 from .graph import OBJECT, PALM, ConstraintGraph, record_parallel, span
@@ -64,19 +64,19 @@ class PairStep:
 class Engine:
     """One run of the rules over one hand: its knowledge base, its rule set and schedule,
     its memo of reduced pairs (step 5 asks the same pairs many times), and the counts of
-    what each rule was tried on. Nothing is shared between engines. `general` decides the
-    condition of learned rules (`rulebook.conditions`): the certificate's, given by the analysis;
-    without it, such a rule does not apply."""
+    what each rule was tried on. Nothing is shared between engines. A learned rule's
+    `general(…)` is decided from the knowledge base and recorded as an assumption of its step,
+    which the certificate checks (`rulebook.conditions`)."""
 
     def __init__(self, hand: Hand | None, rules=None, schedule: Schedule = SCHEDULE, ctx: Context | None = None,
-                 general: GeneralPosition | None = None, positions: Positions | None = None):
+                 positions: Positions | None = None):
         self.hand = hand
         self.rules = rule_set(rules)
         self.schedule = schedule
         if ctx is None:
             if hand is None:
                 raise ValueError("an Engine needs a hand, or the context of its names")
-            ctx = hand_context(hand, general, positions)
+            ctx = hand_context(hand, positions)
         self.ctx = ctx
         self.memo: dict = {}
         self.counts: dict[str, RuleCount] = {}
@@ -487,8 +487,7 @@ def _head_kind(t: Term) -> str | None:
     return f.kind if isinstance(f, Sub) else None
 
 
-def derive(hand: Hand, rules=None, locked: frozenset[str] = frozenset(),
-           general: GeneralPosition | None = None) -> Derivation:
+def derive(hand: Hand, rules=None, locked: frozenset[str] = frozenset()) -> Derivation:
     """The derivation of the hand's displacement set (with `locked` axes, of what escapes
     them), by the rules only; a fresh Engine each call."""
-    return Engine(hand, rules, general=general).derive(locked)
+    return Engine(hand, rules).derive(locked)

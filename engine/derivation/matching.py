@@ -10,7 +10,7 @@ from ..algebra.terms import Cross, Dir, LineDir, Pitch, Pt, Sub, Term, Var, fact
 from ..hand.model import DirectionName, Hand, Line
 from ..language.validate import geometry
 from ..resources import data_dir
-from ..rulebook.conditions import CONDITIONS, Context, GeneralPosition, Positions
+from ..rulebook.conditions import CONDITIONS, Context, Positions
 from ..rulebook.positions import position_at
 from ..rulebook.ruleset import Rule
 from .steps import RuleCount
@@ -185,9 +185,8 @@ def cost(t: Term) -> tuple:
     return (sum(1 for f in fs if isinstance(f, Sub) and not f.is_subgroup), len(fs), sum(f.dim for f in fs if isinstance(f, Sub)))
 
 
-def hand_context(hand: Hand, general: GeneralPosition | None = None, positions: Positions | None = None) -> Context:
+def hand_context(hand: Hand, positions: Positions | None = None) -> Context:
     """What the rules' conditions may ask of the hand: its knowledge base, its contacts' normals,
-    `general`, the decision of general position (`conditions.general`) if the caller has one, and
-    `positions`, its check of a rule at several special positions at once."""
+    and `positions`, its check of a rule at several special positions at once."""
     normals = {f.contact.name: f.contact.normal.name for f in hand.fingers if f.contact.normal is not None}
-    return Context(geometry=geometry(hand), normals=normals, hand=hand, general=general, positions=positions)
+    return Context(geometry=geometry(hand), normals=normals, hand=hand, positions=positions)

@@ -227,11 +227,10 @@ def screen(texts: list[str], target: str | None) -> list[bool | None]:
 
 def _passes(hand: Hand, target: str | None) -> bool:
     if target is not None:
-        from ..certificate.conditions import general_position
         from ..derivation.engine import Engine
         from .work import target_term
 
-        engine = Engine(hand, None, general=general_position)
+        engine = Engine(hand, None)
         d = engine.derive()
         return d.status == Status.PROVED and d.result == engine.normalize(target_term(target))
     from ..certificate import lie

@@ -24,7 +24,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 from ..algebra.terms import Cross, Dir, LineDir, Pt, Sub, Term, Var, factors
-from ..certificate.conditions import general_position
 from ..derivation.engine import Engine
 from ..derivation.steps import Derivation, Status, Step
 from ..hand.model import Hand
@@ -93,7 +92,7 @@ def finger_set(text: str, i: int) -> tuple[Term, Engine]:
     """The i-th finger's set by the rules (its serial reduction), in a hand of that finger alone."""
     finger, relations = FingerSpec.parse(text).model(i)
     hand = Hand(name="finger", fingers=(finger,), relations=relations)
-    engine = Engine(hand, _rules(), general=general_position)
+    engine = Engine(hand, _rules())
     return engine.serial_reduce(Scratch(hand=hand), finger, frozenset())[1], engine
 
 
@@ -119,7 +118,7 @@ def finger_sets(texts: list[str], target: str) -> list[str | None]:
 def design_set(design: DesignSpec, hand) -> tuple[Term, str, Engine]:
     """The object's set by the rules: the shared finger sets, intersected by the engine as
     `derive` does (parallel reduction, then the presentation rule). (set, status, engine)."""
-    engine = Engine(hand, _rules(), general=general_position)
+    engine = Engine(hand, _rules())
     d = Scratch(hand=hand)
     reduced: list[tuple[str, Term, int | None]] = [(f"S{i}", finger_set(f.text, i)[0], 0)
                                                     for i, f in enumerate(design.fingers, 1)]

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..algebra.terms import Cross, Dir, LineDir, Meet, Pitch, Product, Pt, Term, has_meet
-from ..certificate.conditions import Instance, Uninstantiable, general_position, holds, valuation
+from ..certificate.conditions import Instance, Uninstantiable, holds, valuation
 from ..certificate.rulecheck import check_rule
 from ..certificate.verdicts import Verdict
 from ..derivation.matching import conditions_hold, hand_context as context
@@ -117,7 +117,7 @@ def propose(lhs: Meet, name: Term, hand, source: str) -> str | None:
         _names(t, points, dirs)
     pv = {p: f"N{k + 1}" for k, p in enumerate(points)}
     dv = {d: f"d{k + 1}" for k, d in enumerate(dirs)}
-    ctx = context(hand, general_position)
+    ctx = context(hand)
     when = _stated(points, dirs, pv, dv, ctx)
     when.append(f"general({', '.join([*(pv[p] for p in points), *(dv[d] for d in dirs)])})")
     pitches: list = []

@@ -32,7 +32,9 @@ def _contradicted(x) -> str:
     at = getattr(x, "contradicted_at", None)
     # An `actuate` line's steps are those of `analyze --actuate` with its axes, not printed here.
     of = "" if hasattr(x, "derivation") else f" of `analyze --actuate {','.join(x.actuated)}`"
-    return "CONTRADICTED: " + (f"the certificate refutes step ({at}){of}" if at is not None else
+    why = getattr(x, "failed_assumptions", {}).get(at)  # a `general(…)` the witness puts in special position
+    return "CONTRADICTED: " + (f"the certificate refutes step ({at}){of}" + (f"'s assumption: {why}" if why else "")
+                               if at is not None else
                                "the certificate disagrees, though no single step fails its own check at the witness")
 
 

@@ -19,10 +19,11 @@ Argument kinds: `point`, `direction` (a direction variable, `line(A, B)` or
 `cross(u, v)`), `pitch` (a pitch variable), `term` (a term variable `_X`) and
 `name` (a point or direction variable).
 
-`general(…)`, the condition of a learned rule, is decided numerically, at the hand's
-witness: the knowledge base cannot say that no incidence holds. The derivation does
-not decide it itself; the caller gives the decision in the `Context` (`general`), as
-the analysis does with the certificate's. Without one the condition fails.
+`general(…)`, the condition of a learned rule, is decided from the knowledge base like
+the others: it fails where the hand's relations state or imply an incidence among its
+arguments that the rule's own conditions do not force, and otherwise holds as a recorded
+assumption (`GeneralAssumption`). That no incidence holds is more than the relations can
+say: the certificate checks each recorded one at the hand's witness (the analysis's guard).
 """
 
 from __future__ import annotations
@@ -31,15 +32,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..algebra.geometry import Geometry
-from ..algebra.terms import Cross, Dir, LineDir, Phrase, Sub
+from ..algebra.terms import Cross, Dir, LineDir, Phrase, Pt, Sub
 from ..hand.model import DirectionName, Line
 
 KINDS = ("point", "direction", "pitch", "term", "name")  # name: a point or direction variable
 
 Decision = tuple[bool, "Phrase | None"]  # (holds, the genericity assumption it needs or None)
-# Where the hand's names are in general position, but for what a rule's other conditions force:
-# (hand, the condition's arguments, the condition, the rule) -> Decision.
-GeneralPosition = Callable[..., Decision]
 # Has the rule been shown to hold where a binding puts several special positions at once?
 # (rule, rulebook.positions.Position, …) -> bool.
 Positions = Callable[..., bool]
@@ -48,14 +46,13 @@ Positions = Callable[..., bool]
 @dataclass(frozen=True)
 class Context:
     """What decisions may ask: the hand's knowledge base (closed when built, never
-    changed by a question), the contacts' declared normals, and, for `general`, the hand
-    and the decision of general position the caller provides; `positions`, the caller's
-    check of a rule at several special positions at once (rulebook.positions)."""
+    changed by a question), the contacts' declared normals, the hand (for `general`: its
+    contacts' lines), and `positions`, the caller's check of a rule at several special
+    positions at once (rulebook.positions)."""
 
     geometry: Geometry
     normals: dict  # contact point -> declared normal direction name, if any
     hand: object = field(default=None, compare=False)
-    general: GeneralPosition | None = field(default=None, compare=False)
     positions: Positions | None = field(default=None, compare=False)
 
     @staticmethod
@@ -241,13 +238,95 @@ def _spanning_c(ctx, n, a, u, b, v):
     return True, Phrase("C(", a, ", ", u, "), R(", b, ", ", v, ") and S(", n, ") span every direction")
 
 
+class GeneralAssumption(Phrase):
+    """The assumption a `general(…)` condition records: its text, and what the certificate
+    needs to check it at the hand's witness (the hand's names, the condition, the rule)."""
+
+    args: tuple
+    condition: object
+    rule: object
+
+
 def _general(ctx, *args, condition, rule):
-    """Where the hand's names are in general position but for what the rule's other conditions
-    force: asked of the caller's decision (the certificate's, at the hand's witness). Fails
-    without one, or without a hand."""
-    if ctx is None or ctx.hand is None or ctx.general is None:
+    """The hand's names in general position but for what the rule's other conditions force:
+    fails where the relations state or imply an incidence among them the rule does not force
+    (two points the same, two of their directions and lines parallel or perpendicular, three
+    in one plane, two of their axes through a point of the hand); else assumed, and recorded."""
+    if _special(ctx, args, condition, rule):
         return False, None
-    return ctx.general(ctx.hand, args, condition, rule)
+    out = GeneralAssumption(*_listed(args), " in general position (no relation of the hand among them)")
+    out.args, out.condition, out.rule = args, condition, rule
+    return True, out
+
+
+def _forced(condition, rule):
+    """The rule's own parallel and perpendicular conditions, closed: (class of a variable
+    direction's text, pairs of classes stated perpendicular)."""
+    cls: dict[str, str] = {}
+
+    def find(x: str) -> str:
+        while cls.get(x, x) != x:
+            x = cls[x]
+        return x
+
+    stated = [c for c in rule.conditions if c is not condition and c.name in ("parallel", "perpendicular")]
+    for c in stated:
+        if c.name == "parallel":
+            cls[find(str(c.args[0]))] = find(str(c.args[1]))
+    perp = {frozenset((find(str(c.args[0])), find(str(c.args[1])))) for c in stated if c.name == "perpendicular"}
+    return find, perp
+
+
+def _s2_points(t, out: set) -> set:
+    """The points of the S2(N) factors of a rule's side: their contacts' normal and line are geometry too."""
+    for x in getattr(t, "factors", ()) or getattr(t, "parts", ()):
+        _s2_points(x, out)
+    if isinstance(t, Sub) and t.kind == "S2":
+        out.add(t.args[0].name)
+    return out
+
+
+def _contact_lines(ctx, p) -> list:
+    """The declared normal and line of the contact at p, as directions."""
+    fingers = getattr(ctx.hand, "fingers", None)
+    if fingers is None:
+        return [Dir(ctx.normals[p])] if p in ctx.normals else []
+    return [Dir(n.name) for f in fingers if f.contact.name == p for n in (f.contact.normal, f.contact.along) if n]
+
+
+def _special(ctx, args, condition, rule) -> bool:
+    """Do the relations state or imply an incidence among `general`'s arguments that the rule's
+    own conditions do not force?"""
+    pts = [(a, v) for a, v in zip(args, condition.args) if isinstance(a, Pt)]
+    names = [a.name for a, _ in pts]
+    if len(set(names)) < len(names):
+        return True
+    # The directions and the lines between the points, each with the rule's writing of it.
+    dirs = [(a, str(v)) for a, v in zip(args, condition.args) if not isinstance(a, Pt)]
+    ds = dirs + [(LineDir(a.name, b.name), str(LineDir(v.name, w.name)))
+                 for i, (a, v) in enumerate(pts) for b, w in pts[i + 1 :]]
+    s2 = _s2_points(rule.lhs, set())
+    contact = [(d, None) for a, v in pts if v.name in s2 for d in _contact_lines(ctx, a.name)]  # the rule names none
+    find, perp = _forced(condition, rule)
+    every = ds + contact
+    for i, (x, vx) in enumerate(every):
+        for y, vy in every[i + 1 :]:
+            if vx is None and vy is None:
+                continue  # a contact's normal and line: perpendicular by the contact
+            stated = vx is not None and vy is not None
+            if ctx.parallel(x, y) and not (stated and find(vx) == find(vy)):
+                return True
+            if ctx.perpendicular(x, y) and not (stated and frozenset((find(vx), find(vy))) in perp):
+                return True
+    if any(sum(ctx.perpendicular(probe, x) for x, _ in ds) >= 3 for probe in ctx.directions()):
+        return True  # three of them in one plane
+    through: dict[str, set] = {}  # a point of the hand's relations, not an argument -> the axes through it
+    for line in ctx.directions():
+        if isinstance(line, LineDir):
+            for p, k in ((line.p, line.q), (line.q, line.p)):
+                if p in names and k not in names:
+                    through.setdefault(k, set()).update((p, str(d)) for d, _ in dirs if ctx.parallel(line, d))
+    return any(len(axes) > 1 for axes in through.values())
 
 
 # -- the registrations ---------------------------------------------------------------------
@@ -276,7 +355,7 @@ register("spanning-c", (P, P, D, P, D), _spanning_c,
          "(N, A, u, B, v): C(A, u), R(B, v) and S(N) span all six (u, (A−N)×u, (B−N)×v independent)")
 register("general", ("name",), _general,
          "(N1, …, d1, …): the named points and directions are in general position but for what the rule's "
-         "other conditions force (the condition of a learned rule; decided at the hand's witness)",
+         "other conditions force (the condition of a learned rule; assumed, and checked at the hand's witness)",
          repeat=True, whole=True)
 register("nonzero", ("pitch",), _nonzero,
          "(p): the pitch p is not zero (a pitch variable never matches 0; this records it for a named pitch)")
