@@ -302,9 +302,11 @@ def test_the_derivation_with_a_learned_rule_needs_no_certificate(learned):
     assert learned.rule_id in {s[0] for s in steps}
 
 
-def test_the_certificate_refutes_a_general_position_the_witness_breaks(learned, monkeypatch):
+@pytest.mark.parametrize("at", ["every", "one"])
+def test_the_certificate_refutes_a_general_position_the_witness_breaks(learned, monkeypatch, at):
     """No relation of X puts z ⊥ line(A1, C1), so the derivation assumes general position; a
-    witness that puts C1 there (a coincidence no .hand can state) makes the guard refute the step."""
+    witness that puts C1 there (a coincidence no .hand can state), at every seed of the
+    certificate or at one of them, makes the guard refute the step."""
     import dataclasses
 
     from dexgroup.certificate import conditions
@@ -316,6 +318,8 @@ def test_the_certificate_refutes_a_general_position_the_witness_breaks(learned, 
 
     def special(h, seed):
         w = real(h, seed)
+        if at == "one" and seed == 0:
+            return w
         z = w.direction(Dir("z"))
         a1 = w.point(Pt("A1"))
         off = w.point(Pt("C1")) - a1

@@ -123,13 +123,15 @@ def analyze(
 
 def _check_general(a: Analysis) -> None:
     """The guard over the `general(…)` assumptions the derivation recorded: each is checked at
-    the hand's witness; a step whose assumption fails there is not certified, and refutes."""
+    the certificate's witnesses; a step whose assumption fails at one is not certified, and refutes."""
     from ..certificate.conditions import general_position
     from ..rulebook.conditions import GeneralAssumption
 
+    seeds = [r.seed for r in a.certificate.seeds] if a.certificate is not None else [0]
     for s in a.derivation.steps:
         for x in s.assumptions:
-            if isinstance(x, GeneralAssumption) and not general_position(a.hand, x.args, x.condition, x.rule)[0]:
+            if isinstance(x, GeneralAssumption) and not all(
+                    general_position(a.hand, x.args, x.condition, x.rule, seed)[0] for seed in seeds):
                 a.failed_assumptions.setdefault(s.number, x)
                 a.step_certificates[s.number] = Verdict.FAILS
     if a.failed_assumptions:

@@ -208,14 +208,14 @@ def _forced(this, others: tuple, s2: frozenset) -> tuple:
     return tuple(bool(z) for z in forced)
 
 
-def general_position(hand, args, condition, rule):
+def general_position(hand, args, condition, rule, seed: int = 0):
     """`general(args)` for the hand (the check of a `rulebook.conditions.GeneralAssumption`), at
-    its witness (seed 0): every incidence the rule does not force is clear of zero there. Fails where
+    its witness of `seed`: every incidence the rule does not force is clear of zero there. Fails where
     that cannot be decided: the hand has no witness, or an incidence is zero at it."""
     s2 = _s2_points(rule)
     try:
         forced = np.array(_forced(condition, _others(rule, condition), s2), dtype=bool)  # () for no incidence
-        x = _measures(make_witness(hand, 0), args, condition.args, s2)
+        x = _measures(make_witness(hand, seed), args, condition.args, s2)
     except (DexgroupError, Uninstantiable, KeyError):
         return False, None
     if (x[~forced] <= GENERAL_TOL).any():
