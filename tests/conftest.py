@@ -9,6 +9,9 @@ CPU; marked, yet under QUICK_CPU. A report, never a failure: timings on a shared
 noise. CPU time (the process's and its children's), because the wall time under load is two
 to three times the idle one, and the CPU time less so; a case's own, without the fixtures it
 shares with others (module- or session-scoped), which whichever case comes first sets up.
+"Unmark it?" is asked only of a case marked on its own: a module marked slow as a whole
+(`pytestmark`) is slow by what its cases share, a browser or a cluster, whose CPU runs in a
+process that outlives the case and that no clock here sees.
 
 The run keeps its JSON caches (parsed rule files, the contact catalog) in a folder of its own,
 removed at its end: no test depends on what another checkout or an earlier run cached, and the
@@ -28,6 +31,7 @@ _cpu: dict[str, float] = {}
 _shared: dict[str, float] = {}  # of that, in setting up fixtures it shares with other cases
 _cache: dict[str, str | None] = {}
 _marked: set[str] = set()
+_own: set[str] = set()  # marked on the case itself, not through its module or class
 _passed: set[str] = set()
 
 
@@ -58,6 +62,8 @@ def pytest_runtest_protocol(item, nextitem):
     _cpu[item.nodeid] = _now() - start - _shared[item.nodeid]
     if item.get_closest_marker("slow"):
         _marked.add(item.nodeid)
+    if any(m.name == "slow" for m in item.own_markers):
+        _own.add(item.nodeid)
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -76,7 +82,7 @@ def pytest_runtest_logreport(report):
 def pytest_terminal_summary(terminalreporter):
     ran = {k: v for k, v in _cpu.items() if k in _passed}
     unmarked = [k for k, v in ran.items() if k not in _marked and v > SLOW_CPU]
-    marked = [k for k, v in ran.items() if k in _marked and v < QUICK_CPU]
+    marked = [k for k, v in ran.items() if k in _own and v < QUICK_CPU]
     for cases, what in ((unmarked, f"not marked slow, took over {SLOW_CPU} s of CPU: mark it?"),
                         (marked, f"marked slow, took under {QUICK_CPU} s of CPU: unmark it?")):
         for k in sorted(cases, key=lambda k: -ran[k]):
