@@ -320,3 +320,41 @@ def test_a_learned_rule_is_not_about_the_pitch_it_was_learned_at():
     assert b is not None and str(b["p1"]) == "0.7"
     # `general` holds from the relations (none among its names), as an assumption the certificate checks
     assert conditions_hold(rule, b, ctx) is not None
+
+
+# A screw finger and a bare fingertip: the object turns about C2 while C1 stays on the helix through
+# it about the line through W along z. Near the grasp the helix crosses the sphere about C2 through
+# C1 at C1 only, so the object fixes C1 and C2: the set is R(C1, line(C1,C2)). No shipped rule says so.
+SCREW = """hand "screw" {
+    finger 1 { helical W along z pitch %s  contact C1 point-with-friction }
+    finger 2 { contact C2 point-with-friction }
+}
+"""
+
+
+@pytest.mark.slow
+def test_a_rule_learned_at_pitch_0_3_proves_the_hand_at_pitch_0_7():
+    """Issue 21, done-when 3, end to end: the shipped table leaves the pitch-0.3 hand identified;
+    the rule learned from it has a pitch variable, and with it the pitch-0.7 hand is proved, its
+    learned step certified at the witness and the certificate agreeing with the derived set."""
+    from dexgroup.rulebook.files import default_rules, parse_rules
+
+    a = analyze(dexgroup.parse_text(SCREW % "0.3", "screw.hand"))
+    assert a.derivation.status == "unresolved" and a.status == "identified"
+    line = parse_term("{R(C1, line(C1,C2))}")
+    assert a.identification.name == line
+    sug = a.identification.suggestion
+    assert sug is not None and sug.holds
+    assert "0.3" not in sug.text and "H(N1, d1, p1)" in sug.text and "nonzero(p1)" in sug.text
+    learned = parse_rules(sug.text, "learned.rules")
+
+    hand = dexgroup.parse_text(SCREW % "0.7", "screw.hand")
+    assert analyze(hand, certificate=False).derivation.status == "unresolved"  # the shipped table alone
+    b = analyze(hand, rules=tuple(default_rules()) + tuple(learned))
+    assert b.status == "proved" and b.ok and b.result == line and b.dim == 1
+    last = b.derivation.steps[-1]
+    assert last.rule == sug.rule_id
+    assert b.certificate.finite_dim == 1 and b.agrees
+    assert b.step_certificates[last.number] == "holds"  # a learned rule's step is certified by default
+    assert b.membership[0] == "holds"
+    assert b.scope == "local"  # a learned rule says nothing far from the grasp
