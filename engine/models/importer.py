@@ -21,12 +21,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..certificate.witness import Witness, admits_witness, given_witness, model_witness
-from ..errors import DexgroupError, Span, did_you_mean
+from ..errors import DexgroupError, did_you_mean
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Hand
 from ..language.parser import parse_text
 from .actuators import actuation
-from .files import JointSpec, Tree, fail, read
+from .chains import Finger, FingerJoint, Shared, axis_ref, joint_lines, moving_joints, shared_lines, split
+from .files import Tree, fail, read
 from .posture import posture_values
 from .relations import (
     PALM_AXES,
@@ -60,28 +61,6 @@ class Options:
     samples: int = SAMPLES
     seed: int = SEED
     posture: str | None = None  # the model's own geometry at: reference (default), random:SEED, keyframe:NAME, J=V,…
-
-
-@dataclass
-class FingerJoint:
-    """A joint of the `.hand` file: one to three source joints (a universal joint is two
-    concurrent revolute axes; a third through the same point is written at that point too)."""
-
-    kind: str  # revolute, prismatic, universal, spherical
-    sources: list[JointSpec]
-    point: str = ""
-    dirs: list[str] = field(default_factory=list)
-
-
-@dataclass
-class Finger:
-    name: str
-    tip: str
-    bodies: list[str]  # palm side first, tip last
-    joints: list[FingerJoint]
-    contact_point: np.ndarray | None  # in the tip's frame (None: the default, chosen off the joint axes)
-    contact_how: str
-    contact: str = ""
 
 
 @dataclass
@@ -153,29 +132,22 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     order = _topological(tree)
     names = Names()
 
+    # fingers from the palm or from the body where their chains part; the chains they share
+    bases, shared = split(tree, palm, [t for t, _ in tips], held)
     fingers: list[Finger] = []
     for tip, point in tips:
-        bodies = _between(tree, palm, tip)
-        joints = []
-        for b in bodies:
-            for j in tree.bodies[b].joints:
-                if j.kind == "fixed" or j.name in held:
-                    continue
-                if j.kind in ("floating", "planar"):
-                    raise DexgroupError(
-                        f"joint '{j.name}' in the chain to '{tip}' is {j.kind}: a {j.kind} joint inside a finger is not"
-                        " a lower pair the analysis knows (it would let the fingertip float); make it fixed or"
-                        " choose the palm below it", path=tree.path, span=_line_span(j.line), text=tree.text,
-                        label="bad-joint")
-                joints.append(j)
+        bodies = _between(tree, bases[tip], tip)
+        joints = moving_joints(tree, bodies, held, tip)
         if not joints:
-            raise DexgroupError(f"tip '{tip}' has no moving joint between it and the palm '{palm}'"
+            where = f"the palm '{palm}'" if bases[tip] == palm else f"'{bases[tip]}', where its chain leaves the others'"
+            raise DexgroupError(f"tip '{tip}' has no moving joint between it and {where}"
                                 f"{_candidates(tree, palm)}", path=tree.path,
                                 label="bad-tip")
         fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], point,
-                              f"given in {tip}'s frame"))
+                              f"given in {tip}'s frame", base=bases[tip]))
+    chains: list[Finger | Shared] = [*fingers, *shared]
 
-    finger_joints = [j for f in fingers for fj in f.joints for j in fj.sources]
+    finger_joints = [j for c in chains for fj in c.joints for j in fj.sources]
     rng = np.random.default_rng(opts.seed)
     if opts.at is not None:
         known = {j.name: j for b in tree.bodies.values() for j in b.joints}
@@ -200,7 +172,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
 
     for f in fingers:
         if f.contact_point is None:
-            f.contact_point, f.contact_how = _contact_point(tree, order, f, configs, opts)
+            f.contact_point, f.contact_how = _contact_point(tree, order, f, configs, opts, palm)
 
     def frames(q):
         """Joint lines and contact points in the palm's frame at q."""
@@ -214,25 +186,25 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     ref = frames(reference)
 
     # universal joints: consecutive revolute axes through one point, at every configuration
-    for f in fingers:
+    for ch in chains:  # (a hand joint is one line: two axes at most, where a finger's may take a third)
         merged: list[FingerJoint] = []
-        for fj in f.joints:
+        for fj in ch.joints:
             j = fj.sources[0]
             last = merged[-1] if merged else None
             if (last is not None and last.kind in ("revolute", "universal") and j.kind == "revolute"
-                    and len(last.sources) < 3 and _concurrent(last.sources, j, at, opts)):
+                    and len(last.sources) < (3 if isinstance(ch, Finger) else 2) and _concurrent(last.sources, j, at, opts)):
                 last.sources.append(j)
                 last.kind = "universal"
                 continue
             merged.append(FingerJoint({"revolute": "revolute", "prismatic": "prismatic", "ball": "spherical"}[j.kind],
                                       [j]))
-        f.joints = merged
+        ch.joints = merged
 
     # names: a one-axis joint's point is its joint's name (which names its axis), its direction
     # u_<joint>; a universal joint's axes are named by their joints (the language names an axis
     # by its direction's name), its point by both (joint_0_0 and joint_1_0 meet at joint_0_0_1_0)
-    for f in fingers:
-        for fj in f.joints:
+    for ch in chains:
+        for fj in ch.joints:
             if fj.kind == "universal":
                 first, second = fj.sources[0].name, fj.sources[1].name
                 cut = next((i for i, (a, b) in enumerate(zip(first, second)) if a != b), len(second))
@@ -245,7 +217,13 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             fj.point = names.make(fj.sources[0].name)
             if fj.kind != "spherical":
                 fj.dirs = [names.make(j.name, "u_") for j in fj.sources]
+    for f in fingers:
         f.contact = names.make(f.name, "C_")
+    body_names = {palm: "palm"}
+    for s in shared:  # the links of a shared chain: the model's body each joint moves
+        s.inner = [names.make(next(b for b in s.bodies if fj.sources[-1] in tree.bodies[b].joints))
+                   for fj in s.joints[:-1]]
+        body_names[s.target] = names.make(s.target)
 
     def point_of(fj, frame):
         L = frame[0]
@@ -256,11 +234,12 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     def geometry_at(frame):
         """Points and directions of the .hand names at one configuration."""
         pts, dirs = {}, {a: e for a, e in zip(PALM_AXES, np.eye(3))}
-        for f in fingers:
+        for f in chains:
             for fj in f.joints:
                 pts[fj.point] = point_of(fj, frame)
                 for j, d in zip(fj.sources, fj.dirs):
                     dirs[d] = frame[0][j.name][1]
+        for f in fingers:
             pts[f.contact] = frame[1][f.name]
         return pts, dirs
 
@@ -279,16 +258,17 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         if outside:
             warnings.append(f"{c.source} of {c.follower} involves {', '.join(outside)}, outside the fingers: ignored")
             continue
-        couplings.append((c, [axis_ref(fingers, m) for m in members]))
+        couplings.append((c, [axis_ref(chains, m) for m in members]))
     report["couplings"] = [{"follower": c.follower, "terms": [{"ratio": r, "joint": j} for r, j in c.terms],
                             "source": c.source, "line": c.line} for c, _ in couplings]
-    report["actuate"], report["actuators"], notes = actuation(tree, in_fingers, lambda j: axis_ref(fingers, j))
+    report["actuate"], report["actuators"], notes = actuation(tree, in_fingers, lambda j: axis_ref(chains, j))
     report["notes"] = list(tree.notes) + notes
 
-    text = _write(tree, opts, report, fingers, relations, comments, couplings, palm)
+    graph = (shared, body_names)
+    text = _write(tree, opts, report, fingers, relations, comments, couplings, palm, graph)
 
     hand = parse_text(text, f"<import of {tree.path}>")
-    hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm)
+    hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm, graph)
     pts, dirs = geometry_at(frames(posture))
     text = _with_coordinates(text, tree, posture_how, posture, pts, dirs)
     hand = parse_text(text, f"<import of {tree.path}>")  # with its coordinates, as a later run on the file reads them
@@ -296,7 +276,11 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     witness = model_witness(hand)
     assert witness is not None
     report["posture"] = {"how": posture_how, "values": dict(hand.coordinates.posture)}
-    report["fingers"] = [{"name": f.name, "tip": f.tip, "contact": f.contact, "contact_point": f.contact_how,
+    report["shared"] = [{"from": body_names[s.source], "to": body_names[s.target], "bodies": s.bodies,
+                         "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
+                                    for fj in s.joints]} for s in shared]
+    report["fingers"] = [{"name": f.name, "tip": f.tip, "from": body_names[f.base], "contact": f.contact,
+                          "contact_point": f.contact_how,
                           "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
                                      for fj in f.joints]} for f in fingers]
     report["relations"] = [{"text": r[0], "residual": r[1]} for r in relations]
@@ -304,13 +288,13 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     return Imported(text, hand, witness, report, warnings)
 
 
-def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options):
+def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options, palm: str):
     """The default contact point of finger f, in its tip's frame: the first of the tip body's
     sites and geoms (a mesh geom where its frame is), then its centre of mass, that lies off
     every axis of the finger's revolute joints at every configuration (a rotation about an
     axis through the contact cannot move it); else the tip's origin."""
     kin = [kinematics(tree, order, q) for q in configs]
-    axes = [j.name for b in f.bodies for j in tree.bodies[b].joints if j.kind == "revolute"]
+    axes = [j.name for b in _between(tree, palm, f.tip) for j in tree.bodies[b].joints if j.kind == "revolute"]
     tb = tree.bodies[f.tip]
     candidates = [(p, f"{kind} '{name}' of {f.tip}") for name, p, kind in tb.sites]
     if tb.inertial is not None:
@@ -322,20 +306,6 @@ def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options):
     return np.zeros(3), f"the origin of {f.tip}"  # (on an axis, the relations warn and say so in the file)
 
 
-def axis_ref(fingers: list[Finger], joint: str) -> str:
-    """How a `couple` or `actuate` line names a source joint's axis."""
-    for f in fingers:
-        for fj in f.joints:
-            for j, d in zip(fj.sources, fj.dirs):
-                if j.name == joint:  # a universal joint's axis by its direction's name
-                    return fj.point if len(fj.dirs) == 1 else d
-    raise KeyError(joint)
-
-
-def _line_span(line: int):
-    return Span(line=line, column=1, end_line=line, end_column=2) if line else Span(line=0, column=0, end_line=0, end_column=0)
-
-
 # -- writing ---------------------------------------------------------------------
 
 
@@ -343,13 +313,7 @@ def _fmt_res(r: float, unit: str) -> str:
     return f"{r:.3g}°" if unit == "angle" else f"{r:.3g} m"
 
 
-def _limits(j: JointSpec) -> str:
-    if j.lower is None or j.upper is None:
-        return "no limits"
-    return f"range [{j.lower:.4g}, {j.upper:.4g}]"
-
-
-def _write(tree: Tree, opts: Options, report, fingers, relations, comments, couplings, palm, note: str = "") -> str:
+def _write(tree: Tree, opts: Options, report, fingers, relations, comments, couplings, palm, graph, note: str = "") -> str:
     src = os.path.basename(tree.path)
     out = [f"# Imported by `dexgroup import` from {comment_text(src)} ({tree.format}, model \"{comment_text(tree.name)}\").",
            f"# Palm: {comment_text(palm)}."]
@@ -372,18 +336,13 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
         out.append(f"# note: {note}")
     name = re.sub(r"[^A-Za-z0-9 _.+-]", "_", tree.name) or "imported"
     out.append(f'hand "{name}" {{')
+    shared, body_names = graph
+    out += shared_lines(shared, body_names, comment_text)
     for f in fingers:
-        out.append(f"    finger {f.name} {{    # {comment_text(palm)} -> {comment_text(' -> '.join(f.bodies))}")
-        for fj in f.joints:
-            src = "; ".join(f"{comment_text(j.name)} ({j.kind}, {_limits(j)})" for j in fj.sources)
-            if fj.kind == "universal":
-                out.append(f"        universal {fj.point} along {fj.dirs[0]}, {fj.dirs[1]}    # {src}")
-                if len(fj.dirs) == 3:  # a third axis through the same point stays actuable
-                    out.append(f"        revolute {fj.point} along {fj.dirs[2]}    # through the same point")
-            elif fj.kind == "spherical":
-                out.append(f"        spherical {fj.point}    # {src}")
-            else:
-                out.append(f"        {fj.kind} {fj.point} along {fj.dirs[0]}    # {src}")
+        base = body_names[f.base]
+        out.append(f"    finger {f.name}{'' if base == 'palm' else ' from ' + base} {{    #"
+                   f" {comment_text(' -> '.join([f.base, *f.bodies]))}")
+        out += [f"        {x}" for fj in f.joints for x in joint_lines(fj, comment_text)]
         cp = ", ".join(f"{v:.4g}" for v in f.contact_point)
         out.append(f"        contact {f.contact} {opts.contact}    # {comment_text(f.contact_how)}: ({cp})")
         out.append("    }")
@@ -408,7 +367,7 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
     return "\n".join(out) + "\n"
 
 
-def _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm):
+def _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm, graph):
     """The relations must admit generic random geometry (the certificate's witness). Where
     the point relations defeat it, they are kept as comments instead, and the file says so."""
     if not any("line(" in r[0] for r in relations):
@@ -417,7 +376,7 @@ def _check_witness(hand, text, tree, opts, report, fingers, relations, comments,
         return hand, text
     direction_only = [r for r in relations if "line(" not in r[0]]
     dropped = [r for r in relations if "line(" in r[0]]
-    text = _write(tree, opts, report, fingers, direction_only, comments + dropped, couplings, palm,
+    text = _write(tree, opts, report, fingers, direction_only, comments + dropped, couplings, palm, graph,
                   note="relations between points are comments: with them no generic witness geometry was found")
     hand = parse_text(text, f"<import of {tree.path}>")
     relations[:] = direction_only

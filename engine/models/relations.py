@@ -122,11 +122,14 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
                 break
             palm = opts.palm or _lca(tree, cands)
             keep = [n for n in cands if any(_moving(tree.bodies[b]) for b in _between(tree, palm, n))]
+            keep = [n for n in keep if not _rides_on(tree, palm, n, keep)]
             if keep == cands:
                 break
             cands = keep
         skipped = [n for n in leaves if n not in cands]
-        report["skipped_leaves"] = [{"body": n, "why": "no moving joint between it and the palm (a virtual frame)"}
+        report["skipped_leaves"] = [{"body": n, "why": "no moving joint between it and the palm (a virtual frame)"
+                                     if not any(_moving(tree.bodies[b]) for b in _between(tree, palm, n)) else
+                                     "no moving joint of its own: it moves with another tip's chain (a frame on a link)"}
                                     for n in skipped]
         tips = [(n, None) for n in cands]
     if not tips:
@@ -137,21 +140,27 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
         if t == palm or palm not in _path_up(tree, t):
             raise DexgroupError(f"tip '{t}' is not below the palm '{palm}'{_candidates(tree, palm)}", path=path,
                                 label="bad-tip")
-    # Two tips whose chains share a moving joint below the palm are not two serial fingers.
-    owner: dict[str, str] = {}
-    for t, _ in tips:
-        for b in _between(tree, palm, t):
-            for j in tree.bodies[b].joints:
-                if j.kind != "fixed" and j.name in owner and owner[j.name] != t:
-                    raise DexgroupError(
-                        f"tips '{owner[j.name]}' and '{t}' share joint '{j.name}' below the palm '{palm}': a finger is"
-                        " a serial chain from the palm; choose the palm with --palm or the tips with --tip",
-                        path=path, label="shared-joint")
-                owner[j.name] = t
     report["palm"] = palm
     report["left_out"] = [{"joint": j.name, "kind": j.kind, "body": b}
                           for b in reversed(_path_up(tree, palm)) for j in tree.bodies[b].joints]
     return palm, tips
+
+
+def _moving_joints(tree: Tree, top: str, body: str) -> set[str]:
+    return {j.name for b in _between(tree, top, body) for j in tree.bodies[b].joints if j.kind != "fixed"}
+
+
+def _rides_on(tree: Tree, palm: str, leaf: str, leaves: list[str]) -> bool:
+    """Does every moving joint below the palm that moves `leaf` move another of the leaves too,
+    which has more (or, of two on one link, comes first)? Then the leaf is a frame on that
+    leaf's chain (on a shared link, or beside its tip), not a fingertip of its own."""
+    mine = _moving_joints(tree, palm, leaf)
+    for other in leaves:
+        if other != leaf:
+            theirs = _moving_joints(tree, palm, other)
+            if mine < theirs or (mine == theirs and leaves.index(other) < leaves.index(leaf)):
+                return True
+    return False
 
 
 def _candidates(tree: Tree, top: str | None = None) -> str:
