@@ -103,14 +103,14 @@ class Analysis(results.Analysis):
         inline as SVG; `.figure()` is the matplotlib Figure, `.save(path)` writes a file)."""
         from .render.drawing import drawing  # numpy and the witness: not for `check`
 
-        axes = actuate if actuate is not None else (list(self.actuated) or None)
+        axes = actuate if actuate is not None else (list(self.actuators) or None)
         return drawing(self.hand, actuate=axes, at=at, analysis=self)
 
     def report(self, actuate: list[str] | None = None):
         """The report page (`dexgroup report`): Jupyter shows it inline, its 3-D view to turn, with
         a slider per screw; `.save(path)` writes the HTML file. An analysis of an actuation
         reports the hand with those axes actuated."""
-        axes = actuate if actuate is not None else (list(self.actuated) or None)
+        axes = actuate if actuate is not None else (list(self.actuators) or None)
         return report(self.hand, actuate=axes, analysis=self)
 
     def _repr_markdown_(self) -> str:
@@ -240,7 +240,7 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
         where = f"the real geometry of {source} at its grasp configuration"
     else:
         hand = load(source)
-    a = analysis if analysis is not None and not analysis.actuated else analyze(hand)
+    a = analysis if analysis is not None and not analysis.actuators else analyze(hand)
     u = analyze(hand, actuate=actuate) if actuate else None
     d = drawing(hand, actuate=actuate, geometry=geometry, analysis=a, where=where)
     m = mobility(hand)

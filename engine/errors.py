@@ -144,10 +144,13 @@ def did_you_mean(word: str, options) -> str:
 
 
 def unreadable(path, exc: OSError | None = None) -> DexgroupError:
-    """Why the input file `path` cannot be read, in one message: no such file, a directory, or the
-    system's reason (no permission, a name too long ...)."""
+    """Why the input file `path` cannot be read, in one message: no such file (an empty name too,
+    which `Path` would read as the current folder), a directory, or the system's reason (no
+    permission, a name too long ...)."""
     import os
 
+    if str(path) == "":
+        return DexgroupError("no such file: the file's name is empty", path="''", label="no-file")
     if isinstance(exc, FileNotFoundError) or (exc is None and not os.path.exists(path)):
         return DexgroupError(f"no such file: {path}", path=str(path), label="no-file")
     if os.path.isdir(path):  # checked, not inferred from the error: Windows says "permission denied"

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import DexgroupError, did_you_mean
+from .errors import DexgroupError, did_you_mean, unreadable
 from .hand.model import Hand
 from .language import parser
 from .language.parser import parse_text
@@ -26,6 +26,8 @@ def load(source: str | Path, posture: str | None = None, options=None) -> Hand:
     `"j1=0.3,j2=0.1"`), at which `analyze` evaluates the certificate too.
 
     A path that exists wins over a catalog name."""
+    if str(source) == "":  # not Path(""), the current folder
+        raise unreadable(source)
     path = Path(source)
     try:
         exists = path.exists()

@@ -80,3 +80,35 @@ def test_an_axis_by_its_direction_name():
         dexgroup.loads('hand "u" {\n finger a {\n  universal K along y, v\n  revolute B along w\n'
                        '  contact C point-with-friction\n }\n actuate y\n}\n')
     assert exc.value.label == "unknown-axis"
+
+
+def test_a_combined_actuator_on_the_command_line(tmp_path, capsys):
+    import json
+
+    from dexgroup.cli import main
+
+    path = tmp_path / "t.hand"
+    path.write_text('hand "t" {' + FINGERS + "}\n")
+    main(["analyze", str(path), "--actuate", "A1,B1,(1 * A2 + 1 * A3), (1 * B2 + 0.5 * B3)", "--format", "json"])
+    data = json.loads(capsys.readouterr().out)
+    assert data["actuated"] == ["A1:y", "B1:y", "(1 * A2:y + 1 * A3:y)", "(1 * B2:y + 0.5 * B3:y)"]
+    assert data["certificate"]["finite_dim"] == 2  # as the written couplings' hand, by the certificate
+    assert data["displacement"]["relation"] == "⊆"  # held sums are couplings: the derivation bounds them
+    # the API takes them too; with finger b free (5 dims: G(y)·S(CB)) and finger a's 4, they meet
+    # in 3, as the coupling written out says
+    a = analyze(hand(), actuate=["A1", "(1 * A2 + 1 * A3)"])
+    assert a.actuators == ("A1:y", "(1 * A2:y + 1 * A3:y)") and a.certificate.finite_dim == 3
+    assert analyze(hand("couple A3 = -1 * A2"), actuate=["A1"]).certificate.finite_dim == 3
+    assert "with A1:y, (1 * A2:y + 1 * A3:y) actuated" in a.text()
+
+
+@pytest.mark.parametrize("given, label", [("A1,(1 * A2 +", "bad-actuator"), ("A2,(1 * A2 + 1 * A3)", "duplicate-axis"),
+                                          ("(1 * A2 + 1 * Z9)", "unknown-axis")])
+def test_a_bad_combined_actuator_on_the_command_line(tmp_path, capsys, given, label):
+    from dexgroup.cli import main
+
+    path = tmp_path / "t.hand"
+    path.write_text('hand "t" {' + FINGERS + "}\n")
+    with pytest.raises(SystemExit) as info:
+        main(["analyze", str(path), "--actuate", given, "--no-certificate"])
+    assert info.value.code == 2 and f"--actuate: error[{label}]" in capsys.readouterr().err

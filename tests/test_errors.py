@@ -244,6 +244,28 @@ def test_cli_exit_code_and_stderr(tmp_path, args):
         assert (data["error"], data["line"], data["column"]) == ("unknown-contact", *marked(BROKEN)[1])
 
 
+# Every command that reads a FILE, with an empty name (`''`, which `Path` reads as the current
+# folder) and with a missing file of each kind, even with a model's option given.
+FILE_COMMANDS = [["check"], ["analyze"], ["analyze", "--posture", "random:1"], ["schemes", "--posture", "random:1"],
+                 ["verify"], ["graph"], ["draw", "-o", "{out}.svg"], ["report", "-o", "{out}.html"], ["import"],
+                 ["repair"], ["sweep"], ["check-rules"]]
+
+
+@pytest.mark.parametrize("name", ["", "missing.hand", "missing.urdf", "missing.xml"])
+@pytest.mark.parametrize("command", FILE_COMMANDS, ids=lambda c: "-".join(c).strip("-{}"))
+def test_an_empty_or_missing_file_is_no_such_file(tmp_path, capsys, command, name):
+    path = str(tmp_path / name) if name else ""
+    argv = [command[0], path, *(a.format(out=tmp_path / "out") for a in command[1:])]
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    out, err = capsys.readouterr()
+    assert info.value.code == 2 and out == "" and "Traceback" not in err
+    shown = "''" if not name else path
+    assert err.startswith(f"{shown}: error[no-file]: no such ")  # the name, never the folder it is in
+    assert ("the file's name is empty" in err) if not name else (path in err.split(": ", 1)[1])
+    assert "directory" not in err and " is a .hand file" not in err
+
+
 def test_main_exits_2_in_process(tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
         main(["check", str(_broken(tmp_path))])

@@ -191,12 +191,19 @@ def test_a_tip_without_geoms_is_warned_about_by_every_later_command(tmp_path, ca
         return capsys.readouterr().out
 
     for args in (["analyze", str(out)], ["analyze", str(out), "--format", "markdown"], ["check", str(out)],
-                 ["schemes", str(out), "--limit", "1"], ["schemes", str(out), "--minimal"], ["verify", str(out)]):
+                 ["schemes", str(out), "--limit", "1"], ["schemes", str(out), "--minimal"], ["verify", str(out)],
+                 ["graph", str(out)], ["graph", str(out), "--format", "text"], ["graph", str(out), "--stages"],
+                 ["draw", str(out), "-o", str(tmp_path / "d.svg"), "--force"]):
         assert said in run(*args).replace("\\_", "_"), args  # (markdown escapes the names' _)
+    assert run("graph", str(out)).split("\n")[1].startswith(f"// warning: {said}")  # a DOT comment, after line 1
     for args in (["analyze", str(out), "--format", "json"], ["check", str(out), "--format", "json"],
                  ["schemes", str(out), "--format", "json"], ["schemes", str(out), "--minimal", "--format", "json"],
-                 ["verify", str(out), "--format", "json"]):
+                 ["verify", str(out), "--format", "json"], ["graph", str(out), "--format", "json"],
+                 ["graph", str(out), "--stages", "--format", "json"],
+                 ["draw", str(out), "-o", str(tmp_path / "d.svg"), "--force", "--format", "json"]):
         assert [w for w in json.loads(run(*args))["warnings"] if said in w], args
+    main(["graph", str(out), "-o", str(tmp_path / "g.dot")])
+    assert f"// warning: {said}" in (tmp_path / "g.dot").read_text()
 
 
 def test_urdf_transmissions_are_the_hand_s_actuators(tmp_path):

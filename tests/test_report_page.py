@@ -181,4 +181,4 @@ def test_model_options_are_for_models(capsys, tmp_path):
 
     with pytest.raises(SystemExit) as e:
         main(["report", "2F-2RR", "-o", str(tmp_path / "r.html"), "--palm", "base"])
-    assert e.value.code == 2 and "--palm read a URDF or MJCF model" in capsys.readouterr().err
+    assert e.value.code == 2 and "--palm reads a URDF or MJCF model" in capsys.readouterr().err

@@ -17,7 +17,8 @@ from ..derivation.steps import Status
 from ..errors import DexgroupError
 from ..hand.couplings import hold
 from ..hand.mobility import mobility
-from ..hand.model import AxisRef, Hand
+from ..hand.model import AxisRef, Combined, Hand
+from ..language.parser import parse_actuator
 from ..language.validate import no_axis, resolve_axis
 from ..rulebook.files import default_rules
 from ..threads import single_threaded
@@ -66,17 +67,15 @@ def analyze(
     progress = progress or (lambda stage: None)
     rules = rules if rules is not None else default_rules()
     locked: frozenset[str] = frozenset()
+    if actuate and any(name.lstrip().startswith("(") for name in actuate):  # a combined actuator, held still
+        single, combined = _actuators(hand, actuate)
+        held, still = hold(hand, combined)  # one more coupling each, as for an `actuate` line
+        a = analyze(held, actuate=single + still, certificate=certificate, certify_steps=certify_steps, rules=rules,
+                    progress=progress, suggest=suggest, make=make)
+        a.held = tuple(c.text for c in combined)
+        return a
     if actuate:
-        names = []
-        for name in actuate:
-            axis, candidates = resolve_axis(hand, AxisRef(text=name))
-            if axis is None:
-                raise DexgroupError(
-                    (no_axis(hand, name) if not candidates else f"no joint axis is called '{name}'" +
-                    f"; '{name}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
-                    path="<actuate>", label="unknown-axis")
-            names.append(axis.name)
-        locked = frozenset(names)
+        locked = frozenset(_axis_name(hand, name) for name in actuate)
 
     progress("deriving")
     engine = Engine(hand, rules, positions=_shown_at)
@@ -119,6 +118,36 @@ def analyze(
     if certificate:
         _check_general(a)
     return a
+
+
+def _axis_name(hand: Hand, name: str) -> str:
+    """The full name of the axis that `name` (`A1`, `A1:u1`, a direction's name) names, or why none."""
+    axis, candidates = resolve_axis(hand, AxisRef(text=name))
+    if axis is None:
+        raise DexgroupError(
+            (no_axis(hand, name) if not candidates else f"no joint axis is called '{name}'" +
+             f"; '{name}' carries {len(candidates)} axes: {', '.join(c.name for c in candidates)}"),
+            path="<actuate>", label="unknown-axis")
+    return axis.name
+
+
+def _actuators(hand: Hand, actuate) -> tuple[list[str], list[Combined]]:
+    """`actuate`'s axes (full names) and its combined actuators (`(1 * A2 + 1 * A3)`, their terms by
+    full names), each axis actuated once."""
+    single: list[str] = []
+    combined: list[Combined] = []
+    for text in actuate:
+        item = parse_actuator(text)
+        if isinstance(item, AxisRef):
+            single.append(_axis_name(hand, item.text))
+        else:
+            combined.append(item.model_copy(update={"terms": tuple(
+                (r, AxisRef(text=_axis_name(hand, ref.text))) for r, ref in item.terms)}))
+    named = single + [ref.text for c in combined for _, ref in c.terms]
+    twice = sorted({n for n in named if named.count(n) > 1})
+    if twice:
+        raise DexgroupError(f"axis {twice[0]} is actuated twice", path="<actuate>", label="duplicate-axis")
+    return single, combined
 
 
 def _check_general(a: Analysis) -> None:

@@ -60,6 +60,7 @@ class Analysis:
     certificate: Certificate | None = None
     step_certificates: dict[int, str] = field(default_factory=dict)  # step -> verdict
     actuated: tuple[str, ...] = ()
+    held: tuple[str, ...] = ()  # the combined actuators held still (`(1 * A2 + 1 * A3)`): couplings in `hand`
     actuation: list[Actuation] = field(default_factory=list)  # step 5 for the file's `actuate` lines
     rules: RuleSet | tuple = ()  # the rule set the derivation used (its printers cite the rules by id)
     contradicted_at: int | None = None  # the first step its own certificate refutes, where one does
@@ -69,9 +70,14 @@ class Analysis:
     model: AtModel | None = None  # the certificate at the model's own geometry, where the hand has it
 
     def __repr__(self) -> str:
-        what = f" with {', '.join(self.actuated)} actuated" if self.actuated else ""
+        what = f" with {', '.join(self.actuators)} actuated" if self.actuators else ""
         return (f'<Analysis of "{self.hand.name}"{what}: {self.result} (dim {self.dim}; {self.status};'
                 f" {len(self.derivation.steps)} steps)>")
+
+    @property
+    def actuators(self) -> tuple[str, ...]:
+        """What the actuators hold, as `--actuate` names them: the axes locked, then the combined ones."""
+        return self.actuated + self.held
 
     @property
     def result(self) -> Term:

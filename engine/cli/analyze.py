@@ -148,7 +148,7 @@ def _rule_files_exist(files) -> None:
     for f in files:
         if not Path(f).is_file():
             err = unreadable(f)
-            if err.label == "no-file":
+            if err.label == "no-file" and f:
                 err.message = f"no such rule file: {f}"
             raise err
 

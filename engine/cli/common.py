@@ -96,8 +96,9 @@ def _write_new(path: str, write, force: bool) -> None:
 
 
 def _axes(actuate: str | None) -> list[str] | None:
-    """The axes of `--actuate A1,B1` (or `"A1 B1"`: an axis's name has no space in it)."""
-    return [a for a in re.split(r"[,\s]+", actuate) if a] if actuate else None
+    """The actuators of `--actuate A1,B1` (or `"A1 B1"`: an axis's name has no space in it), and a
+    combined one whole, `(1 * A2 + 1 * A3)` (a stray bracket on its own: the parser says why)."""
+    return re.findall(r"\([^()]*\)|[^,\s()]+|[()]", actuate) if actuate else None
 
 
 def _plain(text: str, ascii: bool) -> str:

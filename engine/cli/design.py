@@ -10,7 +10,7 @@ from pathlib import Path
 
 import click
 
-from ..errors import DexgroupError, did_you_mean
+from ..errors import DexgroupError, did_you_mean, unreadable
 from .common import FORCE, Choice, _emit, _plain, _write_new, plot_target
 
 FORMATS3 = Choice(["text", "json", "markdown"])
@@ -195,10 +195,12 @@ def sweep(spec, db, workers, scheduler, plot, fmt, ascii, force) -> None:
 
     plot_target(plot)  # before the sweep
     path = Path(spec)
+    if not spec:  # not Path(""), the current folder
+        raise unreadable(spec)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as err:
-        raise DexgroupError(f"cannot read {spec}: {err.strerror}", path=spec, label="unreadable") from None
+        raise unreadable(spec, err) from None
     family = parse_family(text, spec)
     table = Path(db) if db else path.with_suffix(".sqlite")
     with executor(workers, scheduler) as ex, _reporter("sweep", fmt) as progress:

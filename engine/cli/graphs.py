@@ -13,7 +13,9 @@ from ..derivation.engine import derive
 from ..derivation.graph import constraint_graph
 from ..derivation.stages import stages as reductions
 from ..errors import DexgroupError, require
+from ..language.degenerate import degenerate_contacts
 from ..present import graph as gr, stages as st
+from ..present.caveats import warned_dot
 from .common import FORCE, FORMATS, Choice, _axes, _emit, _plain, _write_new
 from .models import load_file, model_options
 
@@ -37,10 +39,16 @@ def graph(file: str, fmt: str | None, stages: bool, ascii: bool, output: str | N
     else:
         g = constraint_graph(hand)
         dot, data, text = gr.to_dot(g), gr.to_json(g), _plain(gr.text(g), ascii)
+    # the file's degenerate contacts, in every format (a drawn graph: on stderr)
+    warnings = degenerate_contacts(hand)
+    dot, data = warned_dot(hand, dot), {**data, "warnings": warnings}
+    text += "".join(f"\nwarning: {_plain(w, ascii)}" for w in warnings)
     if output and fmt is None:  # the file's suffix says what to write
         suffix = Path(output).suffix.lower().lstrip(".")
         if suffix in st.RENDER_FORMATS:
             _write_new(output, lambda tmp: st.render(dot, tmp), force)
+            for w in warnings:
+                click.echo(f"warning: {w}", err=True)
             return
         fmt = {"dot": "dot", "gv": "dot", "json": "json", "txt": "text"}.get(suffix)
         if fmt is None:
@@ -96,4 +104,6 @@ def draw(file: str, actuate: str | None, at: tuple[str, ...], output: str, fmt: 
     axes = _axes(actuate)
     d = drawing(hand, actuate=axes, at=values or None, geometry=geometry, where=where)
     _write_new(output, d.save, force)
-    _emit(fmt, "\n".join([f"{output}: {d.title}", *d.notes]), d.to_json())
+    warnings = degenerate_contacts(hand)  # the file's degenerate contacts, in both formats
+    _emit(fmt, "\n".join([f"{output}: {d.title}", *d.notes, *(f"warning: {w}" for w in warnings)]),
+          {**d.to_json(), "warnings": warnings})

@@ -46,18 +46,26 @@ def load_file(file: str, palm=None, tips=(), contact="point-with-friction", at=(
     from .. import api
 
     if Path(file).suffix.lower() not in MODEL_SUFFIXES:
-        given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol),
-                                ("--posture", posture), ("--contact", contact != "point-with-friction")) if v]
-        if given:
-            raise click.BadParameter(f"{', '.join(given)} read a URDF or MJCF model; {file} is a .hand file",
-                                     param_hint=given[0])
-        return api.load(file)
+        hand = api.load(file)  # first: a missing file is no such file, whatever the options
+        refuse_model_options(file, palm, tips, contact, at, tol, posture)
+        return hand
     from ..models.importer import import_model  # numpy, and mujoco for MJCF: not for `check`
 
     imp = import_model(file, _model_options(palm, tips, contact, at, tol, posture))
     for w in imp.warnings:
         click.echo(f"warning: {w}", err=True)
     return imp.hand
+
+
+def refuse_model_options(file: str, palm=None, tips=(), contact="point-with-friction", at=(), tol=None,
+                         posture=None) -> None:
+    """The model options given with a `.hand` file (or catalog hand) `file`, refused."""
+    given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol), ("--posture", posture),
+                            ("--contact", contact != "point-with-friction")) if v]
+    if given:
+        verb = "reads" if len(given) == 1 else "read"
+        raise click.BadParameter(f"{', '.join(given)} {verb} a URDF or MJCF model; {file} is a .hand file",
+                                 param_hint=given[0])
 
 
 def _model_options(palm, tips, contact, at, tol, posture=None):

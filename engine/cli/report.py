@@ -10,7 +10,7 @@ import click
 from .. import api
 from ..errors import DexgroupError
 from .common import DISAGREES, FORCE, FORMATS, MODEL_SUFFIXES, _axes, _emit, _write_new
-from .models import _model_options, model_options
+from .models import _model_options, model_options, refuse_model_options
 
 
 @click.command()
@@ -31,12 +31,9 @@ def report(file: str, output: str, actuate: str | None, palm, tips, contact, at,
         raise DexgroupError(f"cannot write a report as '{Path(output).suffix}': use .html", path=output,
                             label="bad-output")
     model = Path(file).suffix.lower() in MODEL_SUFFIXES
-    given = [o for o, v in (("--palm", palm), ("--tip", tips), ("--at", at), ("--tol", tol), ("--posture", posture),
-                            ("--contact", contact != "point-with-friction")) if v]
-    if given and not model:
-        raise click.BadParameter(f"{', '.join(given)} read a URDF or MJCF model; {file} is a .hand file",
-                                 param_hint=given[0])
-    source = file if model else api.load(file)
+    source = file if model else api.load(file)  # first: a missing file is no such file, whatever the options
+    if not model:
+        refuse_model_options(file, palm, tips, contact, at, tol, posture)
     page = api.report(source, actuate=_axes(actuate),
                       options=_model_options(palm, tips, contact, at, tol, posture) if model else None)
     _write_new(output, page.save, force)

@@ -359,6 +359,18 @@ def parse_text(text: str, path: str = "<string>") -> Hand:
         return validate(raw, text, path)
 
 
+def parse_actuator(text: str) -> AxisRef | Combined:
+    """One actuator as an `actuate` line writes it: an axis (`A1`, `A1:u1`) or a combination in
+    brackets (`(1 * A2 + 1 * A3)`), its names as written (`analyze --actuate`)."""
+    try:
+        (act,) = hand_parser().parse(f'hand "_" {{\nactuate {text}\n}}').statements
+        (item,) = act.axes
+    except (UnexpectedInput, ValueError):
+        raise DexgroupError(f"'{text}' is not an actuator: write an axis (A1, A1:u1) or a combination of axes in"
+                            " brackets, (1 * A2 + 1 * A3)", path="<actuate>", label="bad-actuator") from None
+    return item
+
+
 @contextmanager
 def _collector_paused():
     """Python's cyclic garbage collector off while a text is read. Reading makes a tree and
@@ -377,6 +389,8 @@ def _collector_paused():
 
 def load(path: str | Path) -> Hand:
     """Read, parse and validate the `.hand` file at `path`."""
+    if str(path) == "":  # not Path(""), the current folder
+        raise unreadable(path)
     path = Path(path)
     try:
         data = path.read_bytes()

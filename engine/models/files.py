@@ -26,6 +26,8 @@ MAX_BYTES = 5_000_000  # a hand's description is a few tens of kB; larger is ref
 
 def read(path: str | Path) -> Tree:
     """A URDF or MJCF file as a Tree; located DexgroupErrors for what is wrong with it."""
+    if str(path) == "":  # not Path(""), the current folder
+        raise unreadable(path)
     path = Path(path)
     try:
         size = path.stat().st_size

@@ -17,7 +17,7 @@ def model_json(a) -> dict:
     m = a.model.to_json()
     out = {k: v for k, v in m.items() if k != "screws"}
     out["free"] = m["screws"]
-    lines = [(None, a.actuated, a.model)] if a.actuated else []
+    lines = [(None, a.actuators, a.model)] if a.actuators else []
     lines += [(x.name, x.actuated, x.analysis.model) for x in a.actuation
               if x.analysis is not None and x.analysis.model is not None]
     out["uncontrolled"] = [{"name": name, "actuated": list(axes),
@@ -76,8 +76,8 @@ def to_json(a, ascii: bool = False) -> dict:
         }
         if a.model is not None:  # at the model's own geometry in its posture
             data["certificate"]["model"] = model_json(a)
-    if a.actuated:
-        data["actuated"] = list(a.actuated)
+    if a.actuators:
+        data["actuated"] = list(a.actuators)
     data["actuation"] = [
         {"name": x.name, "actuated": list(x.actuated),
          "uncontrollable": {"expression": p.doprint(x.result), "dim": x.dim, "status": x.status,

@@ -27,3 +27,9 @@ def warned_json(printer):
         return {**printer(hand, *args, **kw), "warnings": degenerate_contacts(hand)}
 
     return out
+
+
+def warned_dot(hand, dot: str) -> str:
+    """A DOT graph of the hand with its warnings as comments after its first line."""
+    first, _, rest = dot.partition("\n")
+    return "".join([first, "\n", *(f"// warning: {w}\n" for w in degenerate_contacts(hand)), rest])

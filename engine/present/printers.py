@@ -107,8 +107,8 @@ def _why(a, s) -> Phrase:
 
 
 def _headline(a) -> Phrase:
-    what = ("uncontrollable displacement set with " + ", ".join(a.actuated) + " actuated"
-            if a.actuated else "displacement set of the object")
+    what = ("uncontrollable displacement set with " + ", ".join(a.actuators) + " actuated"
+            if a.actuators else "displacement set of the object")
     verdict = status_phrase(a) + (SCOPE[a.scope] if a.status != Status.CONTRADICTED else "")
     if a.derivation.relation == "⊆":  # coupled joints, or a graph that is not series-parallel
         why = ("the derivation is of the uncoupled chains, and coupled joints move less" if a.hand.couplings else
@@ -130,12 +130,12 @@ def _mobility(a) -> tuple[Phrase, ...]:
                           + (f" (tangent space at the grasp: {c.tangent_dim}, a branch point)" if c.branch_point else "")))
         out += [Phrase(line) for line in c.local_lines()]
         eps = c.finite_dim - m.M
-        if eps and not a.actuated:
+        if eps and not a.actuators:
             out.append(Phrase(f"ε = object mobility − M = {eps:+d}"))
         out.append(Phrase(f"certificate (seeds {', '.join(str(s.seed) for s in c.seeds)}){agreement(a)}"
                           + (f"; UNSTABLE: {', '.join(c.unstable)}" if c.unstable else "")))
         if a.model is not None:  # the certificate at the model's own geometry in its posture
-            out += [Phrase(line) for line in a.model.lines("uncontrolled" if a.actuated else "free")]
+            out += [Phrase(line) for line in a.model.lines("uncontrolled" if a.actuators else "free")]
         if a.membership is not None:  # a proved set: is it the hand's, beyond its dimension?
             verdict, detail = a.membership
             out.append(Phrase(f"membership: the derived set passes {detail}" if verdict == Verdict.HOLDS else

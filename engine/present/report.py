@@ -26,14 +26,14 @@ def report_parts(a, u=None, where: str = "", notes=(), schemes: str = "", fewest
     header = [f"<h1>Hand “{esc(hand.name)}”</h1>", f'<p class="file">File: <code>{esc(hand.path)}</code></p>',
               _result_line(a, "displacement set of the object")]
     if u is not None:
-        header.append(_result_line(u, "uncontrolled with " + ", ".join(u.actuated) + " actuated"))
+        header.append(_result_line(u, "uncontrolled with " + ", ".join(u.actuators) + " actuated"))
     view = f'<p class="hint">Drawn at {esc(where)}.</p>' if where else ""
     view += '<ul class="facts">' + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>"
     sections = [("view", "3-D view", view),
                 ("derivation", "Derivation", HTML.doprint(content(a))),
                 ("graphs", "The graph of kinematic constraints, stage by stage", figures(hand, a.derivation))]
     if u is not None:
-        sections.append(("actuated", "With " + ", ".join(u.actuated) + " actuated", HTML.doprint(content(u))))
+        sections.append(("actuated", "With " + ", ".join(u.actuators) + " actuated", HTML.doprint(content(u))))
     if schemes or fewest:
         sections.append(("schemes", "Actuation schemes",
                          "".join(f"<pre>{esc(t)}</pre>" for t in (schemes, fewest) if t)))

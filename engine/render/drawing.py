@@ -348,7 +348,7 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
     Theta = configuration(hand, w, at) if at else None
     pose = Pose(hand, w, Theta)
     # the free motions: those of the given analysis, unless it is of an actuation (then its result is what escapes)
-    a = analysis if analysis is not None and not analysis.actuated else _analysis(hand)
+    a = analysis if analysis is not None and not analysis.actuators else _analysis(hand)
     elements: list[Element] = []
 
     contacts = np.array([pose.point(f.contact.name) for f in hand.fingers])
@@ -370,14 +370,14 @@ def drawing(hand: Hand, actuate: list[str] | tuple[str, ...] | None = None, at: 
     if actuate:
         u = _analysis(hand, list(actuate))
         locked = d.locked = u.derivation.locked
-        basis = object_twists(hand, w, pose.Theta, locked)
+        basis = object_twists(u.hand, w, pose.Theta, locked)  # (u.hand: with a combined actuator held)
         if not _exact(u):
             d.elements += _numeric_motions(basis, center, "uncontrolled", u.result.render(), box, L)
         else:
             d.elements += _motions(u.result, pose, center, "uncontrolled", basis, box, L)
         d.uncontrolled, d.uncontrolled_status = u.result.render(), u.status
         d.title += f"; uncontrolled: {u.status}"
-        d.notes.append(f"actuated: {', '.join(sorted(locked))}; uncontrolled{_set(u)}")
+        d.notes.append(f"actuated: {', '.join([*sorted(locked), *u.held])}; uncontrolled{_set(u)}")
     if at:
         d.notes.append("at " + ", ".join(f"{k} = {v:g}" for k, v in at.items()) + " (the rest of the chain follows)")
     d.notes.insert(0, f"free motions of the object{_set(a)}")
