@@ -177,6 +177,38 @@ def test_a_claim_with_a_definite_counterexample_does_not_hold():
     assert (cmp.lhs_dim, cmp.rhs_dim, cmp.same_tangent, cmp.definite, cmp.verdict) == (4, 4, True, True, "fails")
 
 
+# Random hand 7 of benchmarks/random_hands.py at seed 3171: finger 1 reaches D, finger 2 is three
+# rotations along y and a hard contact, so the set is G(y)·S(C2) = G(y)·S2(C2) near the grasp.
+GLIDING_FINGER = """hand "random-3171-7" {
+    finger 1 { cylindrical E1 along z  revolute A1 along y  contact C1 point-with-friction }
+    finger 2 { revolute A2 along u2  revolute B2 along v2  contact C2 point-with-friction }
+    perpendicular y z
+    parallel u2 y
+    parallel u2 v2
+}
+"""
+
+
+def test_membership_compares_germs_where_the_witness_is_nearly_singular():
+    """At seed 0, y is nearly tangent to the contact at C2 (y·n = 0.08), so the product
+    G(y)·R(C2, t1)·R(C2, t2) reaches only a small neighbourhood of the identity: a sampled finite
+    motion of the hand lies just beyond it, where every solve settles away. That is no
+    counterexample to an equality of germs: the same motion a quarter of the way along its path is
+    found, and the proved set passes (it was refuted, and the analysis contradicted, before)."""
+    from dexgroup.algebra.terms import Dir
+    from dexgroup.certificate import membership
+    from dexgroup.language.expressions import parse_term
+
+    h = dexgroup.parse_text(GLIDING_FINGER, "random.hand")
+    w = make_witness(h, 0)
+    t1, t2 = w.tangents["C2"]
+    assert abs(w.direction(Dir("y")) @ np.cross(t1, t2)) < 0.1
+    verdict, detail = membership.check_membership(parse_term("{G(y)}·{S2(C2)}"), h)
+    assert verdict == "holds" and "at seed 0" in detail, detail
+    # and a set of the same dimension and tangent space that is not the hand's is still refuted
+    assert membership.check_membership(parse_term("{S2(C2)}·{G(y)}"), h)[0] == "fails"
+
+
 def test_membership_refutes_at_the_first_seed_with_a_definite_counterexample(monkeypatch):
     """A definite counterexample at seed 0 is not outvoted by a later seed (issue 21, item 3);
     only a solve that did not settle is asked again at the next."""

@@ -358,3 +358,19 @@ def test_a_rule_learned_at_pitch_0_3_proves_the_hand_at_pitch_0_7():
     assert b.step_certificates[last.number] == "holds"  # a learned rule's step is certified by default
     assert b.membership[0] == "holds"
     assert b.scope == "local"  # a learned rule says nothing far from the grasp
+
+
+def test_identification_refutes_a_candidate_on_a_definite_counterexample():
+    """R(B1, y)·R(A1, x) has the tangent space and dimension of the set R(A1, x)·R(B1, y) of a
+    finger with a rigid contact, but not its finite motions: every solve for the hand's sampled
+    motion settles away from it, a definite counterexample, so the candidate fails (issue 21,
+    item 3), where a miss was only ever inconclusive before; the set's own name passes."""
+    from dexgroup.naming import identify as identify_module
+
+    hand = dexgroup.parse_text("""hand "two-axes" {
+    finger 1 { revolute A1 along x  revolute B1 along y  contact C1 planar-with-friction }
+}
+""", "two-axes.hand")
+    verdict, detail = identify_module._membership(parse_term("{R(B1, y)}·{R(A1, x)}"), hand, frozenset())
+    assert verdict == "fails" and "settled away" in detail, detail
+    assert identify_module._membership(parse_term("{R(A1, x)}·{R(B1, y)}"), hand, frozenset())[0] == "holds"

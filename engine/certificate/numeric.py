@@ -135,14 +135,24 @@ def locate(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> s
     """`contains`, with a verdict where g is not found: 'in'; 'out', a definite counterexample,
     where for some part every solve (the path's and each start's) settled at a local minimum of
     the residual (stationary: the residual normal to every direction the parameters move it in)
-    at least OUT_GAP away from g; else 'unknown' (a solve that stopped before it settled)."""
+    at least OUT_GAP away from g; else 'unknown' (a solve that stopped before it settled).
+
+    Sets are compared as germs at the identity, so where a path's end is missed the element a
+    quarter of the way along it, nearer the identity, is asked: found there, the path has only
+    left the neighbourhood of the identity in which t is reached (a nearly singular product's is
+    smaller than the sampling scale, where a true equality of germs would be refuted at some
+    geometries and not at others), and the part holds it."""
     path = g if isinstance(g, list) else [g]
     unknown = False
     for p in parts(t):
-        if has_meet(p):
-            verdict = _in_linkage(Linkage(p, w), path, rng, starts, far)
-        else:
-            verdict = _in_chain(chain(p, w), path, rng, starts, far)
+        def solve(path, p=p):
+            if has_meet(p):
+                return _in_linkage(Linkage(p, w), path, rng, starts, far)
+            return _in_chain(chain(p, w), path, rng, starts, far)
+
+        verdict = solve(path)
+        if verdict != "in" and len(path) >= 4 and solve(path[: len(path) // 4]) == "in":
+            verdict = "in"
         if verdict == "out":
             return "out"
         unknown = unknown or verdict == "unknown"

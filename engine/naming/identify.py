@@ -45,9 +45,9 @@ from ..certificate.compare import germ
 from ..certificate.numeric import (
     PATH_STEPS,
     NumericLimit,
-    contains,
     follows_path,
     generic_dim,
+    locate,
     sample_path,
     tangent_at_identity,
 )
@@ -148,8 +148,9 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
     contact and sampled finite motions of the hand must lie in t, both compared as germs at the
     identity (`certificate.germ`: a finger with six independent twists there reaches a
     neighbourhood of the identity, however small where it is nearly singular, and constrains
-    nothing near it). A membership that fails is 'inconclusive' (least squares can lose their
-    way), one that holds everywhere is 'holds'."""
+    nothing near it). An element not found where every solve settled away from it (numeric.locate)
+    is a definite counterexample, at whichever seed: 'fails'. One the solver did not settle is
+    'inconclusive' (least squares can lose their way); a membership that holds everywhere is 'holds'."""
     obj = object_term(hand, locked)
     try:
         for seed in seeds:
@@ -166,15 +167,24 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
             mine, hands = germ(t, w), germ(obj, w)
             for _ in range(samples):
                 path = sample_path(mine, w, rng)
-                if path is not None and not contains(hands, path, w, rng):
-                    return Verdict.INCONCLUSIVE, f"a sampled element breaks a contact at seed {seed}"
+                verdict = "in" if path is None else locate(hands, path, w, rng)
+                if verdict != "in":
+                    return _missed(verdict, f"a sampled element breaks a contact at seed {seed}")
                 # a path's end is its sampled element: the steps before it only guide solves
                 path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
-                if path is not None and not contains(mine, path, w, rng):
-                    return Verdict.INCONCLUSIVE, f"a finite motion of the hand is not in it at seed {seed}"
+                verdict = "in" if path is None else locate(mine, path, w, rng)
+                if verdict != "in":
+                    return _missed(verdict, f"a finite motion of the hand is not in it at seed {seed}")
     except (NumericLimit, np.linalg.LinAlgError) as exc:
         return Verdict.INCONCLUSIVE, f"the numbers cannot decide: {exc}"
     return Verdict.HOLDS, f"two-way membership at seeds {', '.join(map(str, seeds))}, {samples} samples each way"
+
+
+def _missed(verdict: str, why: str) -> tuple[Verdict, str]:
+    """A sampled element not found: a definite counterexample ('out') refutes, else inconclusive."""
+    if verdict == "out":
+        return Verdict.FAILS, why + " (every solve settled away from it)"
+    return Verdict.INCONCLUSIVE, why
 
 
 @lru_cache(maxsize=32)
