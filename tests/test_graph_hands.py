@@ -55,6 +55,22 @@ def test_check_prints_the_bodies_and_the_hand_s_own_joints(capsys):
     assert lines[-1] == "  structural mobility, eq. (2): L = 7, J = 8, F = 12, λ = 2, M = 0"
 
 
+@pytest.mark.parametrize("fmt", ["dot", "text", "json"])
+def test_graph_prints_a_body_that_fingers_start_from_before_the_joint_that_leads_to_it(capsys, fmt):
+    # the fingers' links come first in file order, the hand's joint palm -> base last: base is a
+    # node with its number all the same (it was a node without one, and `graph` a traceback)
+    code, out, _ = run(capsys, "graph", GRAPHS / "spread.hand", "--format", fmt)
+    assert code == 0
+    if fmt == "dot":
+        assert '"base" [label="2"];' in out and '"palm" -- "base" [label="R(S, z)"];' in out
+    elif fmt == "text":
+        assert "  1 – 2   R(S, z)" in out and "  2 – 3   R(A1, u1)" in out
+    else:
+        import json
+
+        assert {"id": "base", "number": 2, "kind": "link"} in json.loads(out)["nodes"]
+
+
 def test_a_serial_hand_has_no_bodies_and_its_graph_is_as_before():
     h = dexgroup.load("2F-2RR")
     assert h.serial and h.bodies == () and h.joints == ()

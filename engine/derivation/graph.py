@@ -149,6 +149,8 @@ class ConstraintGraph:
         g = nx.MultiGraph(name=self.name)
         g.add_node(PALM, number=self.nodes[PALM].number, kind="palm")
         for e in self.alive(stage):
+            if e.source not in g:  # a named body a finger starts from, before the joint that leads to it
+                g.add_node(e.source, number=self.nodes[e.source].number, kind="link")
             if e.target != OBJECT and e.target not in g:
                 link = {"finger": e.finger} if e.finger is not None else {}
                 g.add_node(e.target, number=self.nodes[e.target].number, kind="link", **link)
