@@ -190,3 +190,26 @@ def test_derived_dim_is_the_analysis_dim(name):
 
     hand = catalog_hand(name)
     assert derived_dim(hand) == analyze(hand, certificate=False).dim
+
+
+@pytest.mark.parametrize("name", CATALOG)
+def test_a_line_takes_the_dimension_of_a_line_the_derivation_equates_it_with(name):
+    """Without the certificate, a line whose dimension the symbols do not give takes that of a line
+    of its class (`as (k)`, which the derivation states equal to it); the numbers, which measure
+    every such line at the witness, give each the same dimension."""
+    from dexgroup.certificate.dims import numeric_dim
+    from dexgroup.derivation.dims import step_dims
+    from dexgroup.derivation.engine import Engine
+
+    hand = catalog_hand(name)
+    engine = Engine(hand, default_rules())
+    d = engine.derive(frozenset())
+    measure = lambda t: numeric_dim(t, hand, engine)
+    symbolic, measured = (step_dims(d, engine, measure, evidence=e) for e in (False, True))
+    assert {n: dim for n, (dim, _) in symbolic.items()} == {n: dim for n, (dim, _) in measured.items()}
+    for n, (_, how) in symbolic.items():
+        if how.startswith("as "):
+            twin = int(how[4:-1])
+            assert measured[n][1].startswith("numeric") and not symbolic[twin][1].startswith(("as ", "numeric"))
+    if name == "2F-2RR.hand":  # the finger's three lines before gen-G-3R, as (6): dim G(y)·S(C1) = 3 + 3 − 1
+        assert [symbolic[n] for n in (3, 4, 5)] == [(5, "as (6)")] * 3

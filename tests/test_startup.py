@@ -82,7 +82,28 @@ def test_help_lists_every_command_of_the_table_under_its_name():
 def test_analyze_without_certificate_imports_nothing_heavy(fmt):
     modules, own = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / h)]
                                 for h in CATALOG])
-    assert "numpy" in modules  # the steps' numeric dimensions: the command did compute
+    assert "dexgroup" in modules and "click" in modules  # the commands did run
     assert not (heavy := modules & set(NEVER)), f"analyze --no-certificate imported {sorted(heavy)}"
     # Nor the certificate and the identification of sets, nor the property check of user rules.
     assert not (extra := own & set(CERTIFICATE)), f"analyze --no-certificate imported {sorted(extra)}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", CATALOG)
+def test_analyze_without_certificate_imports_numpy_only_to_measure_a_line(name):
+    """Without the certificate, a line's dimension comes from the symbols (a subgroup's, a product
+    of two by its intersection's rule) or from a line the derivation equates it with; numpy is
+    imported exactly where a line has neither and is measured at the witness (a result no rule
+    reduces: its dimension is the numbers'), in the analysis or in one of its `actuate` lines'. A
+    proved hand such as 2F-2RR imports none."""
+    from dexgroup import analyze, load
+
+    a = analyze(load(HANDS_DIR / name), certificate=False)  # with its `actuate` lines' analyses
+    measured = [(x.derivation.hand.name, n) for x in [a, *(act.analysis for act in a.actuation)]
+                for n, (_, how) in x.dims.items() if how.startswith("numeric")]
+    for fmt in ("text", "json"):
+        modules, _ = imported_by([["analyze", "--no-certificate", "--format", fmt, str(HANDS_DIR / name)]])
+        assert "dexgroup" in modules and "click" in modules  # the command did run
+        assert ("numpy" in modules) == bool(measured), (fmt, measured)
+    if name in ("2F-2RR.hand", "3F-2UR1RR.hand", "5F-21axes.hand"):  # proved, every line's dimension symbolic
+        assert not measured

@@ -9,9 +9,9 @@ rule are imported where they are used: `analyze --no-certificate` needs none of 
 
 from __future__ import annotations
 
-from ..certificate.coupling import fixed_axes
-from ..certificate.dims import term_dim
+from ..algebra.terms import Term
 from ..certificate.verdicts import Verdict
+from ..derivation.dims import step_dims
 from ..derivation.engine import Engine
 from ..derivation.steps import Status
 from ..errors import DexgroupError
@@ -34,13 +34,35 @@ def _shown_at(rule, *at) -> bool:
     return shown_at(rule, *at)
 
 
+def _fixed_axes(hand: Hand, locked: frozenset[str]) -> frozenset[str]:
+    """The axes that locking `locked` holds still: those alone, unless couplings tie others to
+    them through their numeric map (`certificate.coupling`, and numpy, loaded only then)."""
+    if not hand.couplings or not locked:
+        return locked
+    from ..certificate.coupling import fixed_axes
+
+    return fixed_axes(hand, locked)
+
+
+def _measure(hand: Hand, engine: Engine):
+    """A term's dimension at the hand's witness: the certificate's numerics (and numpy) load only
+    for a line whose dimension the symbols do not give."""
+
+    def numeric(t: Term) -> int:
+        from ..certificate.dims import numeric_dim
+
+        return numeric_dim(t, hand, engine)
+
+    return numeric
+
+
 @single_threaded()
 def derived_dim(hand: Hand, rules=None) -> int:
     """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
     without the other steps' dimensions and the analyses of the file's `actuate` lines."""
     engine = Engine(hand, rules if rules is not None else default_rules())
-    d = engine.derive(fixed_axes(hand, frozenset()))
-    return term_dim(d.steps[-1].rhs, hand, engine)[0]
+    d = engine.derive(frozenset())
+    return step_dims(d, engine, _measure(hand, engine), evidence=False)[d.steps[-1].number][0]
 
 
 @single_threaded()
@@ -79,8 +101,10 @@ def analyze(
 
     progress("deriving")
     engine = Engine(hand, rules, positions=_shown_at)
-    d = engine.derive(fixed_axes(hand, locked))  # an actuator drives its coupled group
-    dims = {s.number: term_dim(s.rhs, hand, engine) for s in d.steps}
+    d = engine.derive(_fixed_axes(hand, locked))  # an actuator drives its coupled group
+    # With the certificate, a line the symbols give no dimension is measured, evidence for its
+    # step; without, it has that of a line the derivation equates it with, where one has.
+    dims = step_dims(d, engine, _measure(hand, engine), evidence=certificate)
     a = make(hand, d, mobility(hand), dims, actuated=tuple(sorted(locked)), rules=engine.rules)
     if actuate is None:  # (an actuate line analysed is given its axes, perhaps none: a held combination)
         for act in hand.actuations:

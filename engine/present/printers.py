@@ -99,7 +99,7 @@ def _why(a, s) -> Phrase:
     for k, x in enumerate(s.assumptions):
         parts += ["; assuming " if k == 0 else "; ", x]
     d, how = a.dims[s.number]
-    parts += [f"; dim {d}" + (" (numeric)" if how.startswith("numeric") else "")]
+    parts += [f"; dim {d}" + (" (numeric)" if how.startswith("numeric") else f" ({how})" if how.startswith("as ") else "")]
     if a.step_certificates:
         v = a.step_certificates.get(s.number)
         parts += ["; certified" if v == Verdict.HOLDS else f"; NOT CERTIFIED ({v})"]
