@@ -150,10 +150,10 @@ def analyze(
     return _analyze(hand, actuate, certificate, certify_steps, rules, progress, suggest)
 
 
-def _analyze(*args) -> Analysis:
+def _analyze(hand: Hand, actuate, certificate: bool, certify_steps: bool, rules, progress, suggest: bool) -> Analysis:
     from .analysis.pipeline import analyze as run  # numpy: not for `check`
 
-    return run(*args, make=Analysis)
+    return cast(Analysis, run(hand, actuate, certificate, certify_steps, rules, progress, suggest, make=Analysis))
 
 
 def verify(hand: Hand, claim: str | None = None, seeds=(0, 1, 2), progress=None):

@@ -21,7 +21,7 @@ from ..hand.model import AxisRef, Combined, Hand
 from ..language.parser import parse_actuator
 from ..language.validate import no_axis, resolve_axis
 from ..rulebook.files import default_rules
-from ..threads import single_threaded
+from ..threads import one_thread
 from .results import Actuation, Analysis
 
 
@@ -31,7 +31,8 @@ def _shown_at(rule, *at) -> bool:
     rule check and its numerics load only for one: `analyze --no-certificate` needs neither."""
     from ..certificate.rulecheck import shown_at
 
-    return shown_at(rule, *at)
+    with one_thread():
+        return shown_at(rule, *at)
 
 
 def _fixed_axes(hand: Hand, locked: frozenset[str]) -> frozenset[str]:
@@ -51,12 +52,12 @@ def _measure(hand: Hand, engine: Engine):
     def numeric(t: Term) -> int:
         from ..certificate.dims import numeric_dim
 
-        return numeric_dim(t, hand, engine)
+        with one_thread():
+            return numeric_dim(t, hand, engine)
 
     return numeric
 
 
-@single_threaded()
 def derived_dim(hand: Hand, rules=None) -> int:
     """`analyze(hand, certificate=False).dim`, the dimension of the derived displacement set,
     without the other steps' dimensions and the analyses of the file's `actuate` lines."""
@@ -65,7 +66,6 @@ def derived_dim(hand: Hand, rules=None) -> int:
     return step_dims(d, engine, _measure(hand, engine), evidence=False)[d.steps[-1].number][0]
 
 
-@single_threaded()
 def analyze(
     hand: Hand,
     actuate: list[str] | tuple[str, ...] | None = None,
@@ -118,6 +118,15 @@ def analyze(
             named = tuple(sorted(axes)) + tuple(c.text for c in act.combined)
             a.actuation.append(Actuation(act.name, named, sub.result, sub.dim, sub.status, sub.derivation.relation,
                                          sub.identification, sub.contradicted_at, sub.agrees, sub))
+    if certificate or certify_steps:
+        with one_thread():  # (numpy loads here, or with a line measured above: not for --no-certificate)
+            _certify(a, rules, certificate, certify_steps, suggest, progress)
+    return a
+
+
+def _certify(a: Analysis, rules, certificate: bool, certify_steps: bool, suggest: bool, progress) -> None:
+    """The certificate, the identification or the membership of the set, and the guard."""
+    hand, d, locked = a.hand, a.derivation, frozenset(a.actuated)
     if certificate:
         from ..certificate.certify import certify
         from ..certificate.membership import check_membership
@@ -141,7 +150,6 @@ def analyze(
         _guard(a, certify_steps, progress)
     if certificate:
         _check_general(a)
-    return a
 
 
 def _axis_name(hand: Hand, name: str) -> str:
