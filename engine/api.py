@@ -244,10 +244,8 @@ def report(source, actuate: list[str] | None = None, options=None, analysis=None
     u = analyze(hand, actuate=actuate) if actuate else None
     d = drawing(hand, actuate=actuate, geometry=geometry, analysis=a, where=where)
     m = mobility(hand)
-    schemes, fewest = "", ""  # step 5 at scale works finger by finger: serial fingers only
-    if hand.serial:
-        schemes = schemes_text(hand, survey(hand, m.M), m, a.dim, limit=10)
-        fewest = minimal_text(hand, minimal(hand), m, a.dim, limit=10)
+    schemes = schemes_text(hand, survey(hand, m.M), m, a.dim, limit=10)
+    fewest = minimal_text(hand, minimal(hand), m, a.dim, limit=10)
     header, sections = report_parts(a, u, d.geometry, d.notes, schemes, fewest)
     from importlib.metadata import version  # costs `check` a tenth of its start-up: only here
 

@@ -170,9 +170,14 @@ def test_schemes_drive_coupled_groups():
     assert certify(hand, locked=frozenset({"A2:u2", "B2:v2"})).finite_dim == 1
 
 
-def test_schemes_refuse_a_coupling_across_fingers():
-    with pytest.raises(DexgroupError) as exc:
-        from dexgroup.actuation.schemes import survey
+def test_schemes_hold_a_coupling_across_fingers():
+    """B2 following A1 ties the fingers into one unit of the survey: its actuable axes are A1,
+    B1, A2, and each scheme's class agrees with the certificate of one of its schemes."""
+    from dexgroup.actuation.schemes import actuable_axes, certify_failing, survey
 
-        survey(coupled("couple B2 = 1.0 * A1"), 2)
-    assert exc.value.label == "cross-finger-coupling" and exc.value.span.line == 13
+    hand = coupled("couple B2 = 1.0 * A1")
+    assert actuable_axes(hand) == ["A1:u1", "B1:v1", "A2:u2"]
+    s = survey(hand, 2)
+    certify_failing(s)
+    for c in s.classes:
+        assert c.outcome.dim == certify(hand, locked=frozenset(c.example())).finite_dim

@@ -126,9 +126,9 @@ def test_a_body_the_palm_does_not_reach_is_refused():
     assert err.label == "floating-body" and "p" in err.message
 
 
-def test_the_schemes_survey_says_it_cannot_read_a_graph_hand(capsys):
-    code, _, err = run(capsys, "schemes", GRAPHS / "spread.hand")
-    assert code == 2 and "error[not-serial]" in err
+def test_the_schemes_survey_reads_a_graph_hand(capsys):
+    code, out, _ = run(capsys, "schemes", GRAPHS / "spread.hand")  # tests/test_schemes_graph.py: the rest
+    assert code == 0 and "1 scheme leaves {R(C1, line(C1,C2))} uncontrolled (dim 1, proved)" in out
 
 
 # -- the derivation and the certificate over the graph ------------------------------------------

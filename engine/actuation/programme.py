@@ -15,12 +15,13 @@ from math import comb
 import numpy as np
 
 from ..certificate import lie
+from ..certificate.certify import closed_chain
 from ..certificate.chains import chain
-from ..certificate.coupling import excluded_twists
+from ..certificate.coupling import excluded_twists, fixed_axes
 from ..certificate.witness import make_witness, model_witness
 from ..derivation.hand_terms import finger_term
-from ..hand.couplings import actuable
 from ..hand.model import Hand
+from ..hand.units import units
 
 # -- stage 1: the counting programme ---------------------------------------------
 
@@ -36,6 +37,23 @@ def _excluded(J: np.ndarray, rng) -> np.ndarray:
     if r0 < min(6, J.shape[0]) and lie.rank(lie.spatial_jacobian(J, rng.uniform(-1, 1, len(J)))) > r0:
         return np.zeros((0, 6))
     return lie.null_space(J).T
+
+
+def _unit_excluded(unit: Hand, locked: frozenset[str], w, rng) -> np.ndarray:
+    """As `_excluded`, for a unit that is not one serial finger (a graph of bodies, fingers
+    coupled): the twists its closed chain's tangent space at the grasp excludes, with its
+    couplings. None are claimed where the grasp is special on the unit's closure variety: where
+    the closure's rank or the object's tangent dimension there is below that at a point of the
+    variety nearby (the constant rank that makes the unit's set a manifold with that tangent)."""
+    cc = closed_chain(unit, w, fixed_axes(unit, locked))
+    zero = np.zeros(cc.n)
+    T = cc.object_tangent(zero)
+    if T.shape[1] < 6:
+        near = cc.sample(rng)
+        if near is None or lie.rank(cc.constraint_matrix(near)) > lie.rank(cc.constraint_matrix(zero)) \
+                or cc.object_tangent(near).shape[1] > T.shape[1]:
+            return np.zeros((0, 6))
+    return lie.null_space(T.T).T if T.shape[1] else np.eye(6)
 
 
 EIG_TOL = 1e-12  # eigenvalues of a sum of projectors below this count as zero (σ ≲ 1e-6)
@@ -70,13 +88,16 @@ def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option
     assert w is not None  # (seed −1 only for a hand with coordinates)
     seed = max(seed, 0)
     rng = np.random.default_rng(seed)
-    f = hand.fingers[i]
+    u = units(hand)[i]
+    f = u.finger  # a serial finger from the palm, or None: a unit of the graph (or of fingers coupled)
 
-    names = actuable(hand, f)  # with couplings, an actuator drives its coupled group
+    names = list(u.axes)  # with couplings, an actuator drives its coupled group
     by_key: dict[bytes, _Option] = {}
     for mask in range(1 << len(names)):
-        rows = (excluded_twists(hand, f, _locked(names, mask), w, rng) if hand.couplings
-                else _excluded(chain(finger_term(f, _locked(names, mask)), w), rng))
+        locked = _locked(names, mask)
+        rows = (_unit_excluded(u.hand, locked, w, rng) if f is None
+                else excluded_twists(hand, f, locked, w, rng) if hand.couplings
+                else _excluded(chain(finger_term(f, locked), w), rng))
         P = rows.T @ rows
         by_key.setdefault(_key(P[None]).tobytes(), _Option(P, len(rows))).masks.append(mask)
     for opt in by_key.values():
@@ -119,7 +140,7 @@ def _convolve(counts: np.ndarray, sizes: np.ndarray, low: int = 0) -> np.ndarray
 def _order(hand: Hand) -> list[int]:
     """The fingers in the programme's order: fewest distinct options first, so
     that the states multiply as late as possible (measured: thumb last is faster)."""
-    return sorted(range(len(hand.fingers)), key=lambda i: len(_options(hand, i)[1]))
+    return sorted(range(len(units(hand))), key=lambda i: len(_options(hand, i)[1]))
 
 
 CHUNK = 1 << 16  # pairs (state, option) per batch: the programme's memory is that of its states, not of S × C

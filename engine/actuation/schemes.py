@@ -1,7 +1,11 @@
 """Step 5 at scale: every actuation scheme of a hand, by its per-finger structure.
 
 A finger's constraint depends only on which of its own axes are locked
-(docs: Mathematics, "Step 5, finger by finger"). The survey has two stages.
+(docs: Mathematics, "Step 5, unit by unit"). Beyond serial fingers, "finger" below is
+the hand's unit (`hand.units`): a piece of its graph between the palm and the object,
+with the pieces a coupling ties to it; its constraint is the engine's reduction of its
+graph, its excluded twists its closed chain's (`programme._unit_excluded`). The survey
+has two stages.
 
 1. Counting. A scheme controls the object when the fingers' tangent spaces at
    the grasp meet only in 0: first-order rigidity, which implies rigidity when
@@ -40,12 +44,15 @@ from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
 from ..certificate.witness import make_witness
 from ..derivation.engine import Engine
+from ..derivation.graph import ConstraintGraph
+from ..derivation.reduction import graph_reduce
 from ..derivation.steps import Scratch, Status
-from ..hand.couplings import active_couplings, actuable, check_within_fingers
+from ..hand.couplings import active_couplings
 from ..hand.model import Hand
+from ..hand.units import units
 from ..naming.identify import identify
 from ..threads import single_threaded
-from .programme import _excluded, _locked, _options, _order, _paths, _programme
+from .programme import _excluded, _locked, _options, _order, _paths, _programme, _unit_excluded
 
 
 @dataclass
@@ -156,20 +163,43 @@ class _Rules:
         self.groups = lru_cache(maxsize=None)(self._groups)
         self.reduce = lru_cache(maxsize=None)(self._reduce)
         self.outcome = lru_cache(maxsize=None)(self._outcome)
-        self.complement = lru_cache(maxsize=None)(_complement)  # the run's, not the module's: it keys on the hand
+        self.known: dict[Term, np.ndarray] = {}  # a graph piece's unreduced constraint: its closed chain's rows
 
-    def _finger(self, i: int, mask: int) -> Term:
+    def complement(self, hand: Hand, part: Term) -> np.ndarray:
+        """`_complement`, memoised for the run (not the module: it keys on the hand); a graph
+        piece's constraint that keeps an intersection has the rows of its own closed chain."""
+        rows = self.known.get(part)
+        if rows is None:
+            rows = self.known[part] = _complement(hand, part)
+        return rows
+
+    def _finger(self, i: int, mask: int) -> tuple[Term, ...]:
+        """Unit i's constraints with these axes locked, one per piece: a serial finger's by the
+        engine's serial reduction, a graph's by its graph reduction (Hervé's, as `analyze`)."""
         locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
-        return self.engine.serial_reduce(Scratch(hand=self.hand), self.hand.fingers[i], locked)[1]
+        out = []
+        for p in units(self.hand)[i].pieces:
+            if isinstance(p, Hand):
+                d = Scratch(hand=p, graph=ConstraintGraph.written(p))
+                graph_reduce(self.engine, d, locked)
+                assert d.result is not None  # (the reduction writes its result)
+                if has_meet(d.result) and d.result not in self.known:  # its uncoupled chain, as the term is
+                    self.known[d.result] = _unit_excluded(p.model_copy({"couplings": ()}), locked,
+                                                          make_witness(self.hand, 0), np.random.default_rng(0))
+                out.append(d.result)
+            else:
+                out.append(self.engine.serial_reduce(Scratch(hand=self.hand), p, locked)[1])
+        return tuple(out)
 
-    def _groups(self, i: int, c: int, k: int, rigid: bool) -> list[tuple[Term | None, tuple[frozenset[str], ...]]]:
-        """Finger i's locked subsets of option c and size k, grouped by the constraint they
-        leave (one group, constraint None, where the schemes are rigid and none is derived)."""
+    def _groups(self, i: int, c: int, k: int, rigid: bool) -> list[tuple[tuple[Term, ...] | None,
+                                                                          tuple[frozenset[str], ...]]]:
+        """Unit i's locked subsets of option c and size k, grouped by the constraints they
+        leave (one group, constraints None, where the schemes are rigid and none is derived)."""
         names, options = _options(self.hand, i)
         masks = [m for m in options[c].masks if m.bit_count() == k]
         if rigid:
             return [(None, tuple(_locked(names, m) for m in masks))]
-        by_term: dict[Term, list[frozenset[str]]] = {}
+        by_term: dict[tuple[Term, ...], list[frozenset[str]]] = {}
         for m in masks:
             by_term.setdefault(self.finger(i, m), []).append(_locked(names, m))
         return [(t, tuple(x)) for t, x in by_term.items()]
@@ -188,8 +218,8 @@ class _Rules:
         return Outcome(t, tangent_dim(self.hand, t, self.complement), Status.UNRESOLVED)
 
     def _bound(self, i: int, locked: frozenset[str]) -> bool:
-        """Is finger i's derived constraint only an outer bound (a coupling still moves)?"""
-        axes = {a.name for a in self.hand.fingers[i].axes()}
+        """Is unit i's derived constraint only an outer bound (a coupling still moves)?"""
+        axes = {a.name for a in units(self.hand)[i].hand.axes()}
         return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
 
 
@@ -202,7 +232,6 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
     With `controlling_classes`, the schemes rigid at first order are also read
     back, as classes (`Survey.rigid_classes`): what `--minimal` lists. `memo`:
     the rules' memoised work, to share between surveys of one hand (`sizes`)."""
-    check_within_fingers(hand)
     result = Survey(hand, size, comb(len(actuable_axes(hand)), size))
     if size > len(actuable_axes(hand)):
         return result
@@ -233,7 +262,7 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
                         result.rigid_classes.append(SchemeClass(RIGID, tuple(x for _, x in choice)))
                         continue
                     constraints, per_finger = zip(*choice)
-                    o = memo.reduce(constraints)
+                    o = memo.reduce(tuple(t for unit in constraints for t in unit))
                     if o.status == Status.PROVED and hand.couplings and any(
                             memo.bound(i, subsets[0]) for i, subsets in enumerate(per_finger)):
                         o = Outcome(o.term, o.dim, Status.BOUND, bound=True)  # derived from uncoupled chains: ⊆
@@ -316,9 +345,9 @@ def certify_failing(s: Survey, progress=None) -> None:
 
 
 def actuable_axes(hand: Hand) -> list[str]:
-    """The axes an actuator can drive: with couplings, a follower moves with its leaders."""
-    check_within_fingers(hand)  # the survey's axes are the fingers'
-    return [a for f in hand.fingers for a in actuable(hand, f)]
+    """The axes an actuator can drive, unit by unit: with couplings, a follower moves with its
+    leaders."""
+    return [a for u in units(hand) for a in u.axes]
 
 
 def _proved_dim(t: Term, engine: Engine) -> int:

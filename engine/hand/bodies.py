@@ -11,7 +11,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
-from ..errors import DexgroupError
 from .model import Contact, Finger, Hand, Joint
 
 PALM, OBJECT = "palm", "object"
@@ -53,16 +52,6 @@ def bodies(hand: Hand) -> list[str]:
             if b != OBJECT:
                 out.setdefault(b)
     return [*out, OBJECT]
-
-
-def require_serial(hand: Hand, what: str) -> None:
-    """Refuse, for `what`, a hand that is not serial fingers from the palm (named bodies, joints
-    between them): what works finger by finger cannot read it honestly."""
-    if not hand.serial:
-        span = (hand.bodies[0].span if hand.bodies else hand.joints[0].span)
-        raise DexgroupError(f"{what} works on serial fingers from the palm; this hand has named bodies and joints"
-                            " between them (a shared joint, or a loop inside a finger)", path=hand.path, span=span,
-                            label="not-serial")
 
 
 # -- the graph's loops, for the certificate ------------------------------------------------

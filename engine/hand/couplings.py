@@ -6,8 +6,6 @@ does through it, is numeric: `dexgroup.certificate.coupling`.
 
 from __future__ import annotations
 
-from ..errors import DexgroupError
-from .bodies import require_serial
 from .model import Hand
 
 
@@ -31,19 +29,6 @@ def actuable(hand: Hand, f) -> list[str]:
     """A finger's axes that an actuator can drive: a follower moves with its leaders."""
     followers = {c.axis.text for c in hand.couplings}
     return [a.name for a in f.axes() if a.name not in followers]
-
-
-def check_within_fingers(hand: Hand) -> None:
-    """Step 5 at scale works finger by finger, so every coupling must stay in one finger, and
-    every finger is a serial chain from the palm."""
-    require_serial(hand, "the schemes survey")
-    owner = {a.name: f.name for f in hand.fingers for a in f.axes()}
-    for c in hand.couplings:
-        fingers = {owner[c.axis.text], *(owner[ref.text] for _, ref in c.terms)}
-        if len(fingers) > 1:
-            raise DexgroupError(f"`{c}` couples fingers {', '.join(sorted(fingers))}: the schemes survey works finger by"
-                                " finger and handles couplings within one finger only", path=hand.path, span=c.span,
-                                label="cross-finger-coupling")
 
 
 def hold(hand: Hand, combined) -> tuple[Hand, list[str]]:

@@ -12,6 +12,7 @@ import json
 from ..derivation.steps import Status
 from ..errors import require
 from ..hand.model import Hand
+from ..hand.units import units
 from .caveats import warned_json, warned_text
 
 LIMIT = 20  # classes printed by default (`--limit N`)
@@ -74,8 +75,9 @@ def _choices(subsets) -> str:
 
 
 def describe(hand: Hand, c) -> str:
-    """A class as the product it is: per finger that locks something, what it locks."""
-    parts = [f"{f.name}: {_choices(s)}" for f, s in zip(hand.fingers, c.per_finger) if any(s)]
+    """A class as the product it is: per finger (per unit of fingers that a coupling or a shared
+    joint ties, "1+2") that locks something, what it locks."""
+    parts = [f"{u.name}: {_choices(s)}" for u, s in zip(units(hand), c.per_finger) if any(s)]
     return "; ".join(parts) or "no axis locked"
 
 
@@ -142,8 +144,8 @@ def _unc(o, ascii: bool) -> dict:
 
 def _product(hand: Hand, c) -> dict:
     return {"count": c.count,
-            "fingers": [{"finger": f.name, "choices": [sorted(x) for x in subsets]}
-                        for f, subsets in zip(hand.fingers, c.per_finger)]}
+            "fingers": [{"finger": u.name, "choices": [sorted(x) for x in subsets]}
+                        for u, subsets in zip(units(hand), c.per_finger)]}
 
 
 def _mobility(m, obj) -> dict:
