@@ -1,7 +1,8 @@
-"""Helpers shared by the tests: the catalog hands, and positions marked in text."""
+"""Helpers shared by the tests: the catalog hands, positions marked in text, a command's JSON."""
 
 from __future__ import annotations
 
+import json
 import re
 from importlib import resources
 from pathlib import Path
@@ -46,3 +47,14 @@ def caret_columns(rendered: str) -> list[tuple[str, int]]:
         if m and c:
             out.append((m[2], len(c[1]) + 1))
     return out
+
+
+def run_json(capsys, *args) -> dict:
+    """The JSON a command prints (`--format json`), the command exiting 0."""
+    from dexgroup.cli.main import main
+
+    try:
+        main([*args, "--format", "json"])
+    except SystemExit as exc:
+        assert exc.code in (0, None), capsys.readouterr()
+    return json.loads(capsys.readouterr().out)

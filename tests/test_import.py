@@ -322,13 +322,16 @@ def test_floating_joint_inside_a_finger_is_refused(tmp_path):
     assert err.label == "bad-joint" and "floating" in err.message and "a_dist" in err.message
 
 
-def test_connect_loop_is_refused_by_name(tmp_path):
+def test_connect_across_fingers_is_a_ball_joint_between_their_links(tmp_path):
     text = (MODELS / "tendon_2f.xml").read_text().replace(
         '<equality><tendon tendon1="a_flex"/></equality>',
         '<equality><connect name="fourbar" body1="a2" body2="b2" anchor="0 0 0"/></equality>')
-    err = _bad(tmp_path, text, "loop.xml")
-    assert err.label == "closed-loop" and "fourbar" in err.message and "a2 and b2" in err.message
-    assert "connect" in text.splitlines()[err.span.line - 1]
+    p = tmp_path / "loop.xml"
+    p.write_text(text)
+    imp = import_model(p)  # (tests/test_import_loops.py: loops inside fingers, against MuJoCo)
+    assert "spherical fourbar from a2 to b2" in imp.text and "body a2 b2" in imp.text
+    assert "revolute a_dist along u_a_dist to a2" in imp.text and "revolute b_dist along u_b_dist to b2" in imp.text
+    assert [f["tip"] for f in imp.report["fingers"]] == ["a_tip", "b_tip"]
 
 
 @pytest.mark.slow

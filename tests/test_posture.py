@@ -16,7 +16,6 @@ model is not generic there.
 
 from __future__ import annotations
 
-import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -27,19 +26,12 @@ import dexgroup
 import dexgroup.models.importer
 from dexgroup.cli.main import main
 from dexgroup.errors import DexgroupError
+from support import run_json
 
 MODELS = Path(__file__).parent / "models"
 TIPS = {"mimic_2f.urdf": ["a_tip@0.001,0,0.002", "b_tip@-0.002,0,0.001"],
         "tendon_2f.xml": ["a_tip@0.004,0,0.001", "b_tip@0.003,0,-0.002"]}
 COUPLED = {"mimic_2f.urdf": ("a_prox", "a_dist", 0.8), "tendon_2f.xml": ("a_prox", "a_dist", -1.0)}
-
-
-def run_json(capsys, *args) -> dict:
-    try:
-        main([*args, "--format", "json"])
-    except SystemExit as exc:
-        assert exc.code in (0, None), capsys.readouterr()
-    return json.loads(capsys.readouterr().out)
 
 
 # -- the independent computation ---------------------------------------------------------------

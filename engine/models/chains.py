@@ -29,6 +29,7 @@ class FingerJoint:
     sources: list[JointSpec]
     point: str = ""
     dirs: list[str] = field(default_factory=list)
+    to: str = ""  # the named body it leads to, where a loop meets a finger (`to B`; engine/models/loops.py)
 
 
 @dataclass

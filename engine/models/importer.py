@@ -28,6 +28,7 @@ from ..language.parser import parse_text
 from .actuators import actuation
 from .chains import Finger, FingerJoint, Shared, axis_ref, joint_lines, moving_joints, shared_lines, split
 from .files import Tree, fail, read
+from .loops import close, graph, loop_joints, loop_lines
 from .posture import posture_values
 from .relations import (
     PALM_AXES,
@@ -124,8 +125,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     warnings = report["warnings"]
     if tree.loops:
         what, line = tree.loops[0]
-
-        raise fail(f"{what} is not supported yet: a closed loop inside a finger (a four-bar linkage) is refused",
+        raise fail(f"{what} is not supported: only connect, weld, joint and tendon equalities are read",
                    tree.path, tree.text, line, label="closed-loop")
     held = {c.follower for c in tree.couplings if not c.terms}
     palm, tips = structure(tree, opts, report)
@@ -148,6 +148,9 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     chains: list[Finger | Shared] = [*fingers, *shared]
 
     finger_joints = [j for c in chains for fj in c.joints for j in fj.sources]
+    edges, leads, palm_link = graph(tree, palm, [t for t, _ in tips], finger_joints, held, order)
+    hand_joints, loop_bodies = loop_joints(edges, leads, palm_link, fingers)  # (none without closures)
+    finger_joints += [hj.sources[0] for hj in hand_joints if hj.sources]  # (the joints the postures move)
     rng = np.random.default_rng(opts.seed)
     if opts.at is not None:
         known = {j.name: j for b in tree.bodies.values() for j in b.joints}
@@ -155,11 +158,13 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             if k not in known:
                 raise DexgroupError(f"{k}=…: no joint is called '{k}'{did_you_mean(k, known)}", path="<at>",
                                     label="unknown-joint")
-        configs = [{j.name: opts.at.get(j.name, j.ref) for j in finger_joints}]
+        configs = [close(tree, {j.name: opts.at.get(j.name, j.ref) for j in finger_joints},
+                         {j.name: j.ref for j in finger_joints}, set(opts.at))[0]]
         report["configuration"] = {"how": "given by --at; the other joints at their reference values",
                                    "values": dict(configs[0])}
     else:
-        configs = [_random_config(finger_joints, rng) for _ in range(opts.samples)]
+        reference = {j.name: j.ref for j in finger_joints}
+        configs = [close(tree, _random_config(finger_joints, rng), reference)[0] for _ in range(opts.samples)]
         report["configuration"] = {"how": f"random within the joint limits (seed {opts.seed}); the first of the"
                                           f" {opts.samples} configurations the relations are checked at",
                                    "values": {k: float(v) if np.ndim(v) == 0 else [float(x) for x in np.ravel(v)]
@@ -180,6 +185,10 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         Pi = np.linalg.inv(T[palm])
         L = {n: (Pi[:3, :3] @ p + Pi[:3, 3], Pi[:3, :3] @ w) for n, (p, w) in lines.items()}
         C = {f.name: Pi[:3, :3] @ (T[f.tip][:3, :3] @ f.contact_point + T[f.tip][:3, 3]) + Pi[:3, 3] for f in fingers}
+        for hj in hand_joints:  # a connect's point: its anchor on its first body
+            if hj.closure is not None:
+                c, B = hj.closure, T[hj.closure.body1]
+                C[("closure", c.name)] = Pi[:3, :3] @ (B[:3, :3] @ c.anchor1 + B[:3, 3]) + Pi[:3, 3]
         return L, C
 
     at = [frames(q) for q in configs]
@@ -192,12 +201,13 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             j = fj.sources[0]
             last = merged[-1] if merged else None
             if (last is not None and last.kind in ("revolute", "universal") and j.kind == "revolute"
-                    and len(last.sources) < (3 if isinstance(ch, Finger) else 2) and _concurrent(last.sources, j, at, opts)):
+                    and len(last.sources) < (3 if isinstance(ch, Finger) else 2) and not last.to
+                    and _concurrent(last.sources, j, at, opts)):
                 last.sources.append(j)
-                last.kind = "universal"
+                last.kind, last.to = "universal", fj.to
                 continue
             merged.append(FingerJoint({"revolute": "revolute", "prismatic": "prismatic", "ball": "spherical"}[j.kind],
-                                      [j]))
+                                      [j], to=fj.to))
         ch.joints = merged
 
     # names: a one-axis joint's point is its joint's name (which names its axis), its direction
@@ -224,6 +234,16 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         s.inner = [names.make(next(b for b in s.bodies if fj.sources[-1] in tree.bodies[b].joints))
                    for fj in s.joints[:-1]]
         body_names[s.target] = names.make(s.target)
+    for hj in hand_joints:  # a loop's joints; its links' names need not differ from the points'
+        hj.point = names.make(hj.closure.name if hj.closure is not None else hj.sources[0].name)
+        hj.dirs = [names.make(j.name, "u_") for j in hj.sources]
+    links = Names()
+    links.used = {"palm", "object", *body_names.values()}
+    body_names.update({palm_link: "palm", **{b: body_names.get(b) or links.make(b) for b in loop_bodies}})
+    for fj in [fj for f in fingers for fj in f.joints] + hand_joints:
+        fj.to = body_names[fj.to] if fj.to else ""
+    for hj in hand_joints:
+        hj.source = body_names[hj.source]
 
     def point_of(fj, frame):
         L = frame[0]
@@ -241,6 +261,10 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                     dirs[d] = frame[0][j.name][1]
         for f in fingers:
             pts[f.contact] = frame[1][f.name]
+        for hj in hand_joints:
+            pts[hj.point] = frame[1][("closure", hj.closure.name)] if hj.closure is not None else point_of(hj, frame)
+            for j, d in zip(hj.sources, hj.dirs):
+                dirs[d] = frame[0][j.name][1]
         return pts, dirs
 
     samples = [geometry_at(fr) for fr in at]
@@ -248,6 +272,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     relations, comments = _relations(fingers, samples, reference_geo, opts, warnings)
 
     couplings = []
+    every = [*chains, Shared("", "", [], list(hand_joints))]  # (every joint's axis, by axis_ref)
     in_fingers = {j.name for j in finger_joints}
     for c in tree.couplings:
         if not c.terms:
@@ -258,17 +283,17 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         if outside:
             warnings.append(f"{c.source} of {c.follower} involves {', '.join(outside)}, outside the fingers: ignored")
             continue
-        couplings.append((c, [axis_ref(chains, m) for m in members]))
+        couplings.append((c, [axis_ref(every, m) for m in members]))
     report["couplings"] = [{"follower": c.follower, "terms": [{"ratio": r, "joint": j} for r, j in c.terms],
                             "source": c.source, "line": c.line} for c, _ in couplings]
-    report["actuate"], report["actuators"], notes = actuation(tree, in_fingers, lambda j: axis_ref(chains, j))
+    report["actuate"], report["actuators"], notes = actuation(tree, in_fingers, lambda j: axis_ref(every, j))
     report["notes"] = list(tree.notes) + notes
 
-    graph = (shared, body_names)
-    text = _write(tree, opts, report, fingers, relations, comments, couplings, palm, graph)
+    drawn = (shared, body_names, ([body_names[b] for b in loop_bodies], hand_joints))
+    text = _write(tree, opts, report, fingers, relations, comments, couplings, palm, drawn)
 
     hand = parse_text(text, f"<import of {tree.path}>")
-    hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm, graph)
+    hand, text = _check_witness(hand, text, tree, opts, report, fingers, relations, comments, couplings, palm, drawn)
     pts, dirs = geometry_at(frames(posture))
     text = _with_coordinates(text, tree, posture_how, posture, pts, dirs)
     hand = parse_text(text, f"<import of {tree.path}>")  # with its coordinates, as a later run on the file reads them
@@ -279,6 +304,9 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     report["shared"] = [{"from": body_names[s.source], "to": body_names[s.target], "bodies": s.bodies,
                          "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
                                     for fj in s.joints]} for s in shared]
+    report["loops"] = [{"kind": hj.kind, "point": hj.point, "from": hj.source, "to": hj.to,
+                        "source": hj.closure.name if hj.closure is not None else hj.sources[0].name}
+                       for hj in hand_joints]
     report["fingers"] = [{"name": f.name, "tip": f.tip, "from": body_names[f.base], "contact": f.contact,
                           "contact_point": f.contact_how,
                           "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
@@ -336,16 +364,17 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
         out.append(f"# note: {note}")
     name = re.sub(r"[^A-Za-z0-9 _.+-]", "_", tree.name) or "imported"
     out.append(f'hand "{name}" {{')
-    shared, body_names = graph
+    shared, body_names, (loop_bodies, hand_joints) = graph
     out += shared_lines(shared, body_names, comment_text)
     for f in fingers:
         base = body_names[f.base]
         out.append(f"    finger {f.name}{'' if base == 'palm' else ' from ' + base} {{    #"
                    f" {comment_text(' -> '.join([f.base, *f.bodies]))}")
-        out += [f"        {x}" for fj in f.joints for x in joint_lines(fj, comment_text)]
+        out += [f"        {x}" for fj in f.joints for x in joint_lines(fj, comment_text, f" to {fj.to}" if fj.to else "")]
         cp = ", ".join(f"{v:.4g}" for v in f.contact_point)
         out.append(f"        contact {f.contact} {opts.contact}    # {comment_text(f.contact_how)}: ({cp})")
         out.append("    }")
+    out += loop_lines(loop_bodies, hand_joints, comment_text)
     for text, res, unit in relations:
         out.append(f"    {text}    # worst {_fmt_res(res, unit)}")
     if comments:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import require
-from .tree import ActuatorSpec, Body, CouplingSpec, JointSpec, Tree, fail
+from .tree import ActuatorSpec, Body, ClosureSpec, CouplingSpec, JointSpec, Tree, fail
 
 
 def read_mjcf(root, text: str, path: str) -> Tree:
@@ -190,13 +190,11 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
             tree.couplings.append(CouplingSpec(follower, [(-c / cf, j) for c, j in rest], f"tendon {tendon_names[t1]}",
                                                line))
             held.add(t1)
+        elif kind in (int(mujoco.mjtEq.mjEQ_CONNECT), int(mujoco.mjtEq.mjEQ_WELD)):
+            tree.closures.append(_closure(m, mujoco, e, ename, "connect" if kind == int(mujoco.mjtEq.mjEQ_CONNECT)
+                                          else "weld", body_names, text))
         else:
-            what = {int(mujoco.mjtEq.mjEQ_CONNECT): "connect", int(mujoco.mjtEq.mjEQ_WELD): "weld"}.get(kind, f"type-{kind}")
-            o1, o2 = m.eq_obj1id[e], m.eq_obj2id[e]
-            kind_obj = OBJ.mjOBJ_SITE if int(m.eq_objtype[e]) == int(OBJ.mjOBJ_SITE) else OBJ.mjOBJ_BODY
-            names = [name_of(kind_obj, o) for o in (o1, o2) if o >= 0]
-            tree.loops.append((f"a {what} equality ({ename}) closing a loop between {' and '.join(names)}",
-                               _line_eq(text, what, names[0]) if names else 0))
+            tree.loops.append((f"a type-{kind} equality ({ename})", _line_of(text, "[a-z]+", ename)))
     trn = {int(mujoco.mjtTrn.mjTRN_JOINT): "joint", int(mujoco.mjtTrn.mjTRN_TENDON): "tendon"}
     for a in range(m.nu):
         name, how = name_of(OBJ.mjOBJ_ACTUATOR, a), trn.get(int(m.actuator_trntype[a]))
@@ -220,6 +218,22 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
         if p.terms:
             tree.actuators.append(p)
     return tree
+
+
+def _closure(m, mujoco, e: int, ename: str, what: str, body_names: list[str], text: str) -> ClosureSpec:
+    """A connect or weld equality: its two bodies (the world where body2 is left out) and, for a
+    connect, the anchor in each body's frame (MuJoCo's, which close the loop at qpos0); between two
+    sites, the sites' bodies and points (a weld of sites keeps the pose the bodies have at qpos0)."""
+    OBJ = mujoco.mjtObj
+    o1, o2 = int(m.eq_obj1id[e]), int(m.eq_obj2id[e])
+    if int(m.eq_objtype[e]) == int(OBJ.mjOBJ_SITE):
+        b1, b2 = int(m.site_bodyid[o1]), int(m.site_bodyid[o2])
+        a1, a2 = np.array(m.site_pos[o1], float), np.array(m.site_pos[o2], float)
+    else:
+        b1, b2 = o1, max(o2, 0)
+        a1, a2 = np.array(m.eq_data[e][0:3], float), np.array(m.eq_data[e][3:6], float)
+    names = (body_names[b1], body_names[b2])
+    return ClosureSpec(ename, what, *names, a1, a2, line=_line_eq(text, what, names[0]))
 
 
 def _line_eq(text: str, tag: str, first: str) -> int:

@@ -3,7 +3,9 @@
 `reference` is every joint at its reference value (URDF: zero; MJCF: `qpos0`); `random[:SEED]`
 draws each joint uniformly within its limits (as `import` draws its samples, so `random:0` is the
 import's first sample); `keyframe:NAME` is an MJCF `<key>`'s `qpos`; `JOINT=VALUE,…` sets those
-joints (radians, metres) and leaves the others at their reference values.
+joints (radians, metres) and leaves the others at their reference values. A model with closed
+loops has its other joints moved to close them (engine/models/loops.py `close`: `random` from the
+reference toward the draw, as far as the loops close within the limits).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import numpy as np
 
 from ..errors import DexgroupError, did_you_mean
 from .files import JointSpec, Tree
+from .loops import close
 from .relations import _random_config
 
 FORMS = "reference, random[:SEED], keyframe:NAME or JOINT=VALUE,…"
@@ -35,13 +38,15 @@ def posture_values(tree: Tree, joints: list[JointSpec], text: str | None) -> tup
         if arg and not re.fullmatch(r"\d+", arg):
             raise _bad(text, f"the seed '{arg}' is not a whole number")
         seed = int(arg or 0)
-        return _follow(tree, _random_config(joints, np.random.default_rng(seed)), reference, set()), f"random:{seed}"
+        drawn = _follow(tree, _random_config(joints, np.random.default_rng(seed)), reference, set())
+        return _closed(tree, drawn, reference, set(), text), f"random:{seed}"
     if kind == "keyframe" and "=" not in text:
         keys = tree.keyframes
         if arg not in keys:
             raise _bad(text, ("the model has no keyframe" if not keys else
                               f"no keyframe is called '{arg}'{did_you_mean(arg, keys)} (it has {', '.join(keys)})"))
-        return {**reference, **{n: v for n, v in keys[arg].items() if n in reference}}, f"keyframe:{arg}"
+        return _closed(tree, {**reference, **{n: v for n, v in keys[arg].items() if n in reference}}, reference,
+                       set(), text), f"keyframe:{arg}"
     values, given = dict(reference), set()
     known = {j.name for b in tree.bodies.values() for j in b.joints}
     for item in (x for x in re.split(r"\s*,\s*", text) if x):
@@ -58,7 +63,16 @@ def posture_values(tree: Tree, joints: list[JointSpec], text: str | None) -> tup
             raise _bad(text, f"joint '{name}' is not in a finger (it is fixed, held or outside the fingers)")
         values[name] = number
         given.add(name)
-    return _follow(tree, values, reference, given), text
+    return _closed(tree, _follow(tree, values, reference, given), reference, given, text), text
+
+
+def _closed(tree: Tree, values: dict, reference: dict, given: set[str], text: str) -> dict:
+    """The values with the model's loops closed (engine/models/loops.py): the joints given keep
+    their values, and must then be ones the loops close at."""
+    out, reached = close(tree, values, reference, given)
+    if given and reached < 1.0:
+        raise _bad(text, "the model's loops do not close with those values within the joint limits")
+    return out
 
 
 def _follow(tree: Tree, values: dict, reference: dict, given: set[str]) -> dict:

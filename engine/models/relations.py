@@ -113,7 +113,8 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
     if opts.tips:
         tips = list(opts.tips)
     else:
-        leaves = [n for n in _topological(tree) if not children[n]]
+        ends = {b for c in tree.closures for b in (c.body1, c.body2)}  # a loop's end is no fingertip
+        leaves = [n for n in _topological(tree) if not children[n] and n not in ends]
         top = opts.palm or tree.root
         cands = [n for n in leaves if any(_moving(tree.bodies[b]) for b in _between(tree, top, n))]
         palm = opts.palm
@@ -130,7 +131,9 @@ def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.n
         report["skipped_leaves"] = [{"body": n, "why": "no moving joint between it and the palm (a virtual frame)"
                                      if not any(_moving(tree.bodies[b]) for b in _between(tree, palm, n)) else
                                      "no moving joint of its own: it moves with another tip's chain (a frame on a link)"}
-                                    for n in skipped]
+                                    for n in skipped] + [
+            {"body": n, "why": "an end of a loop an equality closes"} for n in _topological(tree)
+            if not children[n] and n in ends]
         tips = [(n, None) for n in cands]
     if not tips:
         raise DexgroupError("no fingertips: no leaf body has a moving joint between it and the palm; name them with"

@@ -59,6 +59,21 @@ class ActuatorSpec:
 
 
 @dataclass
+class ClosureSpec:
+    """An equality that closes a loop: a `connect` (a ball joint: body1's point `anchor1`, in its
+    frame, is body2's `anchor2`) or a `weld` (body2's pose in body1's frame stays `relpose`)."""
+
+    name: str
+    kind: str  # "connect" or "weld"
+    body1: str
+    body2: str
+    anchor1: np.ndarray
+    anchor2: np.ndarray
+    relpose: np.ndarray | None = None  # 4×4, a weld's: None, as it is at the reference configuration
+    line: int = 0
+
+
+@dataclass
 class Tree:
     path: str
     format: str  # "URDF" or "MJCF"
@@ -70,6 +85,7 @@ class Tree:
     notes: list[str] = field(default_factory=list)  # reported, not modelled (e.g. stripped plugins)
     actuators: list[ActuatorSpec] = field(default_factory=list)
     keyframes: dict[str, dict[str, float]] = field(default_factory=dict)  # MJCF <key>: name -> joint values
+    closures: list[ClosureSpec] = field(default_factory=list)  # the loops that equalities close
 
     @property
     def root(self) -> str:
