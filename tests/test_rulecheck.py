@@ -333,3 +333,51 @@ def test_steps_by_a_user_s_rule_are_certified_by_default(tmp_path):
     assert "aaa-G-3R" in {s.rule for s in a.derivation.steps}
     assert a.step_certificates and set(a.step_certificates.values()) == {"holds"} and a.ok
     assert not dexgroup.analyze(hand).step_certificates  # the shipped rules' steps: only on demand
+
+
+THREE_R_FIX_A = '''rule my-3R "three parallel rotations fix a point" {
+    family generation
+    match  R(A, u) · R(B, u) · R(C, u)
+    gives  S(A)
+    cite   "mine"
+}
+'''
+
+
+@pytest.mark.slow
+def test_check_rules_overlaps_finds_two_rules_that_rewrite_one_word_to_different_sets(tmp_path, capsys):
+    """`check-rules --overlaps` (issue 21, item 5): the user's rule and gen-G-3R both rewrite
+    R(A, u)·R(B, u)·R(C, u), to S(A) and to G(u), and the two results differ at random geometry:
+    exit 1, naming both rules; in JSON each overlap with its word, results and verdict."""
+    from dexgroup.cli import main
+
+    path = tmp_path / "mine.rules"
+    path.write_text(THREE_R_FIX_A, encoding="utf-8")
+    with pytest.raises(SystemExit) as exc:
+        main(["check-rules", "--overlaps", str(path)])
+    assert exc.value.code == 1
+    out = capsys.readouterr().out
+    assert ("overlap: gen-G-3R and my-3R overlap at {R(A, u)}·{R(B, u)}·{R(C, u)}: gen-G-3R first gives {G(u)}, "
+            "my-3R first gives {S(A)}; NOT EQUAL at random geometry") in out
+    with pytest.raises(SystemExit):
+        main(["check-rules", "--overlaps", "--format", "json", str(path)])
+    data = json.loads(capsys.readouterr().out)
+    whole = [o for o in data["overlaps"] if o["word"] == "{R(A, u)}·{R(B, u)}·{R(C, u)}"]
+    assert whole == [{"rules": ["gen-G-3R", "my-3R"], "word": "{R(A, u)}·{R(B, u)}·{R(C, u)}", "relations": [],
+                      "results": ["{G(u)}", "{S(A)}"], "verdict": "fails"}]
+
+
+@pytest.mark.slow
+def test_the_shipped_tables_overlaps_never_disagree():
+    """Every critical pair of the shipped tables rewrites to sets equal at random geometry. Not
+    every pair rejoins by the rules: gen-G-3R then gen-S-3R on R(A, u)·R(B, u)·R(C, u)·R(C, v)·R(C, w)
+    leaves G(u)·R(C, v)·R(C, w), which no rule makes G(u)·S(C) (the table is not complete)."""
+    from dexgroup.certificate.overlaps import table_overlaps
+    from dexgroup.rulebook.files import default_rules
+
+    rules = default_rules()
+    pairs = table_overlaps(rules, rules)
+    assert pairs and not [str(o) for o in pairs if o.verdict == "fails"]
+    assert any(o.rejoins for o in pairs)
+    lacking = {(o.first.id, o.second.id, str(o.word)) for o in pairs if o.verdict == "holds"}
+    assert ("gen-G-3R", "gen-S-3R", "{R(A, u)}·{R(B, u)}·{R(C, u)}·{R(C, v)}·{R(C, w)}") in lacking

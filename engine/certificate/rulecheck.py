@@ -108,7 +108,7 @@ class RuleCheck:
     condition: str | None = None  # for cannot-check: the condition the instantiator does not know
     trials: list[Trial] = field(default_factory=list)
     failed_at: str = ""  # for fails: "" (its conditions' general position), "scope", or a special position
-    position: Position | None = None  # the special position it fails at
+    position: Position | None = None  # the special position it fails at, or cannot be checked at
 
     @property
     def holds(self) -> bool:
@@ -173,7 +173,8 @@ def positions(rule: Rule, done: list[Trial]):
         if any(_forced(p, t.valuation) for t in done):
             continue
         try:
-            [t] = trials(special(rule, (p,)), valuations=POSITION_VALUATIONS)
+            with np.errstate(invalid="ignore", divide="ignore"):  # a line through two points made one
+                [t] = trials(special(rule, (p,)), valuations=POSITION_VALUATIONS)
         except Uninstantiable:
             continue  # the `when` excludes it
         except (NumericLimit, np.linalg.LinAlgError):
@@ -236,7 +237,7 @@ def check_rule(rule: Rule) -> RuleCheck:
         special_positions += 1
         if t is None:
             return RuleCheck(rule, Verdict.CANNOT_CHECK, f"at {p}, the numbers cannot decide", time.perf_counter() - start,
-                             trials=done, failed_at=str(p))
+                             trials=done, failed_at=str(p), position=p)
         if not sound(rule, t.comparison):
             return RuleCheck(rule, Verdict.FAILS, _evidence(rule, t, 0, f"{p} (a random geometry"),
                              time.perf_counter() - start, trials=done, failed_at=str(p), position=p)

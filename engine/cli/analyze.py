@@ -156,20 +156,28 @@ def _rule_files_exist(files) -> None:
 @click.command("check-rules")
 @click.argument("files", nargs=-1, required=True, type=click.Path())
 @click.option("--format", "fmt", type=FORMATS, default="text", show_default=True)
-def check_rules(files: tuple[str, ...], fmt: str) -> None:
+@click.option("--overlaps", is_flag=True,
+              help="Also the critical pairs: words that a rule of FILES and another rule (of FILES or the shipped "
+                   "tables) both rewrite, the table's results of the two rewrites compared, numerically where they differ.")
+def check_rules(files: tuple[str, ...], fmt: str, overlaps: bool) -> None:
     """Check every rule of FILES numerically: holds, fails, or cannot be checked.
 
-    Exit code 0 when every rule holds, 1 otherwise, with a located message for each
-    rule that does not (2 when a file cannot be read or parsed)."""
+    Exit code 0 when every rule holds (and, with --overlaps, no two overlapping rules disagree),
+    1 otherwise, with a located message for each rule that does not (2 when a file cannot be
+    read or parsed)."""
     from ..certificate.rulecheck import check_rule, refusal  # numpy
 
     _rule_files_exist(files)
     rules = load_rules([Path(f) for f in files])
     checks = [check_rule(r) for r in rules]
     bad = [c for c in checks if not c.holds]
+    pairs = _overlaps(rules) if overlaps else []
+    disagree = [o for o in pairs if o.verdict == Verdict.FAILS]
     if fmt == "json":
-        click.echo(json.dumps({"rules": [c.to_json() for c in checks],
-                               "errors": [refusal(c).to_json() for c in bad]}, indent=2, ensure_ascii=False))
+        data = {"rules": [c.to_json() for c in checks], "errors": [refusal(c).to_json() for c in bad]}
+        if overlaps:
+            data["overlaps"] = [o.to_json() for o in pairs]
+        click.echo(json.dumps(data, indent=2, ensure_ascii=False))
     else:
         width = max((len(r.id) for r in rules), default=0)
         for c in checks:
@@ -182,5 +190,25 @@ def check_rules(files: tuple[str, ...], fmt: str) -> None:
                    f"{counts['cannot-check']} cannot be checked")
         for c in bad:
             click.echo(refusal(c).render(), err=True)
-    if bad:
+        if overlaps:
+            click.echo(_overlaps_text(pairs))
+    if bad or disagree:
         sys.exit(DISAGREES)
+
+
+def _overlaps(rules) -> list:
+    """The critical pairs of the rules read with the shipped tables and each other."""
+    from ..certificate.overlaps import table_overlaps  # numpy
+
+    shipped = [r for r in rule_set(None) if r.id not in {x.id for x in rules}]
+    return table_overlaps(rules, rule_set((*rules, *shipped)))
+
+
+def _overlaps_text(pairs) -> str:
+    """`check-rules --overlaps`: each pair that does not rejoin, then the counts."""
+    out = [f"overlap: {o}" for o in pairs if not o.rejoins]
+    n = {v: sum(o.verdict == v for o in pairs) for v in ("joins", "holds", "fails")}
+    out.append(f"{len(pairs)} overlap{'s' if len(pairs) != 1 else ''}: {n['joins']} rejoin by the rules, "
+               f"{n['holds']} equal at random geometry only (the table lacks a rule), {n['fails']} disagree"
+               + (f", {len(pairs) - sum(n.values())} undecided" if len(pairs) > sum(n.values()) else ""))
+    return "\n".join(out)
