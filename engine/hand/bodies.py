@@ -43,11 +43,12 @@ def links(hand: Hand) -> tuple[Link, ...]:
     return tuple(out)
 
 
-def bodies(hand: Hand) -> list[str]:
+def bodies(hand: Hand, joined: tuple[Link, ...] | None = None) -> list[str]:
     """The bodies in the paper's numbering: the palm first, the links finger by finger from the
-    palm outwards (a named one where a link first names it), the object last."""
+    palm outwards (a named one where a link first names it), the object last. `joined`: the
+    hand's `links`, where the caller has them already."""
     out = dict.fromkeys([PALM])  # a dict as an ordered set: a long file's check stays linear
-    for x in links(hand):
+    for x in links(hand) if joined is None else joined:
         for b in (x.source, x.target):
             if b != OBJECT:
                 out.setdefault(b)

@@ -40,8 +40,8 @@ def contact_dof(hand: Hand, finger) -> int:
 def mobility(hand: Hand) -> Mobility:
     # Bodies: the palm, the links, and the object; the contact is the last joint of each
     # finger's limb. λ is the graph's cycle rank (it is connected: validate.py).
-    L = len(bodies(hand))
-    J = len(links(hand))
+    joined = links(hand)
+    L, J = len(bodies(hand, joined)), len(joined)
     F = sum(j.dof for j in hand.all_joints()) + sum(contact_dof(hand, f) for f in hand.fingers)
     loops = J - L + 1
     c = len(hand.couplings)
