@@ -303,11 +303,11 @@ def test_ctrl_c_prints_the_partial_summary_and_exits_130(monkeypatch):
 
     real = schemes.survey
 
-    def interrupted(hand, size, rules=None, progress=None):
+    def interrupted(hand, size, rules=None, progress=None, **kw):
         def stop(done, total):
             raise KeyboardInterrupt
 
-        return real(hand, size, rules, progress=stop)
+        return real(hand, size, rules, progress=stop, **kw)
 
     monkeypatch.setattr(schemes, "survey", interrupted)
     code, out, err = _run_cli(["schemes", str(HANDS_DIR / "3F-2UR1RR.hand")], monkeypatch, tty=False)
@@ -561,13 +561,13 @@ def test_ctrl_c_during_size_all_and_minimal_keeps_what_is_done_and_exits_130(mon
     real = schemes.survey
 
     def interrupted_at(k_stop):
-        def survey_(hand, size, rules=None, progress=None, controlling_classes=False, memo=None):
+        def survey_(hand, size, rules=None, progress=None, controlling_classes=False, memo=None, **kw):
             if size == k_stop:
                 def stop(done, total):
                     raise KeyboardInterrupt
 
                 progress = stop
-            return real(hand, size, rules, progress, controlling_classes, memo)
+            return real(hand, size, rules, progress, controlling_classes, memo, **kw)
 
         return survey_
 

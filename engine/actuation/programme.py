@@ -20,8 +20,9 @@ from ..certificate.chains import chain
 from ..certificate.coupling import excluded_twists, fixed_axes
 from ..certificate.witness import make_witness, model_witness
 from ..derivation.hand_terms import finger_term
-from ..hand.model import Hand
+from ..hand.model import Actuation, Hand
 from ..hand.units import units
+from .actuators import actuators_of, chosen, held_still, unit_name
 
 # -- stage 1: the counting programme ---------------------------------------------
 
@@ -82,8 +83,9 @@ class _Option:
 
 
 @lru_cache(maxsize=64)
-def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option]]:
-    """Finger i's options at the witness of `seed`, or (seed −1) at the hand's own coordinates."""
+def _options(hand: Hand, i: int, seed: int = 0, among: Actuation | None = None) -> tuple[list[str], list[_Option]]:
+    """Unit i's options at the witness of `seed`, or (seed −1) at the hand's own coordinates; its
+    actuators (`actuators_of`) by name."""
     w = make_witness(hand, seed) if seed >= 0 else model_witness(hand)
     assert w is not None  # (seed −1 only for a hand with coordinates)
     seed = max(seed, 0)
@@ -91,12 +93,13 @@ def _options(hand: Hand, i: int, seed: int = 0) -> tuple[list[str], list[_Option
     u = units(hand)[i]
     f = u.finger  # a serial finger from the palm, or None: a unit of the graph (or of fingers coupled)
 
-    names = list(u.axes)  # with couplings, an actuator drives its coupled group
+    xs = actuators_of(hand, i, among)  # with couplings, an actuator drives its coupled group
+    names = [unit_name(x) for x in xs]
     by_key: dict[bytes, _Option] = {}
     for mask in range(1 << len(names)):
-        locked = _locked(names, mask)
-        rows = (_unit_excluded(u.hand, locked, w, rng) if f is None
-                else excluded_twists(hand, f, locked, w, rng) if hand.couplings
+        held, locked = held_still(hand if f is not None else u.hand, chosen(xs, mask))
+        rows = (_unit_excluded(held, locked, w, rng) if f is None
+                else excluded_twists(held, f, locked, w, rng) if held.couplings
                 else _excluded(chain(finger_term(f, locked), w), rng))
         P = rows.T @ rows
         by_key.setdefault(_key(P[None]).tobytes(), _Option(P, len(rows))).masks.append(mask)
@@ -137,10 +140,10 @@ def _convolve(counts: np.ndarray, sizes: np.ndarray, low: int = 0) -> np.ndarray
     return out
 
 
-def _order(hand: Hand) -> list[int]:
+def _order(hand: Hand, among: Actuation | None = None) -> list[int]:
     """The fingers in the programme's order: fewest distinct options first, so
     that the states multiply as late as possible (measured: thumb last is faster)."""
-    return sorted(range(len(units(hand))), key=lambda i: len(_options(hand, i)[1]))
+    return sorted(range(len(units(hand))), key=lambda i: len(_options(hand, i, 0, among)[1]))
 
 
 CHUNK = 1 << 16  # pairs (state, option) per batch: the programme's memory is that of its states, not of S × C
@@ -291,7 +294,8 @@ def _weights(size: int, L: int, rem: int) -> np.ndarray:
     return np.array([comb(rem, size - j) for j in range(L)], dtype=np.int64)
 
 
-def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None, seed: int = 0):
+def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False, settled=None, seed: int = 0,
+               among: Actuation | None = None):
     """The layers over the fingers in `order`, how many schemes are rigid at first order,
     and (with `keep_rigid`) the final state that stands for all of them, else None.
 
@@ -303,9 +307,10 @@ def _programme(hand: Hand, size: int, order: list[int], keep_rigid: bool = False
     schemes are counted as all schemes less those in the states that are not. `settled(n)`
     is told, batch by batch, how many schemes are known rigid so far: all of them, less
     those that still pass through a mobile state (each with all its completions by the
-    fingers to come). `seed` −1: at the hand's own coordinates (a model's posture) instead."""
-    options = [_options(hand, i, seed)[1] for i in order]
-    caps = [len(_options(hand, i, seed)[0]) for i in order]
+    fingers to come). `seed` −1: at the hand's own coordinates (a model's posture) instead.
+    `among`: the actuators are that `actuate` line's (`actuators_of`)."""
+    options = [_options(hand, i, seed, among)[1] for i in order]
+    caps = [len(_options(hand, i, seed, among)[0]) for i in order]
     L = size + 1
     front = _Front.initial(L)
     layers: list[_Layer] = []

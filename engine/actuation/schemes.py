@@ -48,10 +48,11 @@ from ..derivation.graph import ConstraintGraph
 from ..derivation.reduction import graph_reduce
 from ..derivation.steps import Scratch, Status
 from ..hand.couplings import active_couplings
-from ..hand.model import Hand
+from ..hand.model import Actuation, Hand
 from ..hand.units import units
 from ..naming.identify import identify
 from ..threads import single_threaded
+from .actuators import actuators_of, chosen, held_by_name, held_still, unit_name
 from .programme import _excluded, _locked, _options, _order, _paths, _programme, _unit_excluded
 
 
@@ -111,6 +112,7 @@ class Survey:
     classes: list[SchemeClass] = field(default_factory=list)  # the rest, derived (stage 2)
     complete: bool = True
     rigid_classes: list[SchemeClass] = field(default_factory=list)  # the rigid ones as classes, on request
+    among: Actuation | None = None  # the schemes choose among this `actuate` line's actuators, not the axes
 
     @property
     def derived(self) -> int:
@@ -155,8 +157,9 @@ class _Rules:
     schemes, so the surveys of every size (`sizes`) share one: the cost follows the
     distinct problems, not the classes."""
 
-    def __init__(self, hand: Hand, rules=None):
+    def __init__(self, hand: Hand, rules=None, among: Actuation | None = None):
         self.hand = hand
+        self.among = among
         self.engine = Engine(hand, rules)
         self.finger = lru_cache(maxsize=None)(self._finger)
         self.bound = lru_cache(maxsize=None)(self._bound)
@@ -176,7 +179,8 @@ class _Rules:
     def _finger(self, i: int, mask: int) -> tuple[Term, ...]:
         """Unit i's constraints with these axes locked, one per piece: a serial finger's by the
         engine's serial reduction, a graph's by its graph reduction (Hervé's, as `analyze`)."""
-        locked = fixed_axes(self.hand, _locked(_options(self.hand, i)[0], mask))
+        held, locked = held_still(self.hand, chosen(actuators_of(self.hand, i, self.among), mask))
+        locked = fixed_axes(held, locked)  # (a combined actuator held: the rules derive the uncoupled chain)
         out = []
         for p in units(self.hand)[i].pieces:
             if isinstance(p, Hand):
@@ -195,7 +199,7 @@ class _Rules:
                                                                           tuple[frozenset[str], ...]]]:
         """Unit i's locked subsets of option c and size k, grouped by the constraints they
         leave (one group, constraints None, where the schemes are rigid and none is derived)."""
-        names, options = _options(self.hand, i)
+        names, options = _options(self.hand, i, 0, self.among)
         masks = [m for m in options[c].masks if m.bit_count() == k]
         if rigid:
             return [(None, tuple(_locked(names, m) for m in masks))]
@@ -217,25 +221,30 @@ class _Rules:
             return Outcome(t, _proved_dim(t, self.engine), Status.PROVED)
         return Outcome(t, tangent_dim(self.hand, t, self.complement), Status.UNRESOLVED)
 
-    def _bound(self, i: int, locked: frozenset[str]) -> bool:
-        """Is unit i's derived constraint only an outer bound (a coupling still moves)?"""
+    def _bound(self, i: int, names: frozenset[str]) -> bool:
+        """Is unit i's derived constraint only an outer bound (a coupling still moves, or a
+        combined actuator held)?"""
         axes = {a.name for a in units(self.hand)[i].hand.axes()}
-        return any(moving & axes for _, moving in active_couplings(self.hand, fixed_axes(self.hand, locked)))
+        held, locked = held_by_name(self.hand, self.among, names)
+        return any(moving & axes for _, moving in active_couplings(held, fixed_axes(held, locked)))
 
 
 @single_threaded()
 def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes: bool = False,
-           memo: _Rules | None = None) -> Survey:
+           memo: _Rules | None = None, among: Actuation | None = None) -> Survey:
     """Classify every choice of `size` actuated axes. `progress(done, total)` is
     called as schemes are accounted for: while counting, batch by batch, as they are
     known rigid; then class by class. KeyboardInterrupt returns what is done.
     With `controlling_classes`, the schemes rigid at first order are also read
     back, as classes (`Survey.rigid_classes`): what `--minimal` lists. `memo`:
-    the rules' memoised work, to share between surveys of one hand (`sizes`)."""
-    result = Survey(hand, size, comb(len(actuable_axes(hand)), size))
-    if size > len(actuable_axes(hand)):
+    the rules' memoised work, to share between surveys of one hand (`sizes`). `among`: the
+    schemes are choices of that `actuate` line's actuators (a combined one, `(1 * A2 + 1 * A3)`,
+    is one actuator, held still as the line holds it), not of the axes."""
+    n = len(actuable_axes(hand, among))
+    result = Survey(hand, size, comb(n, size), among=among)
+    if size > n:
         return result
-    memo = memo if memo is not None else _Rules(hand, rules)
+    memo = memo if memo is not None else _Rules(hand, rules, among)
 
     try:
         def settled(n: int) -> None:  # an interrupted count keeps the schemes known rigid so far
@@ -243,8 +252,9 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
             if progress:
                 progress(n, result.total)
 
-        order = _order(hand)
-        layers, options, result.rigid, rigid_state = _programme(hand, size, order, controlling_classes, settled)
+        order = _order(hand, among)
+        layers, options, result.rigid, rigid_state = _programme(hand, size, order, controlling_classes, settled,
+                                                                among=among)
         if progress:
             progress(result.rigid, result.total)
         derived = 0  # a running sum: `result.derived` adds up all the classes each time
@@ -276,32 +286,33 @@ def survey(hand: Hand, size: int, rules=None, progress=None, controlling_classes
     return result
 
 
-def rigid_at_model(hand: Hand, size: int) -> int | None:
+def rigid_at_model(hand: Hand, size: int, among: Actuation | None = None) -> int | None:
     """How many schemes of `size` axes are rigid at first order at the hand's own coordinates (a
     model's geometry in its posture), counted as the survey counts them at its witness; None for
     a hand without coordinates. The survey's count less this one is the schemes that control
     the object generically and are degenerate at the model's posture."""
-    if hand.coordinates is None or size > len(actuable_axes(hand)):
+    if hand.coordinates is None or size > len(actuable_axes(hand, among)):
         return None
-    return _programme(hand, size, _order(hand), seed=-1)[2]
+    return _programme(hand, size, _order(hand, among), seed=-1, among=among)[2]
 
 
-def sizes(hand: Hand, rules=None, progress=None) -> list[Survey]:
-    """The survey for every K from 0 to J (`schemes --size all`)."""
-    out, memo = [], _Rules(hand, rules)
-    for k in range(len(actuable_axes(hand)) + 1):
-        out.append(survey(hand, k, rules, progress, memo=memo))
+def sizes(hand: Hand, rules=None, progress=None, among: Actuation | None = None) -> list[Survey]:
+    """The survey for every K from 0 to J (`schemes --size all`); `among` as for `survey`."""
+    out, memo = [], _Rules(hand, rules, among)
+    for k in range(len(actuable_axes(hand, among)) + 1):
+        out.append(survey(hand, k, rules, progress, memo=memo, among=among))
         if not out[-1].complete:
             break
     return out
 
 
-def minimal(hand: Hand, rules=None, progress=None) -> Survey | None:
+def minimal(hand: Hand, rules=None, progress=None, among: Actuation | None = None) -> Survey | None:
     """The survey at the least K for which some scheme controls the object, with its
-    controlling schemes in classes; None when no K does (the object is never controlled)."""
-    memo = _Rules(hand, rules)
-    for k in range(len(actuable_axes(hand)) + 1):
-        s = survey(hand, k, rules, progress, controlling_classes=True, memo=memo)
+    controlling schemes in classes; None when no K does (the object is never controlled).
+    `among`: the fewest of that `actuate` line's actuators (`survey`)."""
+    memo = _Rules(hand, rules, among)
+    for k in range(len(actuable_axes(hand, among)) + 1):
+        s = survey(hand, k, rules, progress, controlling_classes=True, memo=memo, among=among)
         if s.controlling or not s.complete:
             return s
     return None
@@ -325,8 +336,8 @@ def certify_failing(s: Survey, progress=None) -> None:
         if id(o) in done:
             c.outcome = done[id(o)]
             continue
-        locked = frozenset(c.example())
-        cert = certify(s.hand, locked=locked)
+        hand, locked = held_by_name(s.hand, s.among, frozenset(c.example()))
+        cert = certify(hand, locked=locked)
         decided = not cert.unstable and all(r.local.decided for r in cert.seeds)
         why = cert.local.describe() if decided else ("; ".join(cert.explain().values()) or cert.local.describe())
         if decided and (cert.finite_dim == 0 or o.bound):
@@ -334,7 +345,7 @@ def certify_failing(s: Survey, progress=None) -> None:
         elif o.bound:
             new = Outcome(o.term, o.dim, o.status, bound=True, verdict=why)
         else:
-            ident = identify(s.hand, cert, locked)
+            ident = identify(hand, cert, locked)
             known = decided or ident.status != Status.UNRESOLVED  # a name, or the search, rests on the finite dim
             new = Outcome(o.term, cert.finite_dim if known else o.dim, ident.status,
                           tangent=o.dim if known and cert.finite_dim != o.dim else None, verdict=why,
@@ -344,9 +355,11 @@ def certify_failing(s: Survey, progress=None) -> None:
             progress(n + 1, len(todo))
 
 
-def actuable_axes(hand: Hand) -> list[str]:
+def actuable_axes(hand: Hand, among: Actuation | None = None) -> list[str]:
     """The axes an actuator can drive, unit by unit: with couplings, a follower moves with its
-    leaders."""
+    leaders. With `among`, that `actuate` line's actuators instead (by name, a combined one as one)."""
+    if among is not None:
+        return [unit_name(x) for i in range(len(units(hand))) for x in actuators_of(hand, i, among)]
     return [a for u in units(hand) for a in u.axes]
 
 

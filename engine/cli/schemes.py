@@ -30,6 +30,9 @@ class _Size(click.ParamType):
 @click.option("--size", type=_Size(),
               help="How many axes each scheme actuates (default: the structural mobility M); 'all': every K.")
 @click.option("--minimal", is_flag=True, help="The least K for which some scheme controls the object, and those schemes.")
+@click.option("--among", metavar="NAME",
+              help="Choose among the actuators of the `actuate NAME:` line (`model` for an imported model's own), a"
+                   " combined one `(1 * A2 + 1 * A3)` counted as one, instead of among the axes.")
 @click.option("--certify", is_flag=True,
               help="Settle each unreduced failing class by the local analysis of one of its schemes, and name what"
                    " still escapes.")
@@ -42,15 +45,16 @@ class _Size(click.ParamType):
 @RULES
 @model_options
 @FORCE
-def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: int | None, plot: str | None,
-            fmt: str, ascii: bool, rule_files: tuple[str, ...], force: bool, **model) -> None:
+def schemes(file: str, size, minimal: bool, among: str | None, certify: bool, list_: bool, limit: int | None,
+            plot: str | None, fmt: str, ascii: bool, rule_files: tuple[str, ...], force: bool, **model) -> None:
     """Step 5 for every actuation scheme of FILE: which control the object, and what escapes the others.
     FILE may be a URDF or MJCF model, read as `import` reads it."""
     from ..actuation.schemes import actuable_axes, certify_failing, minimal as fewest, sizes, survey  # numpy
 
     hand = load_file(file, **model)
     m = api.mobility(hand)
-    n_axes = len(actuable_axes(hand))  # a coupled follower is driven by its leaders' actuator
+    line = _line(hand, among)
+    n_axes = len(actuable_axes(hand, line))  # a coupled follower is driven by its leaders' actuator
     if plot and size != "all":
         raise click.BadParameter("--plot draws the table of --size all", param_hint="--plot")
     if minimal and size is not None:
@@ -76,15 +80,15 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
     if minimal or size == "all":
         with _progress("schemes", fmt) as progress:
             if minimal:
-                s = fewest(hand, rules, progress=progress)
+                s = fewest(hand, rules, progress=progress, among=line)
                 done = s is None or s.complete
                 obj = object_dim()
-                text, data = rep.minimal_text(hand, s, m, obj, limit), rep.minimal_json(hand, s, m, obj)
+                text, data = rep.minimal_text(hand, s, m, obj, limit, line), rep.minimal_json(hand, s, m, obj, line)
                 if s is not None:
                     text, data = _at_model(hand, s, text, data)
                 _emit(fmt, _plain(text, ascii), data)
             else:
-                table = sizes(hand, rules, progress=progress)
+                table = sizes(hand, rules, progress=progress, among=line)
                 done = table[-1].complete
                 if plot:
                     _write_new(plot, lambda tmp: rep.sizes_plot(hand, table, tmp, m.M), force)
@@ -96,12 +100,13 @@ def schemes(file: str, size, minimal: bool, certify: bool, list_: bool, limit: i
         return
     k = m.M if size is None else size
     if size is None and k > n_axes:  # the user never asked for this K: say why it cannot be
-        click.echo(_plain(f'hand "{hand.name}": {rep.too_few_axes(hand, k, n_axes)}', ascii))
+        click.echo(_plain(f'hand "{hand.name}": {rep.too_few_axes(hand, k, n_axes, line)}', ascii))
         return
     if not 0 <= k <= n_axes:
-        raise click.BadParameter(f"the hand has {n_axes} axes; --size must be between 0 and {n_axes}", param_hint="--size")
+        raise click.BadParameter(f"the hand has {n_axes} {'axes' if line is None else 'actuators in that line'};"
+                                 f" --size must be between 0 and {n_axes}", param_hint="--size")
     with _progress("schemes", "json" if list_ else fmt) as progress:
-        result = survey(hand, k, rules, progress=progress)
+        result = survey(hand, k, rules, progress=progress, among=line)
     if certify and result.complete:
         with _progress("finite surveys", fmt) as progress:
             try:
@@ -127,13 +132,28 @@ def _at_model(hand, s, text: str, data: dict) -> tuple[str, dict]:
     rigid there and not generically)."""
     from ..actuation.schemes import rigid_at_model
 
-    there = rigid_at_model(hand, s.size) if s.complete else None
+    there = rigid_at_model(hand, s.size, s.among) if s.complete else None
     if there is None or hand.coordinates is None:
         return text, data
     c = hand.coordinates
     degenerate = max(s.rigid - there, 0)
-    text += (f"\n  at the model's own geometry ({c.how} posture): {rep.plural(there, 'scheme')} of {s.size} axes rigid"
+    text += (f"\n  at the model's own geometry ({c.how} posture): {rep.plural(there, 'scheme')} of {s.size}"
+             f" {'axes' if s.among is None else 'actuator' if s.size == 1 else 'actuators'} rigid"
              f" at first order there, {s.rigid:,} generically; at least {degenerate:,} degenerate at this posture")
     data["model"] = {"posture": {"how": c.how, "values": dict(c.posture)}, "size": s.size, "rigid": there,
                      "rigid_generic": s.rigid, "degenerate_at_least": degenerate}
     return text, data
+
+
+def _line(hand, among: str | None):
+    """The `actuate NAME:` line that `--among NAME` names, or None without it."""
+    if among is None:
+        return None
+    lines = {a.name: a for a in hand.actuations if a.name is not None}
+    if among not in lines:
+        from ..errors import DexgroupError, did_you_mean
+
+        named = f"its named lines are {', '.join(lines)}" if lines else "it has no named `actuate NAME:` line"
+        raise DexgroupError(f"the hand has no `actuate {among}:` line{did_you_mean(among, lines)}; {named}",
+                            path="--among", label="unknown-actuation")
+    return lines[among]

@@ -58,14 +58,25 @@ def passive_joints(hand: Hand) -> list[str]:
     return [f"the {j.kind} joint {j.point}" for f in hand.fingers for j in f.joints if not j.axes()]
 
 
-def too_few_axes(hand: Hand, k: int, n: int) -> str:
-    """K = M, but the hand has only n actuable axes: said plainly."""
+def too_few_axes(hand: Hand, k: int, n: int, among=None) -> str:
+    """K = M, but the hand has only n actuable axes (or the line `among` n actuators): said plainly."""
+    if among is not None:
+        return (f"K = M = {k}, but `actuate {among.name}:` has only {plural(n, 'actuator')}; no scheme of {k} of them"
+                f" exists (`--minimal` finds the fewest that control the object, `--size all` counts every K)")
     passive = passive_joints(hand)
     why = ""
     if passive:
         why = f": {', '.join(passive)} {'is' if len(passive) == 1 else 'are'} passive"
     return (f"K = M = {k}, but only {plural(n, 'axis', 'axes')} can be actuated{why}; no scheme of {k} axes exists "
             f"(`--minimal` finds the fewest actuators that control the object, `--size all` counts every K)")
+
+
+def _units(k: int, among, actuated: bool = False) -> str:
+    """'3 axes' ('3 actuated axes'), or for a survey among an `actuate` line's actuators '3 of
+    its actuators'."""
+    if among is None:
+        return plural(k, "actuated axis", "actuated axes") if actuated else plural(k, "axis", "axes")
+    return f"{plural(k, 'actuator')} of `actuate {among.name}:`"
 
 
 def _choices(subsets) -> str:
@@ -82,7 +93,7 @@ def describe(hand: Hand, c) -> str:
 
 
 def _header(hand: Hand, s, m, obj) -> list[str]:
-    out = [f'hand "{hand.name}": {plural(s.total, "scheme")} of {plural(s.size, "actuated axis", "actuated axes")}'
+    out = [f'hand "{hand.name}": {plural(s.total, "scheme")} of {_units(s.size, s.among, actuated=True)}'
            + (" (K = M, the structural mobility, as step 5 prescribes)" if s.size == m.M else "")]
     if obj is not None and obj != m.M:
         out.append(f"  note: the object's mobility is {obj}, not M = {m.M} (ε = {obj - m.M:+d}); "
@@ -191,14 +202,18 @@ def stream_failing(s, write, ascii: bool = False) -> int:
 
 
 @warned_text
-def minimal_text(hand: Hand, s, m, obj, limit: int = LIMIT) -> str:
+def minimal_text(hand: Hand, s, m, obj, limit: int = LIMIT, among=None) -> str:
+    if s is None and among is not None:
+        return (f'hand "{hand.name}": no choice of the actuators of `actuate {among.name}:` controls the object, not'
+                f' even all {len(among.axes)}')
     if s is None:
         return (f'hand "{hand.name}": no choice of actuated axes controls the object, not even all '
                 f'{plural(len(hand.axes()), "axis", "axes")}')
     classes = sorted(s.controlling_classes(), key=lambda c: -c.count)
-    out = [f'hand "{hand.name}": the fewest actuators that control the object: K = {s.size}'
+    of = "" if among is None else f" of `actuate {among.name}:` ({len(among.axes)}; a combined one counts as one)"
+    out = [f'hand "{hand.name}": the fewest actuators{of} that control the object: K = {s.size}'
            f' (M = {m.M}{"" if obj is None else f", object mobility {obj}"})']
-    out.append(f"  summary: {s.controlling:,} of the {plural(s.total, 'scheme')} of {plural(s.size, 'axis', 'axes')}"
+    out.append(f"  summary: {s.controlling:,} of the {plural(s.total, 'scheme')} of {_units(s.size, among)}"
                f" control it, in {plural(len(classes), 'class', 'classes')} (products of per-finger choices)")
     if not s.complete:
         out.append("  INTERRUPTED: the classes below are partial")
@@ -213,14 +228,15 @@ def minimal_text(hand: Hand, s, m, obj, limit: int = LIMIT) -> str:
 
 
 @warned_json
-def minimal_json(hand: Hand, s, m, obj) -> dict:
+def minimal_json(hand: Hand, s, m, obj, among=None) -> dict:
     data = None
     if s is not None:
         classes = sorted(s.controlling_classes(), key=lambda c: -c.count)
         data = {"size": s.size, "controlling": s.controlling,
                 "classes": [{**_product(hand, c), "outcome": c.outcome.status, "example": list(c.example())}
                             for c in classes]}
-    return {"hand": hand.name, "mobility": _mobility(m, obj), "schemes": {"minimal": data}}
+    return {"hand": hand.name, "mobility": _mobility(m, obj), "schemes": {"minimal": data},
+            **({"among": among.name} if among is not None else {})}
 
 
 @warned_text
