@@ -1,19 +1,20 @@
 """Models with closed loops (MJCF `connect` and `weld` equalities), joint equalities across the
 two sides of a gripper and a tendon actuator: `import` writes a graph hand (bodies, the loops'
-joints as joints of the hand `from B to B'`, a connect as a ball joint), and `check`, `analyze`
-agree with MuJoCo's own computation at random postures within the joint limits.
+joints as joints of the hand `from B to B'`, a connect as a ball joint), and `check`, `analyze`,
+`schemes` agree with MuJoCo's own computation at random postures within the joint limits.
 
 The independent computation is MuJoCo's, not dexgroup's: at the posture dexgroup reports, MuJoCo's
 forward kinematics must close every equality (its constraint residuals vanish) with every joint
 within its range; its constraint Jacobian (the equalities' rows), the Jacobians of the fingertip
 sites and the actuator's moment arm then give the object's twists: t = Jᵢ q̇ + Rᵢ ρᵢ for every
 finger (Rᵢ: the three rotations about contact i, a point contact with friction), J_eq q̇ = 0, and
-the actuator's a · q̇ = 0 when it holds still. Their dimension is the rank of the solutions'
-projection onto t.
+the actuator's a · q̇ = 0 when it holds still (a scheme of `schemes`: its joints' q̇ = 0). Their
+dimension is the rank of the solutions' projection onto t.
 """
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -48,12 +49,13 @@ def closure_residual(m, d) -> float:
     return float(np.max(np.abs(d.efc_pos[:d.nefc][eq]))) if eq.any() else 0.0
 
 
-def object_dim(path: Path, posture: dict[str, float], held: bool = False) -> int:
-    """MuJoCo's dimension of the object's twists at the posture (the actuators held with `held`)."""
+def object_dim(path: Path, posture: dict[str, float], held: bool = False, locked=()) -> int:
+    """MuJoCo's dimension of the object's twists at the posture (the actuators held with `held`, the
+    joints `locked` held still)."""
     m, d = mujoco_at(path, posture)
     J_eq = d.efc_J[:d.nefc * m.nv].reshape(d.nefc, m.nv)[d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY]
     pads = PADS[path.name]
-    n = 6 + m.nv + 3 * len(pads)  # unknowns: t, q̇, ρ per contact
+    n = n_unknowns = 6 + m.nv + 3 * len(pads)  # unknowns: t, q̇, ρ per contact
     rows = [np.hstack([np.zeros((len(J_eq), 6)), J_eq, np.zeros((len(J_eq), 3 * len(pads)))])]
     for i, pad in enumerate(pads):
         s = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, pad)
@@ -70,6 +72,10 @@ def object_dim(path: Path, posture: dict[str, float], held: bool = False) -> int
         moment = np.zeros((m.nu, m.nv))
         mujoco.mju_sparse2dense(moment, d.actuator_moment, d.moment_rownnz, d.moment_rowadr, d.moment_colind)
         rows.append(np.hstack([np.zeros((m.nu, 6)), moment, np.zeros((m.nu, 3 * len(pads)))]))
+    for n in locked:
+        row = np.zeros((1, n_unknowns))
+        row[0, 6 + m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]] = 1.0
+        rows.append(row)
     A = np.vstack(rows)
     _, s, vt = np.linalg.svd(A)
     N = vt[int(np.sum(s > 1e-9 * s[0])):].T
@@ -175,9 +181,61 @@ def test_a_given_posture_keeps_its_values_and_closes_the_rest():
     assert closure_residual(m, d) < 1e-7 and limits_hold(GRIPPER, q)
 
 
+def test_a_keyframe_is_closed_too():
+    q = import_model(GRIPPER, dexgroup_options("keyframe:half")).report["posture"]["values"]
+    m, d = mujoco_at(GRIPPER, q)
+    assert closure_residual(m, d) < 1e-7 and limits_hold(GRIPPER, q) and q["r_crank"] != 0
+
+
+def test_a_weld_to_the_world_is_refused_by_name(tmp_path):
+    from dexgroup.errors import DexgroupError
+
+    p = tmp_path / "world.xml"
+    p.write_text(WELDED.read_text().replace('<weld name="rigid_coupler" body1="a_dist" body2="a_rod"/>',
+                                            '<weld name="to_world" body1="a_rod"/>'))
+    with pytest.raises(DexgroupError) as exc:
+        import_model(p)
+    assert exc.value.label == "closed-loop" and "to_world" in exc.value.message and "world" in exc.value.message
+
+
 def test_a_given_posture_the_loops_cannot_close_at_is_refused():
     from dexgroup.errors import DexgroupError
 
     with pytest.raises(DexgroupError) as exc:  # the four-bar has one freedom: two of its joints given
         import_model(GRIPPER, dexgroup_options("r_prox=0.7,r_crank=-0.4"))
     assert exc.value.label == "bad-posture" and "loops do not close" in exc.value.message
+
+
+# -- schemes: each scheme's uncontrolled dimension, against MuJoCo with its joints locked ---------
+
+
+def scheme_dims(r: dict):
+    """(the joints a scheme actuates, the dimension `schemes` gives it) for every failing scheme."""
+    for c in r["schemes"]["failing"]:
+        for p in c["products"]:
+            for combo in itertools.product(*[f["choices"] for f in p["fingers"]]):
+                yield [a.split(":")[0] for choice in combo for a in choice], c["uncontrollable"]["dim"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("path", "args"), [(WELDED, ["--size", "2"]), (GRIPPER, ["--size", "1", "--certify"])],
+                         ids=["weld_4bar", "adaptive_2f"])
+def test_schemes_agree_with_mujoco_at_a_random_posture(capsys, path, args):
+    r = run_json(capsys, "schemes", str(path), "--posture", "random:2", *args)
+    q = r["model"]["posture"]["values"]
+    found = list(scheme_dims(r))
+    # every scheme of K axes (the gripper's coupled cranks one unit: six axes to choose from, not seven)
+    assert len(found) == r["schemes"]["total"] == {WELDED: 15, GRIPPER: 6}[path]
+    for axes, dim in found:
+        assert dim == object_dim(path, q, locked=axes), axes
+    # no scheme controls the object: two point contacts leave the turn about the line through them
+    assert r["schemes"]["controlling"] == 0 == r["model"]["rigid"]
+    assert object_dim(path, q, locked=[j for j in q]) == 1
+
+
+@pytest.mark.slow
+def test_schemes_minimal_finds_none_as_mujoco_does(capsys):
+    r = run_json(capsys, "schemes", str(WELDED), "--posture", "random:1", "--minimal")
+    assert r["schemes"]["minimal"] is None
+    q = import_model(WELDED, dexgroup_options("random:1")).report["posture"]["values"]
+    assert object_dim(WELDED, q, locked=list(q)) == 1  # even every joint locked leaves one turn

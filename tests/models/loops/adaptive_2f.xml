@@ -46,4 +46,6 @@
     <fixed name="close"><joint joint="r_crank" coef="0.5"/><joint joint="l_crank" coef="0.5"/></fixed>
   </tendon>
   <actuator><position name="grip" tendon="close" kp="10"/></actuator>
+  <!-- a key that does not close the loops (r_prox, r_dist, r_crank, l_prox, l_dist, l_crank, l_link) -->
+  <keyframe><key name="half" qpos="0.1 -0.2 -0.05 0.1 -0.2 -0.05 0.1"/></keyframe>
 </mujoco>
