@@ -49,6 +49,21 @@ def _once(args: list[str], env: dict) -> tuple[float, float]:
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def interleaved(rows: list[tuple[str, str, list[str], dict]], repeat: int, kind: str, width: int) -> None:
+    """Run the rows (label, kind, command, environment) in turn, `repeat` rounds, and print each
+    one's median wall and CPU time and its least CPU time."""
+    runs: dict[int, list[tuple[float, float]]] = {i: [] for i in range(len(rows))}
+    for _ in range(repeat):
+        for i, (_, _, args, env) in enumerate(rows):
+            runs[i].append(_once(args, env))
+    print(f"{'command':40} {kind:{width}} {'wall (s)':>9} {'CPU (s)':>8} {'best CPU':>9}")
+    for i, (label, mode, _, _) in enumerate(rows):
+        wall = statistics.median(w for w, _ in runs[i])
+        cpu = [c for _, c in runs[i]]
+        print(f"{label:40} {mode:{width}} {wall:9.3f} {statistics.median(cpu):8.3f} {min(cpu):9.3f}")
+    print(f"(medians of {repeat} runs; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end)")
+
+
 def _environments(folder: str) -> dict[str, dict]:
     """`bytecode` and `source` (see the module's docstring), each with its own bytecode
     folder under `folder`, filled by a first run of the commands."""
@@ -84,16 +99,7 @@ def main() -> None:
                                  DEXGROUP + ["analyze", "--no-certificate", path], e))
             rows.append(("schemes 5F-21axes (whole CLI)", mode,
                          DEXGROUP + ["schemes", str(ROOT / "catalogs/hands/5F-21axes.hand")], env))
-        runs = {i: [] for i in range(len(rows))}
-        for _ in range(repeat):
-            for i, (_, _, args, env) in enumerate(rows):
-                runs[i].append(_once(args, env))
-        print(f"{'command':40} {'modules':28} {'wall (s)':>9} {'CPU (s)':>8} {'best CPU':>9}")
-        for i, (label, mode, _, _) in enumerate(rows):
-            wall = statistics.median(w for w, _ in runs[i])
-            cpu = [c for _, c in runs[i]]
-            print(f"{label:40} {mode:28} {wall:9.3f} {statistics.median(cpu):8.3f} {min(cpu):9.3f}")
-        print(f"(medians of {repeat} runs; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end)")
+        interleaved(rows, repeat, "modules", 28)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

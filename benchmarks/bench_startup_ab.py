@@ -17,16 +17,14 @@ from __future__ import annotations
 
 import io
 import os
-import resource
 import shutil
-import statistics
 import subprocess
 import sys
 import tarfile
 import tempfile
-import time
 from pathlib import Path
 
+from bench_startup import _once, interleaved
 from hands import fingers_hand
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -44,15 +42,6 @@ def _tree(ref: str, into: Path) -> Path:
     for d in DATA:
         shutil.copytree(src / d, into / "pkg/dexgroup" / d)
     return into / "pkg"
-
-
-def _once(args: list[str], env: dict) -> tuple[float, float]:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t = time.perf_counter()
-    subprocess.run(args, env=env, check=True, stdout=subprocess.DEVNULL)
-    wall = time.perf_counter() - t
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main() -> None:
@@ -79,17 +68,8 @@ def main() -> None:
                           "OPENBLAS_NUM_THREADS": "1"}
             for args in commands.values():  # writes the side's bytecode
                 _once([sys.executable, "-m", "dexgroup.cli", *args], envs[name])
-        rows = [(label, name) for label in commands for name in envs]
-        runs: dict = {row: [] for row in rows}
-        for _ in range(repeat):
-            for label, name in rows:
-                runs[(label, name)].append(_once([sys.executable, "-m", "dexgroup.cli", *commands[label]], envs[name]))
-        print(f"{'command':40} {'tree':12} {'wall (s)':>9} {'CPU (s)':>8} {'best CPU':>9}")
-        for label, name in rows:
-            wall = statistics.median(w for w, _ in runs[(label, name)])
-            cpu = [c for _, c in runs[(label, name)]]
-            print(f"{label:40} {name:12} {wall:9.3f} {statistics.median(cpu):8.3f} {min(cpu):9.3f}")
-        print(f"(medians of {repeat} runs; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end)")
+        interleaved([(label, name, [sys.executable, "-m", "dexgroup.cli", *args], envs[name])
+                     for label, args in commands.items() for name in envs], repeat, "tree", 12)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
