@@ -206,14 +206,19 @@ def test_given_tips_on_one_side_of_the_spread_joint_make_it_that_finger_s():
 
 
 @pytest.mark.slow
-def test_an_mjcf_body_two_fingers_share_imports_the_same_way():
-    # two joints carry the shared link (so a link between them is a body of the hand too); checked
-    # against MuJoCo's own Jacobians of the file (tests/model_kinematics.py) at random postures
+@pytest.mark.parametrize("axes", ["apart", "concurrent"])
+def test_an_mjcf_body_two_fingers_share_imports_the_same_way(tmp_path, axes):
+    # two joints carry the shared link: a link between them is a body of the hand too, or, where
+    # their axes meet, they are one universal joint; checked against MuJoCo's own Jacobians of the
+    # file (tests/model_kinematics.py) at random postures
     pytest.importorskip("mujoco")
     from model_kinematics import load, object_dim, random_posture
 
-    path = SPREAD.with_suffix(".xml")
-    text = path.read_text()
+    text = SPREAD.with_suffix(".xml").read_text()
+    if axes == "concurrent":  # the tilt axis through the spread joint's point
+        text = text.replace('<body name="tilt_link" pos="0.004 0.012 0.015">', '<body name="tilt_link">')
+    path = tmp_path / "spread.xml"
+    path.write_text(text)
     tips = {"a_tip": np.array([0.004, 0.002, 0.018]), "b_tip": np.array([0.003, -0.002, 0.02]),
             "c_tip": np.array([-0.004, 0.003, 0.021])}
     couplings = [("c_rot", [(-1.5, "spread")]), ("b_dist", [(1.0, "a_dist")])]
@@ -225,8 +230,9 @@ def test_an_mjcf_body_two_fingers_share_imports_the_same_way():
         for f, [(r, leader)] in couplings:
             q[f] = r * q[leader]
         a = analyze(str(path), posture=",".join(f"{n}={v!r}" for n, v in q.items()))
-        assert [(j.point, j.source, j.target) for j in a.hand.joints] == [("spread", "palm", "spread_link"),
-                                                                          ("tilt", "spread_link", "tilt_link")]
+        assert [(j.kind, j.point, j.source, j.target) for j in a.hand.joints] == (
+            [("revolute", "spread", "palm", "spread_link"), ("revolute", "tilt", "spread_link", "tilt_link")]
+            if axes == "apart" else [("universal", "spread_tilt", "palm", "tilt_link")])
         assert len(a.hand.couplings) == 2
         expected = object_dim(text, tips, q, couplings=couplings)
         assert a.model.report.tangent_dim == a.certificate.finite_dim == expected == 4
