@@ -79,9 +79,10 @@ class Urdf:
             return Rj, pj, lines
         return Rj @ _turn(axis, q[name]), pj, [*lines, (name, pj, Rj @ axis)]
 
-    def object_dims(self, tips: dict[str, np.ndarray], q, coupled: bool = True) -> tuple[int, int]:
+    def object_dims(self, tips: dict[str, np.ndarray], q, coupled: bool = True, held=()) -> tuple[int, int]:
         """(the object's twists, all the motions: joints, contact rotations, object) at q with
-        point contacts with friction at the tips' points, the mimics kept (or not)."""
+        point contacts with friction at the tips' points, the mimics kept (or not), the `held`
+        joints still."""
         free = [n for n in self.moving if not (coupled and n in self.mimic)]
         C = {n: np.eye(len(free))[free.index(n)] for n in free}  # q̇_n = C[n] · ψ
         for f, (leader, r, _) in self.mimic.items():
@@ -99,6 +100,8 @@ class Urdf:
             for k, e in enumerate(np.eye(3)):  # the contact's rotations about c
                 row[:, 6 + len(free) + 3 * i + k] = -np.r_[e, np.cross(c, e)]
             rows.append(row)
+        for n in held:  # q̇_n = 0
+            rows.append(np.r_[np.zeros(6), C[n], np.zeros(3 * len(tips))][None])
         A = np.vstack(rows)
         _, s, vt = np.linalg.svd(A)
         null = vt[int(np.sum(s > 1e-9 * s[0])):]
@@ -237,3 +240,29 @@ def test_an_mjcf_body_two_fingers_share_imports_the_same_way(tmp_path, axes):
         expected = object_dim(text, tips, q, couplings=couplings)
         assert a.model.report.tangent_dim == a.certificate.finite_dim == expected == 4
         assert a.dim == object_dim(text, tips, q) == 6
+
+
+@pytest.mark.slow
+def test_schemes_of_the_shared_joint_hand_are_the_jacobians_held_schemes(spread, capsys):
+    # every set of the model's own independent axes (the mimics' leaders), held still: does the
+    # object stay still? By the Jacobians at a random posture, and by dexgroup's schemes there.
+    # (A coupling lost would leave the object three motions, and some pairs would not hold it.)
+    import itertools
+    import json
+
+    from dexgroup.cli import main
+
+    q = spread.posture(np.random.default_rng(5))
+    leaders = [n for n in spread.moving if n not in spread.mimic]
+    posture = ",".join(f"{n}={v!r}" for n, v in q.items())
+    for size in (1, 2):
+        held = list(itertools.combinations(leaders, size))
+        controlling = sum(spread.object_dims(spread.collision, q, held=h)[0] == 0 for h in held)
+        main(["schemes", str(SPREAD), "--size", str(size), "--posture", posture, "--format", "json"])
+        out = json.loads(capsys.readouterr().out)
+        assert (out["schemes"]["total"], out["schemes"]["controlling"]) == (len(held), controlling)
+        assert out["model"]["rigid"] == controlling
+    assert controlling == 10  # (size 1: none, size 2: all ten)
+    main(["schemes", str(SPREAD), "--minimal", "--posture", posture, "--format", "json"])
+    minimal = json.loads(capsys.readouterr().out)["schemes"]["minimal"]
+    assert (minimal["size"], minimal["controlling"]) == (2, 10)
