@@ -181,6 +181,16 @@ def test_a_given_posture_keeps_its_values_and_closes_the_rest():
     assert closure_residual(m, d) < 1e-7 and limits_hold(GRIPPER, q)
 
 
+def test_at_a_given_configuration_the_loops_are_closed():
+    from dexgroup.models.importer import Options
+
+    imp = import_model(GRIPPER, Options(at={"r_crank": -0.2}))
+    q = imp.report["posture"]["values"]
+    assert q["r_crank"] == pytest.approx(-0.2, abs=1e-9)
+    m, d = mujoco_at(GRIPPER, q)
+    assert closure_residual(m, d) < 1e-7
+
+
 def test_a_keyframe_is_closed_too():
     q = import_model(GRIPPER, dexgroup_options("keyframe:half")).report["posture"]["values"]
     m, d = mujoco_at(GRIPPER, q)
@@ -239,3 +249,22 @@ def test_schemes_minimal_finds_none_as_mujoco_does(capsys):
     assert r["schemes"]["minimal"] is None
     q = import_model(WELDED, dexgroup_options("random:1")).report["posture"]["values"]
     assert object_dim(WELDED, q, locked=list(q)) == 1  # even every joint locked leaves one turn
+
+
+def test_a_loop_that_cannot_close_is_refused_by_name(tmp_path):
+    from dexgroup.errors import DexgroupError
+
+    # a connect of two sites a centimetre apart across the plane the four-bar moves in
+    text = GRIPPER.read_text().replace(
+        '<joint name="r_crank" class="pin" range="-0.5 0.7"/>',
+        '<joint name="r_crank" class="pin" range="-0.5 0.7"/><site name="crank_end" pos="-0.01 0.01 0.062"/>').replace(
+        '<connect name="r_pin" body1="r_dist" body2="r_crank" anchor="0.01 0 0.012"/>',
+        '<connect name="r_pin" site1="r_dist_pin" site2="crank_end"/>').replace(
+        '<joint name="r_dist" class="pin" range="-0.6 0.9"/>',
+        '<joint name="r_dist" class="pin" range="-0.6 0.9"/><site name="r_dist_pin" pos="0.01 0 0.012"/>')
+    p = tmp_path / "apart.xml"
+    p.write_text(text)
+    with pytest.raises(DexgroupError) as exc:
+        import_model(p)
+    assert exc.value.label == "closed-loop" and "do not close" in exc.value.message and "r_pin" in exc.value.message
+    assert "connect" in text.splitlines()[exc.value.span.line - 1]

@@ -158,8 +158,11 @@ def close(tree: Tree, values: dict, reference: dict,
     names = [n for n in values if np.ndim(values[n]) == 0]
     free = [n for n in names if n not in given]
     start = _correct(tree, order, dict(reference), free)
-    if start is None:
-        return dict(values), 0.0  # the reference does not close: the loops' anchors are not MuJoCo's
+    if start is None:  # (MuJoCo's own anchors close a loop at qpos0; two sites, or a weld's relpose, need not)
+        c = tree.closures[0]
+        raise fail(f"the model's loops do not close near its reference configuration (qpos0): no joint values"
+                   f" nearby satisfy its equalities ({', '.join(x.name for x in tree.closures)}) and couplings",
+                   tree.path, tree.text, c.line, label="closed-loop")
     good, reached = start, 0.0
     for t in np.linspace(0, 1, STEPS + 1)[1:]:  # predict by the step toward the values, then correct
         step = 1.0 / STEPS

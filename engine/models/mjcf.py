@@ -233,7 +233,7 @@ def _closure(m, mujoco, e: int, ename: str, what: str, body_names: list[str], te
         b1, b2 = o1, max(o2, 0)
         a1, a2 = np.array(m.eq_data[e][0:3], float), np.array(m.eq_data[e][3:6], float)
     names = (body_names[b1], body_names[b2])
-    return ClosureSpec(ename, what, *names, a1, a2, line=_line_eq(text, what, names[0]))
+    return ClosureSpec(ename, what, *names, a1, a2, line=_line_of(text, what, ename) or _line_eq(text, what, names[0]))
 
 
 def _line_eq(text: str, tag: str, first: str) -> int:
