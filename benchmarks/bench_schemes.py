@@ -12,6 +12,7 @@ as a whole CLI run: the median CPU of three fresh processes.
 
     python benchmarks/bench_schemes.py          # 5F-21axes, then the hands of 5 to 9 fingers
     python benchmarks/bench_schemes.py scale 9  # only the scale part, up to 9 fingers
+    python benchmarks/bench_schemes.py graphs   # graph hands: a spread joint, loops, a mimic
 
 Scale (issue 12): hands of n − 1 index-like fingers and a five-axis thumb
 (`hands.scheme_hand`, 5F is 5F-21axes' structure and 9F the 37-axis hand),
@@ -162,9 +163,40 @@ def _size_all_cpu(runs: int = 3) -> float:
     return median(out)
 
 
+GRAPHS = Path(__file__).resolve().parent.parent / "tests" / "models" / "graphs"
+
+
+def graphs() -> None:
+    """Hands that are not serial fingers (a spread joint, a four-bar loop, a mimic across
+    fingers): the survey at K = M and `--minimal`, CPU with the witness and rules warm, the
+    best of REPEAT (each hand's caches, units included, cleared between runs)."""
+    from dexgroup.actuation.schemes import minimal
+    from dexgroup.certificate.witness import make_witness
+    from dexgroup.hand.units import units
+    from dexgroup.rulebook.files import default_rules
+
+    def clear() -> None:
+        _clear()
+        units.cache_clear()
+
+    print("graphs: survey at K = M and --minimal, CPU (witness and rules warm)")
+    for name in ("spread3", "spread-mimic", "four-bar", "five-bar", "bridge"):
+        h = dexgroup.load(GRAPHS / f"{name}.hand")
+        k = dexgroup.mobility(h).M
+        default_rules(), make_witness(h, 0)
+        t_k, s = _best(lambda h=h, k=k: survey(h, k), clear)
+        t_min, m = _best(lambda h=h: minimal(h), clear)
+        fewest = f"K = {m.size}, {m.controlling} control" if m is not None else "none controls"
+        print(f"  {name:<13} {len(units(h))} units  K = M = {k}: {s.total:>3} schemes {t_k:6.3f} s;"
+              f"  --minimal ({fewest}) {t_min:6.3f} s")
+
+
 if __name__ == "__main__":
     if sys.argv[1:2] == ["scale"]:
         scale(int(sys.argv[2]) if len(sys.argv) > 2 else 9)
+    elif sys.argv[1:2] == ["graphs"]:
+        graphs()
     else:
         main()
         scale()
+        graphs()

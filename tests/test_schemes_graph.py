@@ -219,6 +219,8 @@ def test_schemes_cli_reads_graph_hands_and_couplings_across_fingers(tmp_path, ca
         assert fewest["size"] >= 1 and fewest["controlling"] >= 1
     assert main(["schemes", str(GRAPHS / "spread.hand")]) is None
     assert "R(C1, line(C1,C2))" in capsys.readouterr().out  # two point contacts: the line through them
+    assert main(["schemes", str(GRAPHS / "bridge.hand")]) is None  # its derivation only bounds the object's
+    assert "the object's mobility is 2, not M = 0" in capsys.readouterr().out  # the certificate's, not 4
 
 
 @pytest.mark.slow

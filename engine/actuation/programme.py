@@ -49,10 +49,14 @@ def _unit_excluded(unit: Hand, locked: frozenset[str], w, rng) -> np.ndarray:
     cc = closed_chain(unit, w, fixed_axes(unit, locked))
     zero = np.zeros(cc.n)
     T = cc.object_tangent(zero)
-    if T.shape[1] < 6:
+    A = cc.constraint_matrix(zero)
+    rank = lie.rank(A) if A.size else 0
+    # Ranks as high as they can be stay so nearby, with no point of the variety to compare:
+    # a closure of full row rank, and an object tangent of all six directions or of the whole
+    # kernel's dimension.
+    if not (rank == A.shape[0] and T.shape[1] in (6, cc.n - rank)):
         near = cc.sample(rng)
-        if near is None or lie.rank(cc.constraint_matrix(near)) > lie.rank(cc.constraint_matrix(zero)) \
-                or cc.object_tangent(near).shape[1] > T.shape[1]:
+        if near is None or lie.rank(cc.constraint_matrix(near)) > rank or cc.object_tangent(near).shape[1] > T.shape[1]:
             return np.zeros((0, 6))
     return lie.null_space(T.T).T if T.shape[1] else np.eye(6)
 

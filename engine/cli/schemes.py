@@ -71,11 +71,12 @@ def schemes(file: str, size, minimal: bool, among: str | None, certify: bool, li
     rules = user_rules(rule_files)  # after the arguments' checks, before the survey
 
     def object_dim() -> int:
-        """The derivation's, or with couplings (the derivation only bounds it) the certificate's."""
+        """The derivation's, or the certificate's where the derivation may only bound it: with
+        couplings, or for a graph of bodies (one that is not series-parallel is an outer bound)."""
         from ..analysis.pipeline import derived_dim
         from ..certificate.certify import certify
 
-        return derived_dim(hand, rules) if not hand.couplings else certify(hand).finite_dim
+        return derived_dim(hand, rules) if hand.serial and not hand.couplings else certify(hand).finite_dim
 
     if minimal or size == "all":
         with _progress("schemes", fmt) as progress:
