@@ -241,7 +241,7 @@ def minimal_json(hand: Hand, s, m, obj, among=None) -> dict:
 
 @warned_text
 def sizes_text(hand: Hand, surveys, m) -> str:
-    J = len(hand.axes())
+    J = sum(len(u.axes) for u in units(hand))  # the actuable axes: a coupled follower moves with its leaders
     out = [f'hand "{hand.name}": how many schemes of K actuated axes control the object, K = 0 … {J} (M = {m.M})',
            f"  {'K':>3}  {'schemes':>14}  {'control':>14}  {'share':>7}"]
     for s in surveys:
