@@ -100,15 +100,3 @@ def test_a_wrong_among_is_refused(capsys, args, words):
         main(["schemes", str(MODEL), *args])
     err = capsys.readouterr().err
     assert info.value.code == 2 and all(w in err for w in words), err
-
-
-def test_a_combined_actuator_across_fingers_is_refused():
-    import dexgroup
-    from dexgroup.errors import DexgroupError
-
-    h = dexgroup.loads('hand "x" {\n finger a {\n  revolute A along u\n  contact CA point-with-friction\n }\n'
-                       ' finger b {\n  revolute B along v\n  contact CB point-with-friction\n }\n'
-                       ' actuate both: (1 * A + 1 * B)\n}\n')
-    with pytest.raises(DexgroupError) as info:
-        survey(h, 1, among=h.actuations[0])
-    assert info.value.label == "cross-finger-actuator" and info.value.span.line == 10

@@ -61,15 +61,16 @@ def _twists(part, w) -> tuple[list[str | None], np.ndarray]:
 
 
 @single_threaded()  # many small SVDs: a threaded BLAS spends more time waking its threads
-def numeric_dim(hand: dexgroup.Hand, locked: frozenset[str], seed: int = 0) -> int:
+def numeric_dim(hand: dexgroup.Hand, locked: frozenset[str], seed: int = 0, held=()) -> int:
     """The dimension of the object's twists at the grasp: unknowns are each body's twist (the palm
     still) and each link's rates; a link from body a to body b makes V_b − V_a = T θ; a locked
-    axis has θ = 0, a coupling θ_f = Σ r θ_l."""
+    axis has θ = 0, a coupling θ_f = Σ r θ_l, a combined actuator held ((c, axis), …) Σ c θ = 0."""
     A, axis_col, o = _system(hand, seed)
     rows = [A]
-    for name in locked:
+    for terms in [[(1.0, name)] for name in locked] + list(held):
         r = np.zeros((1, A.shape[1]))
-        r[0, axis_col[name]] = 1
+        for c, name in terms:
+            r[0, axis_col[name]] += c
         rows.append(r)
     _, s, vt = np.linalg.svd(np.vstack(rows))
     null = vt[int((s > 1e-9 * s[0]).sum()) :].T
@@ -233,3 +234,34 @@ def test_a_bridge_is_bounded_and_certified():
     assert c.outcome.status == "unresolved" and c.outcome.dim >= numeric_dim(hand, frozenset())
     certify_failing(s)
     assert s.classes[0].outcome.dim == numeric_dim(hand, frozenset()) == 2
+
+
+TENDON = 'hand "tendon3" {\n' + "".join(FINGER % ((n,) * 6) for n in "123") + \
+    "    actuate t: (1 * A1:u1 + 1 * A2:u2) B1:v1 B2:v2 A3:u3 B3:v3\n}\n"
+
+
+@pytest.mark.slow
+def test_a_combined_actuator_across_fingers_is_one_actuator():
+    """A tendon over finger 1's and finger 2's first joints, one actuator of `actuate t:`: it ties
+    the two fingers into one unit, as a coupling would. Every choice of t's actuators, held,
+    leaves what the numeric computation (the tendon held: θ_A1 + θ_A2 = 0) leaves, and
+    `--minimal --among t` lists exactly the numerically rigid choices of the fewest."""
+    hand = dexgroup.parse_text(TENDON, "tendon3.hand")
+    (t,) = hand.actuations
+    assert [u.name for u in units(hand)] == ["1+2", "3"]
+    (tendon,) = t.combined
+    pull = [(c, ref.text) for c, ref in tendon.terms]
+    rigid: dict[int, set[frozenset[str]]] = {}
+    for k in range(6):
+        s = survey(hand, k, among=t, controlling_classes=True)
+        certify_failing(s)
+        for c in s.controlling_classes() + s.classes:
+            for x in c.schemes():
+                held = [pull] if tendon.text in x else []
+                dim = numeric_dim(hand, frozenset(x) - {tendon.text}, held=held)
+                assert (c.outcome.dim == dim) if c.outcome.status != "unresolved" else c.outcome.dim >= dim, (x, c.outcome)
+                if c.outcome.controls:
+                    rigid.setdefault(k, set()).add(frozenset(x))
+    fewest = minimal(hand, among=t)
+    assert fewest is not None and fewest.size == min(rigid)
+    assert {frozenset(x) for c in fewest.controlling_classes() for x in c.schemes()} == rigid[fewest.size]

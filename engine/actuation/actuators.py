@@ -6,7 +6,6 @@ coupling of the hand (`couplings.hold`)."""
 
 from __future__ import annotations
 
-from ..errors import DexgroupError
 from ..hand.couplings import hold
 from ..hand.model import Actuation, Combined, Hand
 from ..hand.units import units
@@ -26,16 +25,11 @@ def actuators_of(hand: Hand, i: int, among: Actuation | None = None) -> list[str
 
 def among_units(hand: Hand, among: Actuation) -> list[str | Combined]:
     """An `actuate` line's actuators as the survey's units: its axes by their full names, its
-    combined ones as they are (their terms name full names); each within one unit, or refused."""
-    owner = {a.name: u.name for u in units(hand) for a in u.hand.axes()}
+    combined ones as they are (their terms name full names; each lies in one unit, since a
+    combined actuator ties the pieces its axes lie in, `hand.units`)."""
     out: list[str | Combined] = []
     for x in among.axes:
         if isinstance(x, Combined):
-            parts = sorted({owner[ref.text] for _, ref in x.terms})
-            if len(parts) > 1:
-                raise DexgroupError(f"the actuator {x.text} drives axes of fingers {', '.join(parts)}, which nothing"
-                                    " else ties: the schemes survey works unit by unit", path=hand.path, span=x.span,
-                                    label="cross-finger-actuator")
             out.append(x)
         else:
             axis = resolve_axis(hand, x)[0]

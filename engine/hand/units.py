@@ -5,7 +5,9 @@ of its graph and each connected piece that is left (a serial finger; fingers sha
 joint; a finger with the loop of a four-bar linkage) joins the palm to the object by itself. The
 object's set is the intersection of the pieces' sets, and what locking a piece's axes does to
 its set depends on that piece alone. A coupling ties the pieces its axes lie in into one unit,
-so that a unit's set, coupled as it is, depends on its own locked axes alone. For the paper's
+and so does an `actuate` line's combined actuator (one motor over joints of several fingers:
+held, it is one more coupling), so that a unit's set, coupled as it is, depends on its own
+locked axes alone. For the paper's
 hands (serial fingers, couplings within a finger) the units are the fingers.
 """
 
@@ -61,6 +63,10 @@ def units(hand: Hand) -> tuple[Unit, ...]:
     for c in hand.couplings:  # a coupling makes one unit of the pieces it ties
         for _, ref in c.terms:
             join(owner[c.axis.text], owner[ref.text])
+    for act in hand.actuations:  # and so does a combined actuator (a tendon): held, it is a coupling
+        for comb in act.combined:
+            for _, ref in comb.terms[1:]:
+                join(owner[comb.terms[0][1].text], owner[ref.text])
     groups: dict[int, list[int]] = {}
     for i in range(len(ls)):
         groups.setdefault(find(i), []).append(i)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 
+from ..actuation.actuators import actuators_of
 from ..derivation.steps import Status
 from ..errors import require
 from ..hand.model import Hand
@@ -241,7 +242,8 @@ def minimal_json(hand: Hand, s, m, obj, among=None) -> dict:
 
 @warned_text
 def sizes_text(hand: Hand, surveys, m) -> str:
-    J = sum(len(u.axes) for u in units(hand))  # the actuable axes: a coupled follower moves with its leaders
+    among = surveys[0].among if surveys else None
+    J = sum(len(actuators_of(hand, i, among)) for i in range(len(units(hand))))  # a coupled follower is none
     out = [f'hand "{hand.name}": how many schemes of K actuated axes control the object, K = 0 … {J} (M = {m.M})',
            f"  {'K':>3}  {'schemes':>14}  {'control':>14}  {'share':>7}"]
     for s in surveys:
