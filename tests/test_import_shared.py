@@ -266,3 +266,33 @@ def test_schemes_of_the_shared_joint_hand_are_the_jacobians_held_schemes(spread,
     main(["schemes", str(SPREAD), "--minimal", "--posture", posture, "--format", "json"])
     minimal = json.loads(capsys.readouterr().out)["schemes"]["minimal"]
     assert (minimal["size"], minimal["controlling"]) == (2, 10)
+
+
+@pytest.mark.slow
+def test_analyze_json_at_random_1_gives_the_model_s_dimension_there(spread, capsys):
+    import json
+
+    from dexgroup.cli import main
+
+    main(["analyze", str(SPREAD), "--posture", "random:1", "--format", "json"])
+    model = json.loads(capsys.readouterr().out)["certificate"]["model"]
+    q = model["posture"]["values"]
+    assert model["posture"]["how"] == "random:1" and sorted(q) == sorted(spread.moving)
+    assert all(spread.limits[n][0] <= v <= spread.limits[n][1] for n, v in q.items())
+    assert model["tangent_dim"] == model["finite_dim"] == spread.object_dims(spread.collision, q)[0] == 2
+
+
+@pytest.mark.slow
+def test_an_actuator_on_the_shared_joint_is_an_axis_of_the_model_s_actuation(spread, tmp_path):
+    # a transmission on the spread joint: the model's one actuator; held still, it leaves what the
+    # Jacobians leave with that joint (and c_rot, which mimics it) still
+    trans = ('<transmission name="t_spread"><type>transmission_interface/SimpleTransmission</type>'
+             '<joint name="spread"/><actuator name="m_spread"/></transmission>\n')
+    p = tmp_path / "actuated.urdf"
+    p.write_text(SPREAD.read_text().replace("</robot>", trans + "</robot>"))
+    q = spread.posture(np.random.default_rng(6))
+    a = analyze(str(p), posture=",".join(f"{n}={v!r}" for n, v in q.items()))
+    (act,) = a.hand.actuations
+    assert [r.text for r in act.axes] == ["spread"]
+    (x,) = a.actuation
+    assert x.analysis.certificate.finite_dim == spread.object_dims(spread.collision, q, held=["spread"])[0] == 1
