@@ -77,3 +77,22 @@ def test_a_set_without_parameters_is_decided_by_the_end_of_a_path():
     assert not follows_path(parse_term("{I}"), w)
     assert follows_path(parse_term("{G(y)}·{R(C1, line(C1,C2))}"), w)
     assert follows_path(parse_term("{S(C1)} ∩ {S(C2)}"), w)
+
+
+def test_locate_finds_an_element_in_and_a_settled_miss_out():
+    """`numeric.locate`'s three answers are `Located` words: an element of the planar gliding
+    G(y) is IN; a translation along y is OUT (every solve settles 0.1 away from it: G(y) moves no
+    point along y), and so is any displacement but the identity for {I}, whose chain is empty."""
+    from dexgroup.algebra.terms import Dir
+    from dexgroup.certificate.chains import chain
+    from dexgroup.certificate.numeric import locate
+    from dexgroup.certificate.verdicts import Located
+
+    w, rng = make_witness(catalog_hand("2F-2RR"), 0), np.random.default_rng(0)
+    glide = parse_term("G(y)")
+    inside = lie.product(chain(glide, w), np.array([0.3, -0.2, 0.4]))
+    along_y = lie.exp(lie.translation_twist(w.direction(Dir("y"))), 0.1)
+    assert locate(glide, inside, w, rng) is Located.IN
+    assert locate(glide, along_y, w, rng) is Located.OUT
+    assert locate(parse_term("I"), along_y, w, rng) is Located.OUT
+    assert locate(parse_term("I"), np.eye(4), w, rng) is Located.IN

@@ -14,7 +14,7 @@ from . import lie
 from .certify import SEEDS, Certificate, certify, object_term
 from .chains import chain
 from .numeric import generic_dim, locate, sample_path, tangent_at_identity
-from .verdicts import Verdict
+from .verdicts import Located, Verdict
 from .witness import make_witness
 
 
@@ -80,23 +80,23 @@ def compare_at(lhs: Term, rhs: Term, valuations: list, seeds: list[int], samples
         same = lie.same_space(tangent_at_identity(lhs, w), tangent_at_identity(rhs, w))
 
         ab, ba = _inside(lhs, rhs, w, rng, samples), _inside(rhs, lhs, w, rng, samples)
-        results.append((dl, dr, same, ab == "in", ba == "in", "out" in (ab, ba)))
+        results.append((dl, dr, same, ab == Located.IN, ba == Located.IN, Located.OUT in (ab, ba)))
     first = results[0]
     return Comparison(*first[:5], seeds=list(seeds), unstable=any(r[:5] != first[:5] for r in results),
                       definite=any(r[5] for r in results))
 
 
-def _inside(a: Term, b: Term, w, rng, samples: int) -> str:
-    """Are the sampled elements of a (as a germ at the identity) in b? 'in', or the verdict
-    (numeric.locate) on the first that is not found: 'out' or 'unknown'."""
+def _inside(a: Term, b: Term, w, rng, samples: int) -> Located:
+    """Are the sampled elements of a (as a germ at the identity) in b? IN, or the verdict
+    (numeric.locate) on the first that is not found: OUT or UNKNOWN."""
     a, b = germ(a, w), germ(b, w)
     for _ in range(samples):
         path = sample_path(a, w, rng)
         if path is not None:
             verdict = locate(b, path, w, rng)
-            if verdict != "in":
+            if verdict != Located.IN:
                 return verdict
-    return "in"
+    return Located.IN
 
 
 def compare(lhs: Term, rhs: Term, hand: Hand, seeds=SEEDS, samples: int = 4) -> Comparison:

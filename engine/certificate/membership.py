@@ -10,7 +10,7 @@ from . import lie
 from .certify import object_tangent, object_term
 from .compare import germ
 from .numeric import PATH_STEPS, NumericLimit, follows_path, locate, sample_path, tangent_at_identity
-from .verdicts import Verdict
+from .verdicts import Located, Verdict
 from .witness import make_witness
 
 MEMBERSHIP_SEEDS = (0, 1, 2)  # a witness, and the next ones where least squares lost their way
@@ -41,18 +41,18 @@ def check_membership(t: Term, hand: Hand, locked: frozenset[str] = frozenset()) 
             why = None
             for _ in range(MEMBERSHIP_SAMPLES):
                 path = sample_path(mine, w, rng)
-                verdict = "in" if path is None else locate(hands, path, w, rng)
-                if verdict != "in":
+                verdict = Located.IN if path is None else locate(hands, path, w, rng)
+                if verdict != Located.IN:
                     why = f"a sampled element breaks a contact at seed {seed}"
                     break
                 path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
-                verdict = "in" if path is None else locate(mine, path, w, rng)
-                if verdict != "in":
+                verdict = Located.IN if path is None else locate(mine, path, w, rng)
+                if verdict != Located.IN:
                     why = f"a finite motion of the hand is not in it at seed {seed}"
                     break
             if why is None:
                 return Verdict.HOLDS, f"two-way membership at seed {seed}, {MEMBERSHIP_SAMPLES} samples each way"
-            if verdict == "out":  # every solve settled away from it: no other seed can undo it
+            if verdict == Located.OUT:  # every solve settled away from it: no other seed can undo it
                 return Verdict.FAILS, why + " (every solve settled away from it)"
     except (NumericLimit, np.linalg.LinAlgError) as exc:
         return Verdict.INCONCLUSIVE, f"the numbers cannot decide: {exc}"

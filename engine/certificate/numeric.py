@@ -16,6 +16,7 @@ from . import lie
 from .chains import SAMPLE_SCALE, ClosedChain, Linkage, Numbers, chain, closed_chain, nested, parts
 from .higher_order import analyze_chains
 from .solve import least_squares
+from .verdicts import Located
 
 SURVEY_SCALE = 0.3  # perturbations of the closure variety's survey
 
@@ -128,14 +129,14 @@ def contains(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) ->
     of membership whatever the solver (a solve that does not is evidence, not proof).
     Where the path's solve does not reach g, `starts` more solves start at random parameters
     within ±1, or with `far` anywhere a far element's could be (`far_parameters`)."""
-    return locate(t, g, w, rng, starts, far) == "in"
+    return locate(t, g, w, rng, starts, far) == Located.IN
 
 
-def locate(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> str:
-    """`contains`, with a verdict where g is not found: 'in'; 'out', a definite counterexample,
+def locate(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> Located:
+    """`contains`, with a verdict where g is not found: IN; OUT, a definite counterexample,
     where for some part every solve (the path's and each start's) settled at a local minimum of
     the residual (stationary: the residual normal to every direction the parameters move it in)
-    at least OUT_GAP away from g; else 'unknown' (a solve that stopped before it settled).
+    at least OUT_GAP away from g; else UNKNOWN (a solve that stopped before it settled).
 
     Sets are compared as germs at the identity, so where a path's end is missed the element a
     quarter of the way along it, nearer the identity, is asked: found there, the path has only
@@ -151,12 +152,12 @@ def locate(t: Term, g, w: Numbers, rng, starts: int = 4, far: bool = False) -> s
             return _in_chain(chain(p, w), path, rng, starts, far)
 
         verdict = solve(path)
-        if verdict != "in" and len(path) >= 4 and solve(path[: len(path) // 4]) == "in":
-            verdict = "in"
-        if verdict == "out":
-            return "out"
-        unknown = unknown or verdict == "unknown"
-    return "unknown" if unknown else "in"
+        if verdict != Located.IN and len(path) >= 4 and solve(path[: len(path) // 4]) == Located.IN:
+            verdict = Located.IN
+        if verdict == Located.OUT:
+            return Located.OUT
+        unknown = unknown or verdict == Located.UNKNOWN
+    return Located.UNKNOWN if unknown else Located.IN
 
 
 OUT_GAP = 1e-6  # a settled residual this far from the target is a definite miss (10 × MEMBER_TOL)
@@ -171,8 +172,8 @@ def _settled(f, x: np.ndarray, res: float) -> bool:
     return scale > 0 and float(np.linalg.norm(J.T @ r)) <= 1e-6 * scale
 
 
-def _verdict(f, x0s, path, starts_x0) -> str:
-    """'in', 'out' or 'unknown' for one part: follow the path from x0s, then try each start."""
+def _verdict(f, x0s, path, starts_x0) -> Located:
+    """Where one part puts the path's end: follow the path from x0s, then try each start."""
     theta, best = x0s, np.inf
     for h in path:
         theta, best = least_squares(lambda x, h=h: f(x, h), theta)
@@ -189,14 +190,14 @@ def _verdict(f, x0s, path, starts_x0) -> str:
         best = min(best, res)
         settled = settled and _settled(g, x, res)
     if best < MEMBER_TOL:
-        return "in"
-    return "out" if settled else "unknown"
+        return Located.IN
+    return Located.OUT if settled else Located.UNKNOWN
 
 
-def _in_chain(C: np.ndarray, path: list[np.ndarray], rng, starts: int, far: bool) -> str:
+def _in_chain(C: np.ndarray, path: list[np.ndarray], rng, starts: int, far: bool) -> Located:
     target = path[-1]
     if C.shape[0] == 0:
-        return "in" if np.linalg.norm(lie.log(target)) <= MEMBER_TOL else "out"
+        return Located.IN if np.linalg.norm(lie.log(target)) <= MEMBER_TOL else Located.OUT
 
     def f(theta, h):
         g, J = lie.forward(C, theta)
@@ -211,7 +212,7 @@ def _in_chain(C: np.ndarray, path: list[np.ndarray], rng, starts: int, far: bool
     return _verdict(f, np.zeros(C.shape[0]), path, x0s)
 
 
-def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int, far: bool = False) -> str:
+def _in_linkage(link: Linkage, path: list[np.ndarray], rng, starts: int, far: bool = False) -> Located:
     """Membership in a Linkage's set: least squares over all its parameters, for the
     displacement to reach the target while every closure holds (H's parameters and
     the intersection's closed chain at once). Followed along the path, as `contains`."""

@@ -1,4 +1,5 @@
-"""The certificate's answers, as types: a check's verdict and the local analysis's. Their values
+"""The certificate's answers, as types: a check's verdict, where a sampled element lies, and the
+local analysis's. Their values
 are the words the JSON and the text print (a `StrEnum` is its value as a string)."""
 
 from __future__ import annotations
@@ -18,6 +19,16 @@ class Verdict(_Word):
     FAILS = "fails"
     INCONCLUSIVE = "inconclusive"  # the numbers cannot decide
     CANNOT_CHECK = "cannot-check"  # a rule the property check cannot instantiate or measure
+
+
+class Located(_Word):
+    """Where the solves of `numeric.locate` put a sampled element: found in the set; `OUT`, a
+    definite counterexample (every solve settled away from it); `UNKNOWN`, a solve stopped
+    before it settled."""
+
+    IN = "in"
+    OUT = "out"
+    UNKNOWN = "unknown"
 
 
 class LocalVerdict(_Word):

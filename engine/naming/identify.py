@@ -51,7 +51,7 @@ from ..certificate.numeric import (
     sample_path,
     tangent_at_identity,
 )
-from ..certificate.verdicts import Verdict
+from ..certificate.verdicts import Located, Verdict
 from ..certificate.witness import Witness, make_witness
 from ..derivation.steps import Status
 from ..hand.catalog import contact_names, load_contacts
@@ -167,22 +167,22 @@ def _membership(t: Term, hand: Hand, locked: frozenset[str], seeds=SEEDS, sample
             mine, hands = germ(t, w), germ(obj, w)
             for _ in range(samples):
                 path = sample_path(mine, w, rng)
-                verdict = "in" if path is None else locate(hands, path, w, rng)
-                if verdict != "in":
+                verdict = Located.IN if path is None else locate(hands, path, w, rng)
+                if verdict != Located.IN:
                     return _missed(verdict, f"a sampled element breaks a contact at seed {seed}")
                 # a path's end is its sampled element: the steps before it only guide solves
                 path = sample_path(hands, w, rng, PATH_STEPS if follows_path(mine, w) else 1)
-                verdict = "in" if path is None else locate(mine, path, w, rng)
-                if verdict != "in":
+                verdict = Located.IN if path is None else locate(mine, path, w, rng)
+                if verdict != Located.IN:
                     return _missed(verdict, f"a finite motion of the hand is not in it at seed {seed}")
     except (NumericLimit, np.linalg.LinAlgError) as exc:
         return Verdict.INCONCLUSIVE, f"the numbers cannot decide: {exc}"
     return Verdict.HOLDS, f"two-way membership at seeds {', '.join(map(str, seeds))}, {samples} samples each way"
 
 
-def _missed(verdict: str, why: str) -> tuple[Verdict, str]:
-    """A sampled element not found: a definite counterexample ('out') refutes, else inconclusive."""
-    if verdict == "out":
+def _missed(verdict: Located, why: str) -> tuple[Verdict, str]:
+    """A sampled element not found: a definite counterexample (OUT) refutes, else inconclusive."""
+    if verdict == Located.OUT:
         return Verdict.FAILS, why + " (every solve settled away from it)"
     return Verdict.INCONCLUSIVE, why
 
