@@ -202,6 +202,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             last = merged[-1] if merged else None
             if (last is not None and last.kind in ("revolute", "universal") and j.kind == "revolute"
                     and len(last.sources) < (3 if isinstance(ch, Finger) else 2) and not last.to
+                    and not (fj.to and len(last.sources) == 2)  # (a third axis is a line of its own, before `to`)
                     and _concurrent(last.sources, j, at, opts)):
                 last.sources.append(j)
                 last.kind, last.to = "universal", fj.to
