@@ -66,7 +66,8 @@ def simplify(expression: str, given=(), rules=None, certificate: bool = True) ->
     compared with the expression at random geometry meeting the relations (numpy)."""
     from .language.given import given as read
 
-    s = cast(Simplification, simplification.simplify(read(expression, tuple(given)), rules, into=Simplification))
+    s = cast(Simplification, simplification.simplify(read(expression, tuple(given)), rules, into=Simplification,
+                                                     positions=_shown_at))
     if certificate:
         from .certificate.given import check, turns  # numpy: only here
 
@@ -76,6 +77,14 @@ def simplify(expression: str, given=(), rules=None, certificate: bool = True) ->
         if isinstance(s.result, Product) and not has_meet(s.result):
             s.turns = turns(s.result, s.given.relations)
     return s
+
+
+def _shown_at(rule, *at) -> bool:
+    """A user's rule checked numerically where a binding puts it at several special positions at
+    once (only a user's rule is asked, so numpy loads only for one)."""
+    from .certificate.rulecheck import shown_at
+
+    return shown_at(rule, *at)
 
 
 class Analysis(results.Analysis):

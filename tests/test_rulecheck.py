@@ -381,3 +381,43 @@ def test_the_shipped_tables_overlaps_never_disagree():
     assert any(o.rejoins for o in pairs)
     lacking = {(o.first.id, o.second.id, str(o.word)) for o in pairs if o.verdict == "holds"}
     assert ("gen-G-3R", "gen-S-3R", "{R(A, u)}·{R(B, u)}·{R(C, u)}·{R(C, v)}·{R(C, w)}") in lacking
+
+
+def test_simplify_applies_a_user_s_rule_at_several_special_positions_where_it_is_shown_there():
+    """`simplify` (as `analyze`) checks a user's rule where a binding puts it at several special
+    positions at once, and applies it where it holds there: with u ∥ v and u ⊥ w (so v ⊥ w too) the
+    three rotations' moments about N still span every translation, and the result is D. Without
+    the check the rule was skipped there and the product left unreduced."""
+    from dexgroup.rulebook.files import parse_rules
+
+    guarded = RRRS.replace("when   distinct(A, B, E, N)", "when   distinct(A, B, E, N), off-axis(N, A, u), "
+                           "off-axis(N, B, v), off-axis(N, E, w)")
+    mine = tuple(parse_rules(guarded, "mine.rules"))  # the table is this rule alone
+    s = dexgroup.simplify("R(A, u)·R(B, v)·R(E, w)·S(N)", given=["parallel u v", "perpendicular u w"], rules=mine)
+    assert str(s.result) == "{D}" and "my-RRRS" in {x.rule for x in s.derivation.steps}
+    assert s.certificate is not None and s.certificate.verdict == "holds"
+    # where it does not hold (u ∥ v ∥ w: the moments span a plane only), it is not applied
+    s = dexgroup.simplify("R(A, u)·R(B, v)·R(E, w)·S(N)", given=["parallel u v w"], rules=mine)
+    assert "my-RRRS" not in {x.rule for x in s.derivation.steps}
+
+
+def test_schemes_applies_a_user_s_rule_at_several_special_positions_where_it_is_shown_there():
+    """Step 5's engine (`schemes`) checks a user's rule at a binding on several special positions
+    as `analyze` does: finger 1 is R(A1, u)·R(B1, v)·R(E1, w)·S(C1) with u ∥ v and u ⊥ w, which the
+    rule (gen-D-RRRS left out) makes D, so with A2 actuated the object keeps S(C2), proved. The
+    engine skipped the rule there before, and left the scheme unresolved."""
+    from dexgroup.actuation.schemes import survey
+    from dexgroup.rulebook.files import default_rules, parse_rules
+
+    guarded = RRRS.replace("when   distinct(A, B, E, N)", "when   distinct(A, B, E, N), off-axis(N, A, u), "
+                           "off-axis(N, B, v), off-axis(N, E, w)")
+    mine = tuple(parse_rules(guarded, "mine.rules")) + tuple(r for r in default_rules() if r.id != "gen-D-RRRS")
+    hand = dexgroup.parse_text("""hand "three" {
+    finger 1 { revolute A1 along u  revolute B1 along v  revolute E1 along w  contact C1 point-with-friction }
+    finger 2 { revolute A2 along y  contact C2 point-with-friction }
+    parallel u v
+    perpendicular u w
+}
+""", "three.hand")
+    [held] = [c for c in survey(hand, 1, mine).classes if c.per_finger == ((frozenset(),), (frozenset({"A2:y"}),))]
+    assert (str(held.outcome.term), held.outcome.status) == ("{S(C2)}", "proved")

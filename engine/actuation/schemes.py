@@ -42,6 +42,7 @@ from ..certificate.certify import certify
 from ..certificate.chains import chain
 from ..certificate.coupling import fixed_axes
 from ..certificate.dims import term_dim
+from ..certificate.rulecheck import shown_at
 from ..certificate.witness import make_witness
 from ..derivation.engine import Engine
 from ..derivation.graph import ConstraintGraph
@@ -160,7 +161,7 @@ class _Rules:
     def __init__(self, hand: Hand, rules=None, among: Actuation | None = None):
         self.hand = hand
         self.among = among
-        self.engine = Engine(hand, rules)
+        self.engine = Engine(hand, rules, positions=shown_at)  # a user's rule at several special positions at once
         self.finger = lru_cache(maxsize=None)(self._finger)
         self.bound = lru_cache(maxsize=None)(self._bound)
         self.groups = lru_cache(maxsize=None)(self._groups)

@@ -68,10 +68,12 @@ def _dim(t: Term, engine: Engine) -> int | None:
     return None
 
 
-def simplify(given: Given, rules=None, into=Simplification) -> Simplification:
+def simplify(given: Given, rules=None, into=Simplification, positions=None) -> Simplification:
     """Reduce the given expression by the rules and the lattice, recording each step (into an
-    instance of `into`, a Simplification or a class derived from it)."""
-    engine = Engine(None, rule_set(rules), ctx=Context(geometry=given.geometry, normals={}))
+    instance of `into`, a Simplification or a class derived from it). `positions`: the check of a
+    user's rule where a binding puts it at several special positions at once (`Context.positions`);
+    without it such a rule is not applied there."""
+    engine = Engine(None, rule_set(rules), ctx=Context(geometry=given.geometry, normals={}, positions=positions))
     d = Derivation(hand=None)  # type: ignore[arg-type]  # a bare expression: no hand
     t = given.expression
     parts = t.parts if isinstance(t, Meet) else (t,)
