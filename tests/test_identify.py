@@ -374,3 +374,46 @@ def test_identification_refutes_a_candidate_on_a_definite_counterexample():
     verdict, detail = identify_module._membership(parse_term("{R(B1, y)}·{R(A1, x)}"), hand, frozenset())
     assert verdict == "fails" and "settled away" in detail, detail
     assert identify_module._membership(parse_term("{R(A1, x)}·{R(B1, y)}"), hand, frozenset())[0] == "holds"
+
+
+@pytest.mark.slow
+def test_a_rule_learned_from_an_intersection_of_three_parts_proves_it_at_another_pitch():
+    """Issue 21, item 7: the learner writes an intersection of three parts as one rule, and the
+    engine applies it to three finger constraints at once: the screw finger and two hinged
+    fingertips leave the object no motion ({I}), identified at pitch 0.3 and proved at 0.7."""
+    from dexgroup.rulebook.files import default_rules, parse_rules
+
+    src = """hand "screw3" {
+    finger 1 { helical W along z pitch %s  contact C1 point-with-friction }
+    finger 2 { revolute A2 along x  contact C2 point-with-friction }
+    finger 3 { revolute A3 along y  contact C3 point-with-friction }
+}
+"""
+    a = analyze(dexgroup.parse_text(src % "0.3", "screw3.hand"))
+    assert a.status == "identified" and a.identification.name == parse_term("{I}")
+    sug = a.identification.suggestion
+    assert sug is not None and sug.holds and "0.3" not in sug.text
+    [rule] = parse_rules(sug.text, "learned.rules")
+    assert len(rule.lhs.parts) == 3
+    b = analyze(dexgroup.parse_text(src % "0.7", "screw3.hand"), rules=tuple(default_rules()) + (rule,))
+    last = b.derivation.steps[-1]
+    assert b.status == "proved" and b.ok and str(b.result) == "{I}" and last.rule == rule.id
+    assert len(last.lhs.parts) == 3 and b.step_certificates[last.number] == "holds"
+
+
+def test_a_graph_hand_s_bare_fingertip_is_no_premise():
+    """The screw as a joint between the palm and a body that finger 1 starts from, finger 2 a bare
+    fingertip on the palm: the unreduced intersection is from (3), the screw finger's step, alone
+    (it printed `from (3), (None)`); the set is identified as the serial screw hand's is."""
+    hand = dexgroup.parse_text("""hand "screw-wrist" {
+    body base
+    helical W along z pitch 0.3 from palm to base
+    finger 1 from base { contact C1 point-with-friction }
+    finger 2 { contact C2 point-with-friction }
+}
+""", "screw-wrist.hand")
+    a = analyze(hand)
+    last = a.derivation.steps[-1]
+    assert last.rule == "unreduced" and None not in last.premises and last.premises
+    assert "(None)" not in a.text()
+    assert a.status == "identified" and a.identification.name == parse_term("{R(C1, line(C1,C2))}")

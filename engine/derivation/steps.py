@@ -98,6 +98,8 @@ class Derivation:
     graph: ConstraintGraph | None = None
 
     def add(self, **kw) -> Step:
+        # a constraint that took no step of its own (a graph's bare fingertip) is no premise
+        kw["premises"] = tuple(p for p in kw.get("premises", ()) if p is not None)
         s = Step(number=len(self.steps) + 1, **kw)
         self.steps.append(s)
         return s
