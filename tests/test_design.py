@@ -85,6 +85,17 @@ def test_the_search_rediscovers_the_planar_three_finger_hand():
 
 
 @pytest.mark.slow
+def test_at_equal_cost_a_design_whose_control_is_proved_ranks_before_one_only_certified():
+    from dexgroup.design.search import Design
+
+    spec = DesignSpec.parse(" / ".join([PLANAR] * 3))
+    checks = [{"escapes": {"status": s, "dim": 0, "ok": True}} for s in ("certified", "proved", "identified")]
+    designs = [Design(spec, 3, ("A1", "A2", "A3"), order, check) for order, check in enumerate(checks, 1)]
+    assert [d.order for d in sorted(designs, key=lambda d: d.key)] == [2, 1, 3]
+    # not certified yet: it may still be proved, so it is not ranked after what is
+    assert Design(spec, 3, (), 9).key < designs[0].key
+
+
 def test_a_design_no_actuation_controls_is_listed_only_when_asked():
     pads = Vocabulary(kinds=("R",), contacts=("planar-without-friction",), max_joints=0)
     assert design(Problem("G(z)", (3, 3), pads)).designs == []

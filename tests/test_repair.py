@@ -13,7 +13,7 @@ import pytest
 import dexgroup
 from dexgroup.cli import main
 from dexgroup.design.hands import canonical_hash, hand_text
-from dexgroup.design.repair import edits, repair, screen, verify
+from dexgroup.design.repair import _resolved, edits, repair, screen, verify
 
 # 3F-3RR-planar with two of its six joints actuated: G(z) has three dimensions, one escapes.
 UNDER = dexgroup.loads(hand_text(dexgroup.load("3F-3RR-planar").model_copy({"actuations": ()}))
@@ -24,7 +24,7 @@ def test_the_edits_are_those_a_designer_makes():
     said = [what for what, _ in edits(UNDER)]
     for kind in ("point-with-friction → soft-finger", "revolute B1 removed", "revolute A1 → prismatic",
                  "helical E1 along z added before A1", "`parallel", "dropped", "`perpendicular",
-                 "B1:v1 added", "A1:u1 → B3:v3"):
+                 "`actuate A1 A2`: B1 added", "`actuate A1 A2`: A1 → B3"):
         assert any(kind in s for s in said), kind
     assert len(said) == len(set(said))
 
@@ -32,13 +32,14 @@ def test_the_edits_are_those_a_designer_makes():
 def test_a_retyped_joint_keeps_its_actuator_on_its_new_axis():
     [hand] = [h for w, h in edits(UNDER) if w.endswith("revolute A1 → cylindrical")]
     text = hand_text(hand)
-    assert "cylindrical A1 along u1" in text and "actuate A1:u1 A2:u2" in text
+    # A1 has two axes now: its rotation is written by its full name, A2 by its point
+    assert "cylindrical A1 along u1" in text and "actuate A1:u1 A2\n" in text
     assert dexgroup.loads(text).actuations[0].axes[0].text == "A1:u1"
 
 
 @pytest.mark.slow
 def test_a_third_actuator_passes_the_screen_and_a_moved_one_does_not_and_the_analysis_confirms_it():
-    line = [(w, hand_text(h)) for w, h in edits(UNDER) if w.startswith("`actuate A1:u1 A2:u2`")]
+    line = [(w, hand_text(h)) for w, h in edits(UNDER) if w.startswith("`actuate A1 A2`")]
     added = [(w, t) for w, t in line if w.endswith("added")]
     moved = [(w, t) for w, t in line if "→" in w]
     # three planar motions, generic fingers: any three driven axes hold them, two never do
@@ -46,6 +47,13 @@ def test_a_third_actuator_passes_the_screen_and_a_moved_one_does_not_and_the_ana
     assert len(moved) == 8 and screen([t for _, t in moved], None) == [False] * 8
     check = verify(added[0][1], None)
     assert check["repaired"] and check["actuations"][0]["dim"] == 0
+
+
+def test_a_repaired_hand_names_its_axes_as_a_designer_writes_them():
+    hand = dexgroup.load("2F-2RR")
+    text = hand_text(dict(edits(hand))["finger 1: contact C1 point-with-friction → soft-finger"])
+    assert "actuate A1 B1 A2 B2\n" in text
+    assert _resolved(dexgroup.loads(text)) == _resolved(hand) == [["A1:u1", "B1:v1", "A2:u2", "B2:v2"]]
 
 
 def test_finger_order_and_names_make_no_other_repair():

@@ -4,8 +4,12 @@ One code path for one machine and many: the search hands `Executor.map` a functi
 package and a list of argument tuples (texts and numbers), and gets the results back in order.
 `workers=1` runs them here, one after the other, without importing Dask; `workers=N` starts a
 `distributed.LocalCluster` of N worker processes with one thread each (the engine is pure
-Python: threads would share one interpreter lock); `scheduler="tcp://HOST:8786"` uses a running
-cluster. Dask is imported only here, and only then: it is an extra (`pip install
+Python: threads would share one interpreter lock; Dask's workers limit BLAS to one thread),
+without Dask's statistical profiler and memory monitor, whose threads wake every 10 and 100 ms
+and cost each worker about 2 % of a core for the whole of its wall time, busy or not (measured:
+3.3 % with both, 1.6 % without, at a load of 7; under load that time is long, so they cost a
+worker several per cent more CPU than its tasks); `scheduler="tcp://HOST:8786"` uses a running
+cluster, as it is configured. Dask is imported only here, and only then: it is an extra (`pip install
 dexgroup[design]`), and the command line starts without it.
 """
 
@@ -54,8 +58,14 @@ class DaskExecutor(Executor):
                                 "pip install 'dexgroup[design]'", label="missing-extra") from None
         self.cluster = None
         if scheduler is None:
-            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, silence_logs=50)
+            import dask
+
+            with dask.config.set({"distributed.worker.profile.enabled": False}):  # the workers take the config
+                # no dashboard; the scheduler's own HTTP routes on a free local port, not 8787, which
+                # another cluster may hold (Dask would warn that it moved)
+                self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                            memory_limit=0, dashboard_address=None, silence_logs=50,
+                                            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
             self.client = Client(self.cluster)
         else:
             self.client = Client(scheduler, timeout=30)

@@ -14,6 +14,7 @@ and names the designs.
 from __future__ import annotations
 
 import hashlib
+from collections import Counter
 from itertools import permutations, product
 from math import factorial, prod
 
@@ -39,7 +40,11 @@ def hand_text(hand: Hand, name: str | None = None, rename=None, sort: bool = Fal
         if isinstance(a, Combined):  # one actuator on several axes
             rhs = " ".join(f"{'-' if k < 0 else '+'} {abs(k):g} * {axis(ref)}" for k, ref in a.terms)
             return f"({rhs[2:] if rhs.startswith('+') else '-' + rhs[1:]})"
+        if rename is None:
+            return short.get(a.text, a.text)
         return ":".join(p if p == "slide" else r(p) for p in a.text.split(":"))
+
+    short = short_names(hand) if rename is None else {}
 
     lines = [f'hand "{hand.name if name is None else name}" {{']
     for i, f in enumerate(hand.fingers, 1):
@@ -70,6 +75,16 @@ def hand_text(hand: Hand, name: str | None = None, rename=None, sort: bool = Fal
         lines.extend(f"    {x}" for x in (sorted(group) if sort else group))
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def short_names(hand: Hand) -> dict[str, str]:
+    """Each actuable axis's full name (`A1:u1`) -> the name a designer writes: its joint's point
+    where no other axis is at that point (`A1`), else the full name (`A1:u1` of a cylindrical A1)."""
+    axes = hand.axes()
+    at = Counter(a.point for a in axes if a.point is not None)
+    names = {a.name for a in axes}
+    return {a.name: a.point if a.point is not None and at[a.point] == 1 and a.point not in names else a.name
+            for a in axes}
 
 
 def _names(fingers, relations) -> dict[str, str]:

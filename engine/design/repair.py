@@ -24,7 +24,7 @@ from ..derivation.steps import Status
 from ..hand.catalog import contact_names, load_contacts
 from ..hand.model import Actuation, AxisRef, DirectionName, Hand, Joint, Line, Relation
 from .cluster import Executor
-from .hands import canonical_hash, hand_text
+from .hands import canonical_hash, hand_text, short_names
 
 JointKind = Literal["revolute", "prismatic", "helical", "cylindrical", "universal", "spherical"]
 KINDS: tuple[JointKind, ...] = ("revolute", "prismatic", "helical", "cylindrical", "universal", "spherical")
@@ -180,17 +180,19 @@ def edits(hand: Hand) -> Iterator[tuple[str, Hand]]:
             for rk in RELATIONS:
                 rel = Relation(kind=rk, terms=(s, t))
                 yield f"`{rel}` added", _rebuilt(hand, relations=[*hand.relations, rel])
-    # an actuator added to a line, or moved to another axis
+    # an actuator added to a line, or moved to another axis (said by the axes' short names)
     axes = [a.name for a in hand.axes()]
+    short = short_names(hand)
     for li, line in enumerate(lines):
-        label = f"actuate {' '.join(line)}"
+        label = f"actuate {' '.join(short.get(y, y) for y in line)}"
         for x in axes:
             if x in line:
                 continue
-            yield f"`{label}`: {x} added", _rebuilt(hand, lines=lines[:li] + [[*line, x]] + lines[li + 1:])
+            yield f"`{label}`: {short[x]} added", _rebuilt(hand, lines=lines[:li] + [[*line, x]] + lines[li + 1:])
             for was in line:
                 shifted = [x if y == was else y for y in line]
-                yield f"`{label}`: {was} → {x}", _rebuilt(hand, lines=lines[:li] + [shifted] + lines[li + 1:])
+                yield (f"`{label}`: {short.get(was, was)} → {short[x]}",
+                       _rebuilt(hand, lines=lines[:li] + [shifted] + lines[li + 1:]))
 
 
 def _without_names(hand: Hand, old: Joint) -> list[Relation]:
@@ -253,7 +255,8 @@ def verify(text: str, target: str | None, describe=None) -> dict:
 
     hand = parse_text(text, path="<repair>")
     a = analyze(hand, suggest=False)  # no rule proposals: not asked for here
-    acts = [{"axes": list(x.actuated), "set": str(x.result), "dim": x.dim, "status": x.status, "ok": x.ok}
+    short = short_names(hand)
+    acts = [{"axes": [short.get(a, a) for a in x.actuated], "set": str(x.result), "dim": x.dim, "status": x.status, "ok": x.ok}
             for x in a.actuation]
     if target is not None:
         met = a.status == Status.PROVED and a.result == Engine(hand, None).normalize(target_term(target))

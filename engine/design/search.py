@@ -17,7 +17,8 @@ The search runs in four stages, each in batches on the executor (`cluster`):
    size, whatever the number of workers (`work.evaluate`): the first-order checks, the
    object's set by the rules from the shared finger sets, and for those whose set is the
    target, the fewest actuators that control the object and one such scheme. Designs are
-   ranked by (joints, actuators, contact simplicity, order found).
+   ranked by (joints, actuators, contact simplicity, control proved before control only
+   certified, order found).
 4. Certificates. The search stops once `limit` designs rank before anything not yet derived
    can (a design needs at least dim T actuators); those are analysed with their scheme as the
    `actuate` line, certificate included (`work.certify`), and reported only if the analysis
@@ -72,8 +73,16 @@ class Design:
         return self.spec.contact_cost
 
     @property
+    def control(self) -> int:
+        """0 where the control is proved (or not known yet: certified later), 1 where the
+        certificate alone shows it (certified, identified): a proof ranks first at equal cost."""
+        escapes = self.check.get("escapes") if self.check else None
+        return int(escapes is not None and escapes["status"] != "proved")
+
+    @property
     def key(self) -> tuple:
-        return (self.joints, NEVER if self.actuators is None else self.actuators, self.contact_cost, self.order)
+        return (self.joints, NEVER if self.actuators is None else self.actuators, self.contact_cost, self.control,
+                self.order)
 
     @property
     def hash(self) -> str:
@@ -267,7 +276,7 @@ class Search:
                             continue
                         found.append(Design(DesignSpec.parse(text), k, scheme, order))
                     self.progress("designs", self.stats.candidates, None)
-                bound = None if pending is None else (pending[1], self.d, pending[2], order + 1)
+                bound = None if pending is None else (pending[1], self.d, pending[2], 0, order + 1)
                 if self._settled(found, bound):
                     break
             result.exhausted = pending is None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..design.hands import short_names
 from ..design.search import Design, Result
 from .schemes import plural, save_figure
 
@@ -36,7 +37,8 @@ def _control(d: Design) -> str:
     how = "proved" if e["status"] == "proved" else (
         "rigid at first order; the certificate finds nothing escapes" if e["status"] in ("identified", "unnamed")
         else e["status"])
-    return f"actuating {' '.join(d.scheme)} controls the object ({how})"
+    short = short_names(d.spec.hand())
+    return f"actuating {' '.join(short.get(a, a) for a in d.scheme)} controls the object ({how})"
 
 
 def _vocabulary(result: Result) -> str:
