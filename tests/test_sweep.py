@@ -152,3 +152,70 @@ def test_a_plot_of_another_kind_is_refused_before_the_sweep(tmp_path, capsys):
         main(["sweep", str(spec), "--plot", str(tmp_path / "summary.gif")])
     assert exit.value.code == 2 and "use .svg, .png or .pdf" in capsys.readouterr().err
     assert not (tmp_path / "two.sqlite").exists()
+
+
+def models_folder(tmp_path) -> Path:
+    """Two of the test models, a file that is no model, and one that is not XML at all."""
+    folder = tmp_path / "models"
+    folder.mkdir()
+    for name in ("mimic_2f.urdf", "tendon_2f.xml"):
+        (folder / name).write_text((Path("tests/models") / name).read_text())
+    (folder / "broken.urdf").write_text("<robot")
+    (folder / "notes.txt").write_text("not a model")
+    return folder
+
+
+@pytest.mark.slow
+def test_a_folder_of_models_is_swept_model_by_model_at_each_posture_and_resumed(tmp_path):
+    from dexgroup.design.models import model_family
+    from dexgroup.models.importer import Options, import_model
+
+    folder = models_folder(tmp_path)
+    family = model_family(str(folder), postures=("reference", "random:1"))
+    assert family.slots == {"model": ("broken.urdf", "mimic_2f.urdf", "tendon_2f.xml"),
+                            "contact": ("point-with-friction",), "posture": ("reference", "random:1")}
+    db = tmp_path / "models.sqlite"
+    part = sweep(family, db, progress=Stop(2))
+    assert not part.complete and part.analysed == 2 and len(table(db)) == 2
+    whole = sweep(family, db)
+    assert whole.complete
+    assert (whole.members, whole.invalid, whole.distinct, whole.skipped, whole.analysed) == (6, 2, 4, 2, 2)
+    for r in whole.rows:  # each row: the model imported at its posture and analysed, as `analyze` gives it
+        if r["params"]["model"] == "broken.urdf":
+            assert r["hash"] is None and "XML" in r["error"]
+            continue
+        imp = import_model(str(folder / r["params"]["model"]), Options(posture=r["params"]["posture"]))
+        a = dexgroup.analyze(imp.hand, suggest=False)
+        assert (r["set"], r["dim"], r["status"], r["hash"]) == (str(a.result), a.dim, a.status, canonical_hash(imp.hand))
+    # one model at two postures is one architecture at two geometries: two rows
+    assert len({r["hash"] for r in whole.rows if r["params"]["model"] == "mimic_2f.urdf"}) == 2
+    done = table(db)
+    again = sweep(family, db)
+    assert (again.skipped, again.analysed) == (4, 0) and table(db) == done
+
+
+@pytest.mark.slow
+def test_the_command_sweeps_a_folder_with_its_import_options(tmp_path, capsys):
+    folder = models_folder(tmp_path)
+    db = tmp_path / "t.sqlite"
+    main(["sweep", str(folder), "--contact", "point-with-friction", "--contact", "soft-finger", "--db", str(db),
+          "--format", "json"])
+    data = json.loads(capsys.readouterr().out)
+    assert data["slots"]["contact"] == ["point-with-friction", "soft-finger"] and len(data["members"]) == 6
+    assert data["stats"]["analysed"] == 4
+    with sqlite3.connect(db) as con:
+        hands = dict(con.execute("select hash, hand from results"))
+    for m in data["members"]:  # each model imported with the member's contact type on every tip
+        if m["hash"]:
+            kinds = {f.contact.type for f in dexgroup.loads(hands[m["hash"]]).fingers}
+            assert kinds == {m["params"]["contact"]}
+
+
+def test_model_options_are_refused_with_a_template_and_an_empty_folder_is_an_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit:
+        main(["sweep", str(PLANAR), "--posture", "random:1"])
+    assert exit.value.code == 2 and "--posture read a folder of models" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(SystemExit) as exit:
+        main(["sweep", str(tmp_path / "empty"), "--db", str(tmp_path / "t.sqlite")])
+    assert exit.value.code == 2 and "holds no URDF or MJCF model" in capsys.readouterr().err

@@ -178,6 +178,15 @@ def repair(file, target, max_edits, limit, workers, scheduler, fmt, ascii) -> No
 @click.argument("spec", type=click.Path())
 @click.option("--db", type=click.Path(), help="The SQLite table of results (default: SPEC with .sqlite); a rerun "
               "skips what it holds.")
+@click.option("--contact", "contacts", multiple=True, metavar="TYPE",
+              help="A folder's models: every tip's contact type (repeatable, each a member; default "
+                   "point-with-friction).")
+@click.option("--posture", "postures", multiple=True, metavar="reference|random[:SEED]|keyframe:NAME|JOINT=VALUE,…",
+              help="A folder's models: the posture of their geometry (repeatable, each a member; default reference).")
+@click.option("--palm", help="A folder's models: the palm body (default: where the tips' chains meet).")
+@click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
+              help="A folder's models: a fingertip body, and the contact point in its frame (repeatable).")
+@click.option("--tol", metavar="DEG,METRES", help="A folder's models: the relations' tolerance (default 0.5,0.0005).")
 @WORKERS
 @SCHEDULER
 @click.option("--plot", type=click.Path(), metavar="FILE",
@@ -185,11 +194,11 @@ def repair(file, target, max_edits, limit, workers, scheduler, fmt, ascii) -> No
 @click.option("--format", "fmt", type=FORMATS3, default="text", show_default=True)
 @click.option("--ascii", is_flag=True, help="Plain ASCII notation.")
 @FORCE
-def sweep(spec, db, workers, scheduler, plot, fmt, ascii, force) -> None:
-    """Every member of the family SPEC (a .hand template with slots {name: A | B}, a repeat block over the
-    fingers) analysed: its set, status, certificate and fewest actuators, in a table keyed by each member's
-    canonical hash; a rerun skips what is done, Ctrl-C keeps every finished result."""
-    from ..design.family import parse_family
+def sweep(spec, db, contacts, postures, palm, tips, tol, workers, scheduler, plot, fmt, ascii, force) -> None:
+    """Every member of the family SPEC analysed: its set, status, certificate and fewest actuators, in a
+    table keyed by each member's canonical hash; a rerun skips what is done, Ctrl-C keeps every finished
+    result. SPEC is a .hand template with slots {name: A | B} and a repeat block over the fingers, or a
+    folder of URDF and MJCF models, each imported with the options given and analysed at each posture."""
     from ..design.sweep import sweep as run
     from ..present import design as rep
 
@@ -197,11 +206,8 @@ def sweep(spec, db, workers, scheduler, plot, fmt, ascii, force) -> None:
     path = Path(spec)
     if not spec:  # not Path(""), the current folder
         raise unreadable(spec)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise unreadable(spec, err) from None
-    family = parse_family(text, spec)
+    family = _models(spec, contacts, postures, palm, tips, tol) if path.is_dir() else \
+        _template(spec, contacts, postures, palm, tips, tol)
     table = Path(db) if db else path.with_suffix(".sqlite")
     with executor(workers, scheduler) as ex, _reporter("sweep", fmt) as progress:
         result = run(family, table, ex, progress)
@@ -209,6 +215,28 @@ def sweep(spec, db, workers, scheduler, plot, fmt, ascii, force) -> None:
         _write_new(plot, lambda tmp: rep.sweep_plot(result, tmp), force)
         click.echo(f"wrote {plot}", err=True)
     _show(fmt, ascii, result, rep.sweep_markdown, rep.sweep_text, rep.sweep_json, "results above are those finished")
+
+
+def _template(spec, *model_options):
+    from ..design.family import parse_family
+
+    try:
+        text = Path(spec).read_text(encoding="utf-8")
+    except OSError as err:
+        raise unreadable(spec, err) from None  # before any option's refusal: the file is what is wrong
+    given = [o for o, v in zip(("--contact", "--posture", "--palm", "--tip", "--tol"), model_options) if v]
+    if given:
+        raise click.BadParameter(f"{', '.join(given)} read a folder of models; {spec} is a template",
+                                 param_hint=given[0])
+    return parse_family(text, spec)
+
+
+def _models(spec, contacts, postures, palm, tips, tol):
+    from ..design.models import model_family
+    from .models import _model_options
+
+    options = _model_options(palm, tips, "point-with-friction", (), tol)
+    return model_family(spec, contacts or ("point-with-friction",), postures or ("reference",), options)
 
 
 def _show(fmt: str, ascii: bool, result, markdown, text, as_json, which: str) -> None:

@@ -200,4 +200,10 @@ def canonical(hand: Hand) -> str:
 
 
 def canonical_hash(hand: Hand) -> str:
-    return hashlib.sha256(canonical(hand).encode()).hexdigest()[:12]
+    """The canonical text's hash; with a model's geometry (a `coordinates` block), that too, by
+    its names as written: one model at two postures is two hands to analyse."""
+    text = canonical(hand)
+    c = hand.coordinates
+    if c is not None:
+        text += repr((sorted(c.points), sorted(c.directions), sorted(c.posture)))
+    return hashlib.sha256(text.encode()).hexdigest()[:12]

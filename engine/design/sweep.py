@@ -1,5 +1,8 @@
 """`dexgroup sweep SPEC`: every member of a family analysed, the results kept in SQLite.
 
+A family is a `.hand` template with slots (`family`) or a folder of URDF and MJCF models with
+import options and postures (`models`); both give their members as `.hand` texts.
+
 The table `results` is keyed by each member's canonical hash (`hands.canonical_hash`): members
 equal up to finger order and renaming are analysed once, and a rerun skips every hash already
 in the table. `members` maps each choice of slot values to its hash (or to the reason it is
@@ -24,6 +27,7 @@ from pathlib import Path
 
 from .cluster import Executor
 from .family import Family
+from .models import ModelFamily
 
 TASK = 1  # members per task: an analysis takes a second or so, enough to pay for a task
 SCHEMA = """
@@ -58,7 +62,7 @@ def analyse(text: str) -> dict:
 
 @dataclass
 class SweepResult:
-    family: Family
+    family: Family | ModelFamily
     db: Path
     rows: list[dict] = field(default_factory=list)  # per member, in order: params, hash, error, the result
     members: int = 0
@@ -106,7 +110,7 @@ def _q(column: str) -> str:
     return f'"{column}"'
 
 
-def sweep(family: Family, db: Path, executor: Executor | None = None, progress=None) -> SweepResult:
+def sweep(family: Family | ModelFamily, db: Path, executor: Executor | None = None, progress=None) -> SweepResult:
     """Analyse every member of `family` not yet in the table `db`, then read the table back."""
     from ..errors import DexgroupError
     from ..language.parser import parse_text
@@ -122,6 +126,8 @@ def sweep(family: Family, db: Path, executor: Executor | None = None, progress=N
         for values, text in family.members():
             params = json.dumps(values, sort_keys=True, ensure_ascii=False)
             try:
+                if isinstance(text, DexgroupError):  # a model that did not import
+                    raise text
                 key, error = canonical_hash(parse_text(text, path="<member>")), None
             except DexgroupError as err:
                 key, error = None, err.message
