@@ -85,6 +85,16 @@ def test_the_search_rediscovers_the_planar_three_finger_hand():
 
 
 @pytest.mark.slow
+def test_every_axis_of_a_design_can_be_actuated_by_name_even_two_prismatic_joints_along_z():
+    spec = DesignSpec.parse("P(z) S point-with-friction / P(z) S point-with-friction / R(z) R(z) point-with-friction")
+    every = tuple(a.name for a in spec.hand().axes())
+    hand = dexgroup.loads(hand_text(spec.hand(actuate=every)))
+    assert len(set(every)) == len(every) and len(hand.actuations[0].axes) == len(every)
+    assert "prismatic A1 along z" in hand_text(hand) and "revolute A3 along z" in hand_text(hand)
+    # alone along z, it keeps no point
+    assert "prismatic along z" in hand_text(DesignSpec.parse(" / ".join([PLANAR, "P(z) S point-with-friction"])).hand())
+
+
 def test_at_equal_cost_a_design_whose_control_is_proved_ranks_before_one_only_certified():
     from dexgroup.design.search import Design
 

@@ -18,6 +18,7 @@ by ` / `: its canonical form. Designs travel to workers as these texts.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from functools import cached_property
 from itertools import product as cartesian
@@ -185,6 +186,14 @@ class DesignSpec:
             finger, rel = f.model(i)
             fingers.append(finger)
             relations.extend(rel)
+        # A prismatic joint has no point, and its axis is named by its direction alone: where
+        # another axis has that name (two prismatic joints along z), an actuate line could not
+        # tell them apart, so those joints get their place's point (A2, as a revolute joint would).
+        names = Counter(a.name for f in fingers for a in f.axes())
+        fingers = [f.model_copy({"joints": tuple(
+            j.model_copy({"point": f"{POINT_LETTERS[k]}{i}"}) if j.point is None and any(
+                names[a.name] > 1 for a in j.axes()) else j for k, j in enumerate(f.joints))})
+            for i, f in enumerate(fingers, 1)]
         acts = (Actuation(name=None, axes=tuple(AxisRef(text=a) for a in actuate)),) if actuate else ()
         return Hand(name=f"design-{self.hash}" if name is None else name, fingers=tuple(fingers),
                     relations=tuple(relations), actuations=acts)
