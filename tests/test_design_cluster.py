@@ -51,3 +51,15 @@ def test_a_sweep_gives_the_same_table_on_a_local_cluster(cluster, tmp_path):  # 
     assert there.complete and there.analysed == here.analysed == 8 and "2 workers" in there.where
     assert table(tmp_path / "there.sqlite") == table(tmp_path / "here.sqlite")
     assert [r["params"] for r in there.rows] == [r["params"] for r in here.rows]
+
+
+def test_a_sweep_of_a_folder_of_models_gives_the_same_table_on_a_local_cluster(cluster, tmp_path):  # noqa: F811
+    from dexgroup.design.models import model_family
+    from test_sweep import models_folder
+
+    family = model_family(str(models_folder(tmp_path)), postures=("reference", "random:1"))
+    here = sweep(family, tmp_path / "here.sqlite")
+    with executor(scheduler=cluster.scheduler_address) as ex:
+        there = sweep(family, tmp_path / "there.sqlite", ex)
+    assert there.complete and there.analysed == here.analysed == 4 and there.invalid == 2
+    assert table(tmp_path / "there.sqlite") == table(tmp_path / "here.sqlite")
