@@ -87,6 +87,10 @@ def test_schemes_among_the_model_s_actuators_on_the_command_line(capsys):
     out = capsys.readouterr().out
     assert out.startswith('hand "tendon-3f": 36 schemes of 7 actuators of `actuate model:`')
     assert "summary: 2 control the object, 34 do not" in out
+    main(["schemes", str(MODEL), "--among", "model", "--size", "all"])
+    out = capsys.readouterr().out
+    assert out.startswith('hand "tendon-3f": how many schemes of K actuators of `actuate model:` control the object,'
+                          " K = 0 … 9 (M = 8)")
 
 
 @pytest.mark.parametrize("args, words", [

@@ -244,7 +244,8 @@ def minimal_json(hand: Hand, s, m, obj, among=None) -> dict:
 def sizes_text(hand: Hand, surveys, m) -> str:
     among = surveys[0].among if surveys else None
     J = sum(len(actuators_of(hand, i, among)) for i in range(len(units(hand))))  # a coupled follower is none
-    out = [f'hand "{hand.name}": how many schemes of K actuated axes control the object, K = 0 … {J} (M = {m.M})',
+    of = "actuated axes" if among is None else f"actuators of `actuate {among.name}:`"
+    out = [f'hand "{hand.name}": how many schemes of K {of} control the object, K = 0 … {J} (M = {m.M})',
            f"  {'K':>3}  {'schemes':>14}  {'control':>14}  {'share':>7}"]
     for s in surveys:
         share = f"{s.controlling / s.total:7.1%}" if s.total else "      —"
