@@ -126,7 +126,8 @@ def _output_dir(path: str) -> Path:
 def design(target, fingers, max_joints, kinds, contacts, max_actuators, limit, uncontrollable, workers, scheduler,
            out, fmt, ascii, force) -> None:
     """Hand architectures whose object can make exactly the displacements SET, cheapest first: fewest joints,
-    then actuators, then the simplest contacts; each one's derivation proves SET and its certificate agrees."""
+    then actuators, then the simplest contacts, then a control proved before one certified; each one's
+    derivation proves SET and its certificate agrees."""
     from ..design.search import Problem, design as search
     from ..design.space import Vocabulary
     from ..present import design as rep, printers

@@ -66,7 +66,8 @@ def design_text(result: Result) -> str:
         lines.append("  no design found" + ("" if result.complete else " before the interruption"))
     else:
         lines.append(f"  {plural(len(result.designs), 'design')}, cheapest first (joints, then actuators, then contact"
-                     f" simplicity); each analysed with its certificate: {p.target} proved, the certificate agrees")
+                     f" simplicity, then control proved before certified); each analysed with its certificate:"
+                     f" {p.target} proved, the certificate agrees")
     for n, d in enumerate(result.designs, 1):
         hand = d.spec.hand()
         k = "no actuation controls it" if d.actuators is None else plural(d.actuators, "actuator")
