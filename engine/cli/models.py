@@ -27,7 +27,8 @@ def model_options(command=None, *, at: bool = True):
                      help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf"
                           " bodies)."),
         click.option("--contact", default="point-with-friction", show_default=True,
-                     help="The contact type of every tip."),
+                     help="The contact type of every tip; one that needs a normal takes the z axis of the"
+                          " frame of the site or geom the contact point is."),
         *([click.option("--at", "at", multiple=True, metavar="JOINT=VALUE",
                         help="Analyse this one configuration (radians, metres; repeatable); the relations that hold"
                              " there are kept.")] if at else []),

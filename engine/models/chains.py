@@ -42,6 +42,8 @@ class Finger:
     contact_how: str
     contact: str = ""
     base: str = ""  # the model body it starts from (the palm, or a branch body)
+    frame: np.ndarray | None = None  # the contact point's frame in the tip's (a site's, a geom's), where it has one
+    normal: str = ""  # the contact normal's direction name, for a contact type that needs one
 
 
 @dataclass

@@ -117,10 +117,10 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         raise DexgroupError(f"unknown contact type '{opts.contact}'"
                             f"{did_you_mean(opts.contact, contact_names(load_contacts()))}", path="<contact>",
                             label="unknown-contact")
-    if entry.needs:
-        raise DexgroupError(f"contact {opts.contact}: this type needs a contact normal or line, which a model"
-                            " file does not give; import supports the types that need none", path="<contact>",
-                            label="contact-needs")
+    if "along" in entry.needs:
+        raise DexgroupError(f"contact {opts.contact}: this type needs the direction of the contact line, which a"
+                            " model file does not give; import supports the types that need none or a normal only",
+                            path="<contact>", label="contact-needs")
     report: dict = {"source": tree.path, "format": tree.format, "model": tree.name, "warnings": []}
     warnings = report["warnings"]
     if tree.loops:
@@ -175,9 +175,12 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     else:
         posture, posture_how = posture_values(tree, finger_joints, opts.posture)
 
+    needs_normal = "normal" in entry.needs
     for f in fingers:
         if f.contact_point is None:
-            f.contact_point, f.contact_how = _contact_point(tree, order, f, configs, opts, palm)
+            f.contact_point, f.contact_how, f.frame = _contact_point(tree, order, f, configs, opts, palm)
+        if needs_normal and f.frame is None:
+            raise _no_frame(tree, f, opts.contact)
 
     def frames(q):
         """Joint lines and contact points in the palm's frame at q."""
@@ -185,6 +188,9 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
         Pi = np.linalg.inv(T[palm])
         L = {n: (Pi[:3, :3] @ p + Pi[:3, 3], Pi[:3, :3] @ w) for n, (p, w) in lines.items()}
         C = {f.name: Pi[:3, :3] @ (T[f.tip][:3, :3] @ f.contact_point + T[f.tip][:3, 3]) + Pi[:3, 3] for f in fingers}
+        for f in fingers:  # a contact normal: the z axis of the contact point's frame
+            if needs_normal and f.frame is not None:
+                C[("normal", f.name)] = Pi[:3, :3] @ T[f.tip][:3, :3] @ f.frame[:, 2]
         for hj in hand_joints:  # a connect's point: its anchor on its first body
             if hj.closure is not None:
                 c, B = hj.closure, T[hj.closure.body1]
@@ -230,6 +236,8 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                 fj.dirs = [names.make(j.name, "u_") for j in fj.sources]
     for f in fingers:
         f.contact = names.make(f.name, "C_")
+        if needs_normal:
+            f.normal = names.make(f.name, "n_")
     body_names = {palm: "palm"}
     for s in shared:  # the links of a shared chain: the model's body each joint moves
         s.inner = [names.make(next(b for b in s.bodies if fj.sources[-1] in tree.bodies[b].joints))
@@ -262,6 +270,8 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                     dirs[d] = frame[0][j.name][1]
         for f in fingers:
             pts[f.contact] = frame[1][f.name]
+            if f.normal:
+                dirs[f.normal] = frame[1][("normal", f.name)]
         for hj in hand_joints:
             pts[hj.point] = frame[1][("closure", hj.closure.name)] if hj.closure is not None else point_of(hj, frame)
             for j, d in zip(hj.sources, hj.dirs):
@@ -309,7 +319,7 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
                         "source": hj.closure.name if hj.closure is not None else hj.sources[0].name}
                        for hj in hand_joints]
     report["fingers"] = [{"name": f.name, "tip": f.tip, "from": body_names[f.base], "contact": f.contact,
-                          "contact_point": f.contact_how,
+                          "contact_point": f.contact_how, **({"normal": f.normal} if f.normal else {}),
                           "joints": [{"kind": fj.kind, "point": fj.point, "sources": [j.name for j in fj.sources]}
                                      for fj in f.joints]} for f in fingers]
     report["relations"] = [{"text": r[0], "residual": r[1]} for r in relations]
@@ -321,18 +331,31 @@ def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options, palm: s
     """The default contact point of finger f, in its tip's frame: the first of the tip body's
     sites and geoms (a mesh geom where its frame is), then its centre of mass, that lies off
     every axis of the finger's revolute joints at every configuration (a rotation about an
-    axis through the contact cannot move it); else the tip's origin."""
+    axis through the contact cannot move it); else the tip's origin. With it, how it was
+    chosen and its frame (a site's or geom's; None for the others), whose z axis is the normal
+    of a contact type that needs one."""
     kin = [kinematics(tree, order, q) for q in configs]
     axes = [j.name for b in _between(tree, palm, f.tip) for j in tree.bodies[b].joints if j.kind == "revolute"]
     tb = tree.bodies[f.tip]
-    candidates = [(p, f"{kind} '{name}' of {f.tip}") for name, p, kind in tb.sites]
+    candidates: list[tuple[np.ndarray, str, np.ndarray | None]] = [
+        (p, f"{kind} '{name}' of {f.tip}", R) for name, p, kind, R in tb.sites]
     if tb.inertial is not None:
-        candidates.append((tb.inertial, f"the centre of mass of {f.tip}"))
-    for p, how in candidates:
+        candidates.append((tb.inertial, f"the centre of mass of {f.tip}", None))
+    for p, how, R in candidates:
         if all(np.linalg.norm(np.cross(T[f.tip][:3, :3] @ p + T[f.tip][:3, 3] - lines[n][0], lines[n][1])) > opts.tol_m
                for T, lines in kin for n in axes):
-            return np.asarray(p, float), how
-    return np.zeros(3), f"the origin of {f.tip}"  # (on an axis, the relations warn and say so in the file)
+            return np.asarray(p, float), how, R
+    return np.zeros(3), f"the origin of {f.tip}", None  # (on an axis, the relations warn and say so in the file)
+
+
+def _no_frame(tree: Tree, f: Finger, contact: str) -> DexgroupError:
+    """A contact type that needs a normal, at a contact point with no frame to take it from."""
+    return DexgroupError(
+        f"contact {contact} needs a contact normal, which import takes from the frame of the site or geom the"
+        f" contact point is (its z axis); finger {f.name}'s contact point, {f.contact_how}, has none. Give body"
+        f" '{f.tip}' a site or geom off its joints' axes whose z axis is the normal (MJCF: <site pos=\"…\""
+        f" zaxis=\"…\"/>; URDF: <collision><origin xyz=\"…\" rpy=\"…\"/>…</collision>), or import with a contact"
+        " type that needs no normal", path=tree.path, label="contact-needs")
 
 
 # -- writing ---------------------------------------------------------------------
@@ -373,7 +396,9 @@ def _write(tree: Tree, opts: Options, report, fingers, relations, comments, coup
                    f" {comment_text(' -> '.join([f.base, *f.bodies]))}")
         out += [f"        {x}" for fj in f.joints for x in joint_lines(fj, comment_text, f" to {fj.to}" if fj.to else "")]
         cp = ", ".join(f"{v:.4g}" for v in f.contact_point)
-        out.append(f"        contact {f.contact} {opts.contact}    # {comment_text(f.contact_how)}: ({cp})")
+        normal = f" normal {f.normal}" if f.normal else ""
+        out.append(f"        contact {f.contact} {opts.contact}{normal}    # {comment_text(f.contact_how)}: ({cp})"
+                   + ("; the normal is its frame's z axis" if f.normal else ""))
         out.append("    }")
     out += loop_lines(loop_bodies, hand_joints, comment_text)
     for text, res, unit in relations:

@@ -137,10 +137,11 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
                                   np.array(m.jnt_pos[j], dtype=float), lo, hi, _line_of(text, "joint", jn), ref))
     for s in range(m.nsite):  # sites first: a model names its fingertip points so
         bodies[body_names[m.site_bodyid[s]]].sites.append((name_of(OBJ.mjOBJ_SITE, s), np.array(m.site_pos[s]),
-                                                           "site"))
+                                                           "site", _quat_matrix(m.site_quat[s])))
     for g in range(m.ngeom):
         bodies[body_names[m.geom_bodyid[g]]].sites.append((name_of(OBJ.mjOBJ_GEOM, g), np.array(m.geom_pos[g]),
-                                                           "mesh geom" if g in mesh_ids else "geom"))
+                                                           "mesh geom" if g in mesh_ids else "geom",
+                                                           _quat_matrix(m.geom_quat[g])))
     for i, n in enumerate(body_names):
         if n in explicit:
             bodies[n].inertial = np.array(m.body_ipos[i], dtype=float)

@@ -30,9 +30,10 @@ class Body:
     parent: str | None
     origin: np.ndarray  # 4×4: parent frame → this body's frame at the reference configuration
     joints: list[JointSpec] = field(default_factory=list)  # applied in order after `origin`
-    # candidate contact points in the body's frame, best first: (name, point, kind), kind one of
-    # "site", "geom", "mesh geom" (a mesh whose file is not read: where its frame is)
-    sites: list[tuple[str, np.ndarray, str]] = field(default_factory=list)
+    # candidate contact points in the body's frame, best first: (name, point, kind, R), kind one of
+    # "site", "geom", "mesh geom" (a mesh whose file is not read: where its frame is), R the
+    # candidate's frame (3×3, its axes in the body's frame: a contact normal is its z axis)
+    sites: list[tuple[str, np.ndarray, str, np.ndarray]] = field(default_factory=list)
     line: int = 0
     inertial: np.ndarray | None = None  # the centre of mass, where the file gives it
 
