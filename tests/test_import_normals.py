@@ -187,3 +187,20 @@ def test_a_point_given_by_tip_has_no_frame_and_a_line_contact_is_refused(capsys)
         with pytest.raises(SystemExit) as exit_:
             main(["import", str(URDF), *args])
         assert exit_.value.code == 2 and said in capsys.readouterr().err
+
+
+def test_a_graph_hand_s_fingers_take_their_normals_too():
+    """The spread hand (two fingers from a shared spread link, mimics across fingers): each tip's
+    normal is its collision box's z axis, the tip link's own (no rpy), at the posture."""
+    from test_import_shared import SPREAD, Urdf
+
+    spread = Urdf(SPREAD)
+    imp = import_model(str(SPREAD), Options(contact="planar-without-friction", posture="random:3"))
+    c = imp.hand.coordinates
+    assert c is not None and "body" in imp.text
+    q, dirs = dict(c.posture), dict(c.directions)
+    normals = [x["normal"] for x in imp.report["fingers"]]
+    assert len(normals) == 3
+    for f in imp.report["fingers"]:
+        R, _, _ = spread.pose(f["tip"], q)
+        assert np.allclose(dirs[f["normal"]], R[:, 2], atol=1e-7), f["tip"]
