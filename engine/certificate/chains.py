@@ -115,15 +115,19 @@ class ClosedChain:
         # every method takes ψ; without couplings ψ is Θ itself.
         self.params = params
         self.n = sum(self.sizes) if params is None else params.shape[1]
+        self._rows = self.twists
 
     @property
     def twists(self) -> np.ndarray:
         """The chains' twists, one row per parameter (without couplings)."""
         return np.vstack(self.chains) if self.chains else np.zeros((0, 6))
 
+    def angles(self, Theta: np.ndarray) -> np.ndarray:
+        """Every chain's joint angles, in the chains' order (Θ itself without couplings)."""
+        return Theta if self.params is None else self.params @ Theta
+
     def split(self, Theta: np.ndarray) -> list[np.ndarray]:
-        if self.params is not None:
-            Theta = self.params @ Theta
+        Theta = self.angles(Theta)
         return [Theta[a:b] for a, b in zip(self.offsets, self.offsets[1:])]
 
     def displacement(self, Theta: np.ndarray) -> np.ndarray:
@@ -169,7 +173,9 @@ class ClosedChain:
         return self.n - lie.rank(self.constraint_matrix(Theta))
 
     def _closure_and_matrix(self, Theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        gs, Js = zip(*(lie.forward(c, t) for c, t in zip(self.chains, self.split(Theta))))
+        # One `exps` for every chain's joints (row by row: each chain's slice is its own call's).
+        E = lie.exps(self._rows, self.angles(Theta))
+        gs, Js = zip(*(lie.forward_from(c, E[a:b]) for c, a, b in zip(self.chains, self.offsets, self.offsets[1:])))
         return self._closure(gs), self._matrix(Js)
 
     def project(self, Theta: np.ndarray, iterations: int = 60) -> np.ndarray | None:
@@ -201,6 +207,7 @@ class Linkage:
         self.term, self.w, self.n = t, w, 0
         self.meets: list[Meet] = []
         self.root = self._compile(t)
+        self._rows = self.twists  # every factor's generators in Θ's order: one `exps` per evaluation
 
     @property
     def twists(self) -> np.ndarray:
@@ -230,15 +237,15 @@ class Linkage:
             return ("meet", [self._compile(p) for p in t.parts])
         raise TypeError(f"no numeric model of {t}")
 
-    def _eval(self, node, Theta):
-        """(displacement, its spatial Jacobian in Θ, closure residuals, their Jacobian rows)."""
+    def _eval(self, node, E):
+        """(displacement, its spatial Jacobian in Θ, closure residuals, their Jacobian rows), from
+        the exponentials E of every factor's generators at Θ."""
         if node[0] == "sub":
             _, C, off = node
-            theta = Theta[off : off + C.shape[0]]
             J = np.zeros((6, self.n))
-            g, J[:, off : off + C.shape[0]] = lie.forward(C, theta)
+            g, J[:, off : off + C.shape[0]] = lie.forward_from(C, E[off : off + C.shape[0]])
             return g, J, [], []
-        evals = [self._eval(c, Theta) for c in node[1]]
+        evals = [self._eval(c, E) for c in node[1]]
         res = [r for e in evals for r in e[2]]
         rows = [r for e in evals for r in e[3]]
         if node[0] == "product":
@@ -254,7 +261,7 @@ class Linkage:
         return g1, J1, res, rows
 
     def evaluate(self, Theta):
-        g, J, res, rows = self._eval(self.root, Theta)
+        g, J, res, rows = self._eval(self.root, lie.exps(self._rows, Theta))
         r = np.concatenate(res) if res else np.zeros(0)
         C = np.vstack(rows) if rows else np.zeros((0, self.n))
         return g, J, r, C

@@ -134,10 +134,18 @@ def forward(twists: np.ndarray, theta: np.ndarray) -> tuple[np.ndarray, np.ndarr
     """A serial chain's displacement exp(θ₁ξ₁)·exp(θ₂ξ₂)··· and its spatial Jacobian (6×n,
     columns Ad_{exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)} ξᵢ), from one set of exponentials."""
     twists = np.asarray(twists, float).reshape(-1, 6)
+    if twists.shape[0] == 0:
+        return _I4.copy(), np.zeros((6, 0))
+    return forward_from(twists, exps(twists, theta))
+
+
+def forward_from(twists: np.ndarray, E: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`forward` from the chain's exponentials E = exps(twists, θ) (n×4×4), for callers that
+    compute the exponentials of several chains in one call: exps is row by row, so a slice of
+    one call's rows is what a call on that slice gives, to the bit."""
     n = twists.shape[0]
     if n == 0:
         return _I4.copy(), np.zeros((6, 0))
-    E = exps(twists, theta)
     prefix = np.empty((n, 4, 4))  # exp(θ₁ξ₁)···exp(θᵢ₋₁ξᵢ₋₁)
     g = _I4
     for i in range(n):
