@@ -204,3 +204,22 @@ def test_a_graph_hand_s_fingers_take_their_normals_too():
     for f in imp.report["fingers"]:
         R, _, _ = spread.pose(f["tip"], q)
         assert np.allclose(dirs[f["normal"]], R[:, 2], atol=1e-7), f["tip"]
+
+
+def test_tip_at_a_site_or_geom_name_gives_its_point_and_its_frame(capsys):
+    """`--tip BODY@NAME`: the contact is that site's or geom's point, the normal its z axis (checked
+    against MuJoCo as above); a name the body has not is refused with the body's names."""
+    pytest.importorskip("mujoco")
+    imp = import_model(str(MJCF), Options(tips=[("a_tip", "a_pad"), ("b_tip", "b_pad")],
+                                          contact="planar-without-friction", posture="random:4"))
+    c = imp.hand.coordinates
+    assert c is not None
+    want = mjcf_geometry(dict(c.posture))
+    for f in FINGERS:
+        assert np.allclose(dict(c.directions)[f"n_{f}_tip"], want[f][2], atol=1e-7)
+        assert np.allclose(dict(c.points)[f"C_{f}_tip"], want[f][1], atol=1e-7)
+    assert "geom 'a_pad' of a_tip, given by --tip" in imp.text
+    with pytest.raises(SystemExit) as exit_:
+        main(["import", str(MJCF), "--tip", "a_tip@a_pda", "--tip", "b_tip", "--contact", "planar-without-friction"])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "no site or geom called 'a_pda'" in err and "a_pad" in err

@@ -23,9 +23,9 @@ def model_options(command=None, *, at: bool = True):
         return lambda c: model_options(c, at=at)
     options = [
         click.option("--palm", help="The palm body (default: where the tips' chains meet)."),
-        click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z]",
-                     help="A fingertip body, and the contact point in its frame (repeatable; default: the leaf"
-                          " bodies)."),
+        click.option("--tip", "tips", multiple=True, metavar="BODY[@x,y,z|@NAME]",
+                     help="A fingertip body, and the contact point in its frame, or the site or geom NAME of the"
+                          " body it is at (repeatable; default: the leaf bodies)."),
         click.option("--contact", default="point-with-friction", show_default=True,
                      help="The contact type of every tip; one that needs a normal takes the z axis of the"
                           " frame of the site or geom the contact point is."),
@@ -116,12 +116,15 @@ def _tip(text: str):
     body, _, at = text.partition("@")
     if not at:
         return body, None
+    if "," not in at:  # BODY@NAME: a site or geom of the body, its point and its frame
+        return body, at
     try:
         xyz = np.array([float(v) for v in at.split(",")])
     except ValueError:
         xyz = np.zeros(0)
     if xyz.size != 3:
-        raise click.BadParameter(f"'{text}': write BODY@x,y,z with three numbers", param_hint="--tip")
+        raise click.BadParameter(f"'{text}': write BODY@x,y,z with three numbers, or BODY@NAME with a site or geom"
+                                 " of the body", param_hint="--tip")
     return body, xyz
 
 

@@ -54,7 +54,7 @@ KEYWORDS = {"hand", "finger", "revolute", "prismatic", "helical", "cylindrical",
 @dataclass
 class Options:
     palm: str | None = None
-    tips: list[tuple[str, np.ndarray | None]] = field(default_factory=list)
+    tips: list[tuple[str, np.ndarray | str | None]] = field(default_factory=list)  # (body, point | site or geom)
     contact: str = "point-with-friction"
     at: dict[str, float] | None = None
     tol_deg: float = TOL_DEG
@@ -143,8 +143,9 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             raise DexgroupError(f"tip '{tip}' has no moving joint between it and {where}"
                                 f"{_candidates(tree, palm)}", path=tree.path,
                                 label="bad-tip")
-        fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], point,
-                              f"given in {tip}'s frame", base=bases[tip]))
+        p, how, frame = _given_point(tree, tip, point)
+        fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], p, how,
+                              base=bases[tip], frame=frame))
     chains: list[Finger | Shared] = [*fingers, *shared]
 
     finger_joints = [j for c in chains for fj in c.joints for j in fj.sources]
@@ -348,14 +349,30 @@ def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options, palm: s
     return np.zeros(3), f"the origin of {f.tip}", None  # (on an axis, the relations warn and say so in the file)
 
 
+def _given_point(tree: Tree, tip: str, given):
+    """A --tip's contact point in the tip's frame, how it was given and its frame: three numbers
+    (no frame), or the name of a site or geom of the tip body (its point and frame)."""
+    if given is None or not isinstance(given, str):
+        return given, f"given in {tip}'s frame", None
+    named = {name: (p, kind, R) for name, p, kind, R in tree.bodies[tip].sites}
+    if given not in named:
+        shown = ", ".join(named) or "none"
+        raise DexgroupError(f"--tip {tip}@{given}: body '{tip}' has no site or geom called '{given}'"
+                            f"{did_you_mean(given, named)}; its sites and geoms: {shown}", path="<tip>",
+                            label="bad-tip")
+    p, kind, R = named[given]
+    return np.asarray(p, float), f"{kind} '{given}' of {tip}, given by --tip", R
+
+
 def _no_frame(tree: Tree, f: Finger, contact: str) -> DexgroupError:
     """A contact type that needs a normal, at a contact point with no frame to take it from."""
     return DexgroupError(
         f"contact {contact} needs a contact normal, which import takes from the frame of the site or geom the"
         f" contact point is (its z axis); finger {f.name}'s contact point, {f.contact_how}, has none. Give body"
         f" '{f.tip}' a site or geom off its joints' axes whose z axis is the normal (MJCF: <site pos=\"…\""
-        f" zaxis=\"…\"/>; URDF: <collision><origin xyz=\"…\" rpy=\"…\"/>…</collision>), or import with a contact"
-        " type that needs no normal", path=tree.path, label="contact-needs")
+        f" zaxis=\"…\"/>; URDF: <collision><origin xyz=\"…\" rpy=\"…\"/>…</collision>) and name it with"
+        f" --tip {f.tip}@NAME, or import with a contact type that needs no normal", path=tree.path,
+        label="contact-needs")
 
 
 # -- writing ---------------------------------------------------------------------

@@ -99,7 +99,7 @@ def _lca(tree: Tree, bodies: list[str]) -> str:
     return common
 
 
-def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.ndarray | None]]]:
+def structure(tree: Tree, opts, report: dict) -> tuple[str, list[tuple[str, np.ndarray | str | None]]]:
     """The palm and the tips, per the options or the defaults, with what was skipped."""
     path = tree.path
     for name, _ in opts.tips:
