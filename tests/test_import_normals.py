@@ -223,3 +223,21 @@ def test_tip_at_a_site_or_geom_name_gives_its_point_and_its_frame(capsys):
         main(["import", str(MJCF), "--tip", "a_tip@a_pda", "--tip", "b_tip", "--contact", "planar-without-friction"])
     err = capsys.readouterr().err
     assert exit_.value.code == 2 and "no site or geom called 'a_pda'" in err and "a_pad" in err
+
+
+def test_a_normal_from_a_sphere_s_frame_is_warned_about(tmp_path):
+    """A sphere pad's frame (bare_tips' finger a in MJCF; a URDF collision sphere) has a z axis
+    that is no normal the file means: the import says so; box pads say nothing."""
+    pytest.importorskip("mujoco")
+    bare = Path(__file__).parent / "models" / "classes" / "bare_tips.xml"
+    imp = import_model(str(bare), Options(tips=[("a_tip", None)], contact="planar-without-friction"))
+    assert any("geom 'a_pad' of a_tip, whose frame is not its surface's" in w for w in imp.warnings)
+    assert "# warning: the contact normal of finger a_tip" in imp.text
+    for path in (MJCF, URDF):
+        boxes = import_model(str(path), Options(contact="planar-without-friction"))
+        assert not any("contact normal" in w for w in boxes.warnings)
+    sphere = tmp_path / "sphere.urdf"  # finger a's pad (the file's first) a sphere
+    sphere.write_text(URDF.read_text().replace('<box size="0.016 0.016 0.004"/>', '<sphere radius="0.008"/>', 1))
+    warned = import_model(str(sphere), Options(contact="planar-without-friction")).warnings
+    assert [w for w in warned if "contact normal" in w] == [
+        w for w in warned if "finger a_tip is the z axis of collision geometry 'collision 0' of a_tip" in w] != []

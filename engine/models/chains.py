@@ -43,6 +43,7 @@ class Finger:
     contact: str = ""
     base: str = ""  # the model body it starts from (the palm, or a branch body)
     frame: np.ndarray | None = None  # the contact point's frame in the tip's (a site's, a geom's), where it has one
+    site: str = ""  # the site or geom of the tip body the contact point is at, if any
     normal: str = ""  # the contact normal's direction name, for a contact type that needs one
 
 

@@ -133,6 +133,8 @@ def _urdf(robot, lines, text: str, path: str) -> Tree:
                 xyz = _floats(o.get("xyz") if o is not None else None, 3, [0, 0, 0], path, text, lines[sub])
                 rpy = _floats(o.get("rpy") if o is not None else None, 3, [0, 0, 0], path, text, lines[sub])
                 b.sites.append((sub.get("name") or f"{tag} {k}", xyz, f"{tag} geometry", rpy_matrix(*rpy)))
+                if sub.find("geometry/sphere") is not None or sub.find("geometry/mesh") is not None:
+                    b.unoriented.add(sub.get("name") or f"{tag} {k}")
         o = el.find("inertial/origin")
         if o is not None:
             b.inertial = _floats(o.get("xyz"), 3, [0, 0, 0], path, text, lines[o])

@@ -143,9 +143,9 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
             raise DexgroupError(f"tip '{tip}' has no moving joint between it and {where}"
                                 f"{_candidates(tree, palm)}", path=tree.path,
                                 label="bad-tip")
-        p, how, frame = _given_point(tree, tip, point)
+        p, how, frame, site = _given_point(tree, tip, point)
         fingers.append(Finger(names.make(tip), tip, bodies, [FingerJoint("", [j]) for j in joints], p, how,
-                              base=bases[tip], frame=frame))
+                              base=bases[tip], frame=frame, site=site))
     chains: list[Finger | Shared] = [*fingers, *shared]
 
     finger_joints = [j for c in chains for fj in c.joints for j in fj.sources]
@@ -179,9 +179,13 @@ def import_tree(tree: Tree, opts: Options) -> Imported:
     needs_normal = "normal" in entry.needs
     for f in fingers:
         if f.contact_point is None:
-            f.contact_point, f.contact_how, f.frame = _contact_point(tree, order, f, configs, opts, palm)
+            f.contact_point, f.contact_how, f.frame, f.site = _contact_point(tree, order, f, configs, opts, palm)
         if needs_normal and f.frame is None:
             raise _no_frame(tree, f, opts.contact)
+        if needs_normal and f.site in tree.bodies[f.tip].unoriented:
+            warnings.append(f"the contact normal of finger {f.name} is the z axis of {f.contact_how}, whose frame"
+                            " is not its surface's (a sphere or a mesh): give the normal by a site with its z axis"
+                            f" along it, named with --tip {f.tip}@NAME")
 
     def frames(q):
         """Joint lines and contact points in the palm's frame at q."""
@@ -333,27 +337,27 @@ def _contact_point(tree: Tree, order, f: Finger, configs, opts: Options, palm: s
     sites and geoms (a mesh geom where its frame is), then its centre of mass, that lies off
     every axis of the finger's revolute joints at every configuration (a rotation about an
     axis through the contact cannot move it); else the tip's origin. With it, how it was
-    chosen and its frame (a site's or geom's; None for the others), whose z axis is the normal
-    of a contact type that needs one."""
+    chosen, its frame (a site's or geom's; None for the others), whose z axis is the normal
+    of a contact type that needs one, and the site's or geom's name ("" for the others)."""
     kin = [kinematics(tree, order, q) for q in configs]
     axes = [j.name for b in _between(tree, palm, f.tip) for j in tree.bodies[b].joints if j.kind == "revolute"]
     tb = tree.bodies[f.tip]
-    candidates: list[tuple[np.ndarray, str, np.ndarray | None]] = [
-        (p, f"{kind} '{name}' of {f.tip}", R) for name, p, kind, R in tb.sites]
+    candidates: list[tuple[np.ndarray, str, np.ndarray | None, str]] = [
+        (p, f"{kind} '{name}' of {f.tip}", R, name) for name, p, kind, R in tb.sites]
     if tb.inertial is not None:
-        candidates.append((tb.inertial, f"the centre of mass of {f.tip}", None))
-    for p, how, R in candidates:
+        candidates.append((tb.inertial, f"the centre of mass of {f.tip}", None, ""))
+    for p, how, R, name in candidates:
         if all(np.linalg.norm(np.cross(T[f.tip][:3, :3] @ p + T[f.tip][:3, 3] - lines[n][0], lines[n][1])) > opts.tol_m
                for T, lines in kin for n in axes):
-            return np.asarray(p, float), how, R
-    return np.zeros(3), f"the origin of {f.tip}", None  # (on an axis, the relations warn and say so in the file)
+            return np.asarray(p, float), how, R, name
+    return np.zeros(3), f"the origin of {f.tip}", None, ""  # (on an axis, the relations warn and say so in the file)
 
 
 def _given_point(tree: Tree, tip: str, given):
-    """A --tip's contact point in the tip's frame, how it was given and its frame: three numbers
-    (no frame), or the name of a site or geom of the tip body (its point and frame)."""
+    """A --tip's contact point in the tip's frame, how it was given, its frame and its site: three
+    numbers (no frame, no site), or the name of a site or geom of the tip body (its point and frame)."""
     if given is None or not isinstance(given, str):
-        return given, f"given in {tip}'s frame", None
+        return given, f"given in {tip}'s frame", None, ""
     named = {name: (p, kind, R) for name, p, kind, R in tree.bodies[tip].sites}
     if given not in named:
         shown = ", ".join(named) or "none"
@@ -361,7 +365,7 @@ def _given_point(tree: Tree, tip: str, given):
                             f"{did_you_mean(given, named)}; its sites and geoms: {shown}", path="<tip>",
                             label="bad-tip")
     p, kind, R = named[given]
-    return np.asarray(p, float), f"{kind} '{given}' of {tip}, given by --tip", R
+    return np.asarray(p, float), f"{kind} '{given}' of {tip}, given by --tip", R, given
 
 
 def _no_frame(tree: Tree, f: Finger, contact: str) -> DexgroupError:

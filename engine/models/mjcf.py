@@ -142,6 +142,8 @@ def _from_mujoco(m, mujoco, text: str, path: str, model_name: str | None, mesh_i
         bodies[body_names[m.geom_bodyid[g]]].sites.append((name_of(OBJ.mjOBJ_GEOM, g), np.array(m.geom_pos[g]),
                                                            "mesh geom" if g in mesh_ids else "geom",
                                                            _quat_matrix(m.geom_quat[g])))
+        if g in mesh_ids or int(m.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_SPHERE):
+            bodies[body_names[m.geom_bodyid[g]]].unoriented.add(name_of(OBJ.mjOBJ_GEOM, g))
     for i, n in enumerate(body_names):
         if n in explicit:
             bodies[n].inertial = np.array(m.body_ipos[i], dtype=float)

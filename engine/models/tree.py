@@ -34,6 +34,7 @@ class Body:
     # "site", "geom", "mesh geom" (a mesh whose file is not read: where its frame is), R the
     # candidate's frame (3×3, its axes in the body's frame: a contact normal is its z axis)
     sites: list[tuple[str, np.ndarray, str, np.ndarray]] = field(default_factory=list)
+    unoriented: set[str] = field(default_factory=set)  # the geoms among them whose frame is not their surface's (spheres, meshes)
     line: int = 0
     inertial: np.ndarray | None = None  # the centre of mass, where the file gives it
 
