@@ -152,11 +152,13 @@ def forward_from(twists: np.ndarray, E: np.ndarray) -> tuple[np.ndarray, np.ndar
         prefix[i] = g
         g = g @ E[i]
     R, p = prefix[:, :3, :3], prefix[:, :3, 3]
-    Rw = np.einsum("nij,nj->ni", R, twists[:, :3])
-    Rv = np.einsum("nij,nj->ni", R, twists[:, 3:])
-    m = np.stack([p[:, 1] * Rw[:, 2] - p[:, 2] * Rw[:, 1], p[:, 2] * Rw[:, 0] - p[:, 0] * Rw[:, 2],
-                  p[:, 0] * Rw[:, 1] - p[:, 1] * Rw[:, 0]], axis=1)  # p × Rω
-    return g, np.hstack([Rw, m + Rv]).T
+    Rw, Rv = np.einsum("nij,nkj->kin", R, twists.reshape(n, 2, 3))  # Rω and Rv, a row per coordinate
+    J = np.empty((6, n))  # (Rω, p × Rω + Rv), written in place: a tiny chain's stacking cost more
+    J[:3] = Rw
+    J[3] = p[:, 1] * Rw[2] - p[:, 2] * Rw[1] + Rv[0]
+    J[4] = p[:, 2] * Rw[0] - p[:, 0] * Rw[2] + Rv[1]
+    J[5] = p[:, 0] * Rw[1] - p[:, 1] * Rw[0] + Rv[2]
+    return g, J
 
 
 def product(twists: np.ndarray, theta: np.ndarray) -> np.ndarray:
