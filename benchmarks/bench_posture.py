@@ -27,7 +27,8 @@ REPO = Path(__file__).resolve().parents[1]
 REAL = REPO / "tests" / "models" / "real"
 MODELS = REPO / "tests" / "models"
 ANALYZE = [REAL / "allegro_hand_right.urdf", REAL / "leap_hand_right.urdf", REAL / "robel_dclaw.urdf",
-           REAL / "shadow_hand_right.urdf", MODELS / "allegro_like.xml"]
+           REAL / "shadow_hand_right.urdf", MODELS / "allegro_like.xml",
+           MODELS / "loops" / "adaptive_2f.xml", MODELS / "loops" / "weld_4bar.xml"]  # closed loops: graph hands
 
 
 def run(args: list[str], env: dict) -> tuple[float, float]:

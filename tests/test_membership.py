@@ -42,6 +42,23 @@ def test_forward_is_the_product_of_exponentials_and_its_jacobian(n):
             assert np.allclose(twist, lie.spatial_jacobian(C, theta)[:, i], atol=1e-7)
 
 
+def test_one_exps_call_for_several_chains_gives_each_chain_its_own_numbers_to_the_bit():
+    """Closed chains and linkages take every joint's exponential from one `exps` call and each
+    chain's slice of it (`forward_from`): the same numbers as a call per chain, so batching them
+    changed no answer. A translation, a screw and exp's first-order branch among them."""
+    rng = np.random.default_rng(5)
+    sizes = [1, 3, 5, 2]
+    C = rng.normal(size=(sum(sizes), 6))
+    C[2, :3] = 0
+    for theta in (rng.uniform(-2, 2, len(C)), np.where(np.arange(len(C)) % 2, 1e-14, 0.3)):
+        E = lie.exps(C, theta)
+        cut = np.cumsum([0] + sizes)
+        for a, b in zip(cut, cut[1:]):
+            g, J = lie.forward_from(C[a:b], E[a:b])
+            g0, J0 = lie.forward(C[a:b], theta[a:b])
+            assert np.array_equal(g, g0) and np.array_equal(J, J0)
+
+
 def _solve_for(C, h, x0):
     def f(theta):
         g, J = lie.forward(C, theta)
