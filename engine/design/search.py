@@ -17,8 +17,9 @@ The search runs in four stages, each in batches on the executor (`cluster`):
    size, whatever the number of workers (`work.evaluate`): the first-order checks, the
    object's set by the rules from the shared finger sets, and for those whose set is the
    target, the fewest actuators that control the object and one such scheme. Designs are
-   ranked by (joints, actuators, contact simplicity, control proved before control only
-   certified, order found).
+   ranked by (joints, actuators, contact simplicity, order found); among the designs listed,
+   those of equal cost whose control is proved come before those whose control is only
+   certified.
 4. Certificates. The search stops once `limit` designs rank before anything not yet derived
    can (a design needs at least dim T actuators); those are analysed with their scheme as the
    `actuate` line, certificate included (`work.certify`), and reported only if the analysis
@@ -74,10 +75,17 @@ class Design:
 
     @property
     def control(self) -> int:
-        """0 where the control is proved (or not known yet: certified later), 1 where the
-        certificate alone shows it (certified, identified): a proof ranks first at equal cost."""
+        """0 where the control is proved (or not known yet), 1 where the certificate alone shows
+        it (certified, identified): among the designs listed, a proof ranks first at equal cost.
+        Only the listing's order: which designs are certified is decided by `cost`, since
+        preferring a proof over the whole of a level would certify every design of that level
+        (hundreds at the issue's problem, minutes)."""
         escapes = self.check.get("escapes") if self.check else None
         return int(escapes is not None and escapes["status"] != "proved")
+
+    @property
+    def cost(self) -> tuple:
+        return (self.joints, NEVER if self.actuators is None else self.actuators, self.contact_cost, self.order)
 
     @property
     def key(self) -> tuple:
@@ -276,7 +284,7 @@ class Search:
                             continue
                         found.append(Design(DesignSpec.parse(text), k, scheme, order))
                     self.progress("designs", self.stats.candidates, None)
-                bound = None if pending is None else (pending[1], self.d, pending[2], 0, order + 1)
+                bound = None if pending is None else (pending[1], self.d, pending[2], order + 1)
                 if self._settled(found, bound):
                     break
             result.exhausted = pending is None
@@ -298,9 +306,9 @@ class Search:
         """Certify the leading designs once nothing underived can rank before the limit's last;
         True when the limit's designs are certified (or everything is derived and certified)."""
         while True:
-            found.sort(key=lambda x: x.key)
+            found.sort(key=lambda x: x.cost)
             limit = self.p.limit or len(found)
-            if bound is not None and (not self.p.limit or len(found) < limit or not found[limit - 1].key < bound):
+            if bound is not None and (not self.p.limit or len(found) < limit or not found[limit - 1].cost < bound):
                 return False
             head = [x for x in found[:limit] if not x.check]
             if not head:
